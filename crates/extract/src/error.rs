@@ -1,0 +1,56 @@
+use crate::Extraction;
+use dhx_geom::GeomError;
+use thiserror::Error;
+
+/// Why an extraction produced no table.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ExtractError {
+    /// The robot has no joint axis. Give at least one.
+    #[error("the robot has no joint axes")]
+    NoAxes,
+    /// An axis could not be made into a line (zero or non-finite direction, non-finite point).
+    #[error("axis {index} ({name:?}): {source}")]
+    BadAxis {
+        /// 1-based position of the axis, base to tip.
+        index: usize,
+        /// The axis' name.
+        name: String,
+        /// What is wrong with its numbers.
+        source: GeomError,
+    },
+    /// A revolute axis without a point: its line is unknown. Give a point on the axis.
+    #[error("axis {index} ({name:?}) is revolute but has no point, so its line is unknown")]
+    MissingPoint {
+        /// 1-based position of the axis.
+        index: usize,
+        /// The axis' name.
+        name: String,
+    },
+    /// The tool point or frame is NaN, infinite or not a rigid transform.
+    #[error("the tool {what} is not valid: {why}")]
+    BadTool {
+        /// `"point"` or `"frame"`.
+        what: &'static str,
+        /// What is wrong.
+        why: String,
+    },
+    /// A coordinate lies farther from the origin than any robot model can mean.
+    #[error("{what} lies {distance:.3e} m from the origin (limit {limit:.0e} m): check the units")]
+    TooFar {
+        /// Which point.
+        what: String,
+        /// Its distance from the origin (m).
+        distance: f64,
+        /// The limit (m).
+        limit: f64,
+    },
+    /// The option combination is not supported (e.g. Hayati rows in the modified convention).
+    #[error("unsupported configuration: {0}")]
+    Unsupported(String),
+    /// The table did not reproduce its own input within tolerance. The table and its report
+    /// are attached so the caller can show them; the input is numerically degenerate for DH
+    /// (often nearly parallel axes): loosen `--angular-tol` or use Hayati rows.
+    #[error("verification failed: {}", .0.verification.summary())]
+    VerificationFailed(Box<Extraction>),
+}

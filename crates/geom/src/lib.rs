@@ -1,0 +1,36 @@
+//! Line geometry for dhx: the pure mathematics of joint axes.
+//!
+//! A joint axis is a [`Line`] in Plücker coordinates (unit direction `e`, moment `k = c × e`),
+//! which is also the dual vector `e + ε k` ([`DualVector`]). The line dot product of two axes
+//! ([`line_dot`]) is the dual number `cos θ − ε d sin θ`, where θ is the angle between the lines
+//! and `d` the signed length of their common normal; [`LinePair`] uses it to classify a pair as
+//! skew, parallel, intersecting or collinear under an explicit [`Tolerance`], and to build the
+//! feet of the common normal, the intersection point, or the normal through a chosen point of a
+//! parallel pair.
+//!
+//! Everything is `f64` and unit-free: lengths are in whatever unit the caller's points are in
+//! (dhx uses metres). No I/O happens here.
+//!
+//! ```
+//! use dhx_geom::{Line, LinePair, Relation, Tolerance};
+//! use nalgebra::{Point3, Vector3};
+//!
+//! let z = Line::through(Point3::origin(), Vector3::z()).unwrap();
+//! let y = Line::through(Point3::new(0.0, 0.0, 0.4), Vector3::y()).unwrap();
+//! let pair = LinePair::new(&z, &y, &Tolerance::new(1e-9, 1e-9));
+//! assert_eq!(pair.relation(), Relation::Intersecting);
+//! let p = pair.intersection().unwrap();
+//! assert!((p - Point3::new(0.0, 0.0, 0.4)).norm() < 1e-12);
+//! ```
+
+mod dual;
+mod error;
+mod line;
+mod line_pair;
+mod tolerance;
+
+pub use dual::{Dual, DualVector};
+pub use error::GeomError;
+pub use line::Line;
+pub use line_pair::{LinePair, Relation, line_dot};
+pub use tolerance::Tolerance;
