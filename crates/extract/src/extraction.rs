@@ -1,5 +1,6 @@
 //! The top level: validate, place frames, read off the table, verify.
 
+use crate::choice::Choice;
 use crate::config::{Config, Convention, NearParallel};
 use crate::frames::{Frame, Placement, place};
 use crate::pose::{angle_about, frame};
@@ -54,14 +55,22 @@ pub struct Extraction {
     /// Warnings about degenerate or ill-conditioned geometry.
     pub warnings: Vec<Warning>,
     /// Every arbitrary choice made, in order, so users can see why a sign or offset is what
-    /// it is.
-    pub choices: Vec<String>,
+    /// it is ([`Extraction::choice_texts`] words them).
+    pub choices: Vec<Choice>,
     /// How well the table reproduces its input.
     pub verification: Verification,
     /// The model size (m) the linear tolerance was scaled by.
     pub scale: f64,
     /// The tolerance used to classify axis pairs.
     pub tolerance: Tolerance,
+}
+
+impl Extraction {
+    /// The choices in words, naming the joints.
+    pub fn choice_texts(&self) -> Vec<String> {
+        let names: Vec<&str> = self.table.rows.iter().map(|r| r.name.as_str()).collect();
+        self.choices.iter().map(|c| c.describe(&names)).collect()
+    }
 }
 
 /// Extracts the DH table of `robot`, verified.

@@ -4,6 +4,7 @@
 //! foot of the common normal on axis i is kept too, since the modified (Craig) frame i sits
 //! there. Every rule that geometry leaves open is written into `choices`.
 
+use crate::choice::Choice;
 use crate::config::{Config, NearParallel, XRule};
 use crate::extraction::{Warning, WarningKind};
 use crate::pose::angle_about;
@@ -40,7 +41,7 @@ pub(crate) struct Placement {
     pub relations: Vec<RowRelation>,
     pub hayati: Vec<Option<Hayati>>,
     pub warnings: Vec<Warning>,
-    pub choices: Vec<String>,
+    pub choices: Vec<Choice>,
 }
 
 /// Places all frames. `tol` is already scaled to the model.
@@ -68,15 +69,9 @@ pub(crate) fn place(
         x: x1,
         z: z1,
     });
-    out.choices.push(format!(
-        "frame 1 ({}): origin at the foot of the world origin on axis 1, X = {}",
-        axes[0].name,
-        if z1.x.abs() <= std::f64::consts::FRAC_1_SQRT_2 {
-            "world X projected onto the plane normal to axis 1"
-        } else {
-            "world Y x axis 1 (axis 1 is within 45 deg of world X)"
-        }
-    ));
+    out.choices.push(Choice::FirstFrame {
+        x_from_world_y: z1.x.abs() > std::f64::consts::FRAC_1_SQRT_2,
+    });
     let mut line_i = first;
     out.lines.push(first);
     for i in 0..n.saturating_sub(1) {
@@ -86,24 +81,23 @@ pub(crate) fn place(
         let off_parallel = pair.sin().atan2(pair.cos().abs());
         let nearly = matches!(pair.relation(), Relation::Skew | Relation::Intersecting)
             && off_parallel < cfg.tolerance.near_parallel;
-        let label = format!("{}->{}", axes[i].name, axes[i + 1].name);
         if nearly && cfg.near_parallel == NearParallel::Hayati {
             let (frame, h) = hayati(&prev, &next, cfg, tol);
-            out.choices.push(format!(
-                "{label}: nearly parallel ({:.3e} rad): Hayati row, frame {} where axis {} meets the plane through O{} normal to axis {}",
+            out.choices.push(Choice::Hayati {
+                row: i,
                 off_parallel,
-                i + 2,
-                i + 2,
-                i + 1,
-                i + 1
-            ));
+            });
             out.feet.push(prev.o);
             out.frames.push(frame);
             out.hayati.push(Some(h));
         } else {
-            let (frame, foot, rule) = next_frame(&prev, &line_i, &next, &pair, robot, i, cfg);
-            out.choices
-                .push(format!("{label}: {}: {rule}", pair.relation().as_str()));
+            let (frame, foot) = next_frame(&prev, &line_i, &next, &pair, robot, i, cfg);
+            out.choices.push(Choice::Pair {
+                row: i,
+                relation: pair.relation(),
+                antiparallel: next.direction().dot(&prev.z) < 0.0,
+                rule: cfg.x_rule,
+            });
             if nearly {
                 let d = (frame.o - prev.o).dot(&prev.z);
                 out.warnings.push(Warning {
@@ -198,13 +192,6 @@ fn orient(u: Vector3<f64>, prev: &Frame, cfg: &Config) -> Vector3<f64> {
     }
 }
 
-fn rule_text(cfg: &Config) -> &'static str {
-    match cfg.x_rule {
-        XRule::HomeZero => "X sense puts theta in (-90, 90] deg",
-        XRule::APositive => "X sense from axis i to axis i+1 (a >= 0)",
-    }
-}
-
 /// Frame i+1 from frame i and the pair (axis i, axis i+1); also the foot on axis i.
 fn next_frame(
     prev: &Frame,
@@ -214,7 +201,7 @@ fn next_frame(
     robot: &RobotAxes,
     i: usize,
     cfg: &Config,
-) -> (Frame, Point3<f64>, String) {
+) -> (Frame, Point3<f64>) {
     let e = next.direction();
     match pair.relation() {
         Relation::Skew => {
@@ -222,22 +209,13 @@ fn next_frame(
             let n = pair.normal().expect("skew lines are not parallel");
             let u = n * pair.distance().signum();
             let x = orient(u, prev, cfg);
-            let frame = Frame { o: q, x, z: e };
-            (
-                orthonormal(frame),
-                p,
-                format!("X along the common normal; {}", rule_text(cfg)),
-            )
+            (orthonormal(Frame { o: q, x, z: e }), p)
         }
         Relation::Intersecting => {
             let (p, q) = pair.feet().expect("intersecting lines are not parallel");
             let n = pair.normal().expect("intersecting lines are not parallel");
             let x = orient(n, prev, cfg);
-            let rule = match cfg.x_rule {
-                XRule::APositive => "X = z_i x z_i+1 (paper eq. 17)".to_string(),
-                XRule::HomeZero => format!("X = +-(z_i x z_i+1); {}", rule_text(cfg)),
-            };
-            (orthonormal(Frame { o: q, x, z: e }), p, rule)
+            (orthonormal(Frame { o: q, x, z: e }), p)
         }
         Relation::Parallel => {
             let q = pair.normal_through(&prev.o);
@@ -245,35 +223,13 @@ fn next_frame(
             let v = v - prev.z * v.dot(&prev.z);
             let x = orient(v.normalize(), prev, cfg);
             let z = prev.z * e.dot(&prev.z).signum();
-            (
-                Frame { o: q, x, z },
-                prev.o,
-                format!(
-                    "common normal through O{} (d = 0){}; {}",
-                    i + 1,
-                    if e.dot(&prev.z) < 0.0 {
-                        ", antiparallel (alpha = pi)"
-                    } else {
-                        ""
-                    },
-                    rule_text(cfg)
-                ),
-            )
+            (Frame { o: q, x, z }, prev.o)
         }
         Relation::Collinear => {
             let at = robot.axes[i + 1].point.unwrap_or(prev.o);
             let o = line_i.project(&at);
             let z = prev.z * e.dot(&prev.z).signum();
-            (
-                Frame { o, x: prev.x, z },
-                o,
-                format!(
-                    "X{} = X{}, origin at axis {}'s given point projected on the axis",
-                    i + 2,
-                    i + 1,
-                    i + 2
-                ),
-            )
+            (Frame { o, x: prev.x, z }, o)
         }
     }
 }
@@ -338,14 +294,7 @@ fn tool_frame(
         Some(t) if line_n.distance_to_point(&t) > tol.linear => {
             let foot = line_n.project(&t);
             let x = orient((t - foot).normalize(), last, cfg);
-            out.choices.push(format!(
-                "{name}->tool: frame {} at the tool point, Z{} = Z{}, X along the normal from axis {} to the tool point; {}",
-                n + 1,
-                n + 1,
-                n,
-                n,
-                rule_text(cfg)
-            ));
+            out.choices.push(Choice::ToolOffAxis { rule: cfg.x_rule });
             (orthonormal(Frame { o: t, x, z: last.z }), foot)
         }
         Some(t) => {
@@ -378,10 +327,9 @@ fn tool_frame(
                     n + 1
                 ),
             });
-            out.choices.push(format!(
-                "{name}->tool: tool point on axis {n}: X{} {how}",
-                n + 1
-            ));
+            out.choices.push(Choice::ToolOnAxis {
+                from_tool_frame: from_tool.is_some(),
+            });
             (orthonormal(Frame { o, x, z: last.z }), o)
         }
         None => {
@@ -394,11 +342,7 @@ fn tool_frame(
                     n
                 ),
             });
-            out.choices.push(format!(
-                "{name}->tool: no tool given: frame {} = frame {}",
-                n + 1,
-                n
-            ));
+            out.choices.push(Choice::NoTool);
             (*last, last.o)
         }
     }

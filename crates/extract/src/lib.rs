@@ -33,6 +33,7 @@
 //! ```
 
 mod axes;
+mod choice;
 mod config;
 mod error;
 mod extraction;
@@ -44,6 +45,7 @@ mod table;
 mod verify;
 
 pub use axes::{JointAxis, JointKind, RobotAxes, Tool};
+pub use choice::Choice;
 pub use config::{Config, Convention, NearParallel, ToleranceConfig, XRule};
 pub use error::ExtractError;
 pub use extraction::{Extraction, Warning, WarningKind, extract};

@@ -50,15 +50,36 @@ pub struct DhRow {
 }
 
 impl DhRow {
+    /// A plain DH row (no β, `sign = +1`); `relation` is `Tool` until an extraction sets it.
+    pub fn new(
+        name: impl Into<String>,
+        kind: JointKind,
+        theta: f64,
+        d: f64,
+        a: f64,
+        alpha: f64,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            theta,
+            d,
+            a,
+            alpha,
+            beta: None,
+            sign: 1.0,
+            relation: RowRelation::Tool,
+        }
+    }
+
     /// The row's transform at joint position `q`, in `convention`.
     ///
     /// Standard: `Rz(θ + s q) Tz(d) Tx(a) Rx(α) [Ry(β)]` (prismatic: `d + s q`).
     /// Modified: `Rx(α) [Ry(β)] Tx(a) Rz(θ + s q) Tz(d)`.
     ///
     /// ```
-    /// use dhx_extract::{Convention, DhRow, JointKind, RowRelation};
-    /// let row = DhRow { name: "J1".into(), kind: JointKind::Revolute, theta: 0.0, d: 0.1,
-    ///     a: 0.5, alpha: 0.0, beta: None, sign: 1.0, relation: RowRelation::Tool };
+    /// use dhx_extract::{Convention, DhRow, JointKind};
+    /// let row = DhRow::new("J1", JointKind::Revolute, 0.0, 0.1, 0.5, 0.0);
     /// let t = row.transform(Convention::Standard, std::f64::consts::FRAC_PI_2);
     /// assert!((t.translation.vector - nalgebra::Vector3::new(0.0, 0.5, 0.1)).norm() < 1e-15);
     /// ```
@@ -181,17 +202,7 @@ mod tests {
     use super::*;
 
     fn row(theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
-        DhRow {
-            name: String::new(),
-            kind: JointKind::Revolute,
-            theta,
-            d,
-            a,
-            alpha,
-            beta: None,
-            sign: 1.0,
-            relation: RowRelation::Tool,
-        }
+        DhRow::new("J", JointKind::Revolute, theta, d, a, alpha)
     }
 
     /// The closed-form planar two-link arm: x = l1 cos q1 + l2 cos(q1+q2), y likewise.

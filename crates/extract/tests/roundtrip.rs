@@ -31,20 +31,13 @@ fn dh_row() -> impl Strategy<Value = DhRow> {
         special_or(-PI..PI, ANGLES),
         prop::bool::weighted(0.2),
     )
-        .prop_map(|(theta, d, a, alpha, prismatic)| DhRow {
-            name: String::new(),
-            kind: if prismatic {
+        .prop_map(|(theta, d, a, alpha, prismatic)| {
+            let kind = if prismatic {
                 JointKind::Prismatic
             } else {
                 JointKind::Revolute
-            },
-            theta,
-            d,
-            a,
-            alpha,
-            beta: None,
-            sign: 1.0,
-            relation: RowRelation::Tool,
+            };
+            DhRow::new("", kind, theta, d, a, alpha)
         })
 }
 
@@ -165,10 +158,9 @@ proptest! {
         params in prop::collection::vec((-1.4..1.4f64, -1.0..1.0f64, 0.05..1.0f64, 0.2..2.9f64, any::<bool>()), 2..=7),
     ) {
         for convention in [Convention::Standard, Convention::Modified] {
-            let rows: Vec<DhRow> = params.iter().enumerate().map(|(i, &(theta, d, a, alpha, neg))| DhRow {
-                name: format!("J{}", i + 1), kind: JointKind::Revolute, theta, d,
-                a: if neg { -a } else { a }, alpha: if neg { -alpha } else { alpha },
-                beta: None, sign: 1.0, relation: RowRelation::Tool,
+            let rows: Vec<DhRow> = params.iter().enumerate().map(|(i, &(theta, d, a, alpha, neg))| {
+                let s = if neg { -1.0 } else { 1.0 };
+                DhRow::new(format!("J{}", i + 1), JointKind::Revolute, theta, d, s * a, s * alpha)
             }).collect();
             // base = identity keeps axis 1 on the world Z through the origin (standard) so
             // frame 1 is the world frame, as in the paper.
@@ -194,17 +186,7 @@ proptest! {
 }
 
 fn row(theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
-    DhRow {
-        name: "J".into(),
-        kind: JointKind::Revolute,
-        theta,
-        d,
-        a,
-        alpha,
-        beta: None,
-        sign: 1.0,
-        relation: RowRelation::Tool,
-    }
+    DhRow::new("J", JointKind::Revolute, theta, d, a, alpha)
 }
 
 fn std_table(rows: Vec<DhRow>) -> DhTable {
