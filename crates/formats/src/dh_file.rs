@@ -1,0 +1,246 @@
+//! The DH-table JSON (`dhx extract --format json`), one document for every output.
+
+use crate::matrix::{from_rows, to_rows};
+use crate::{FORMAT_VERSION, FormatError, check_version};
+use dhx_extract::{Convention, DhRow, DhTable, Extraction, JointKind, RowRelation, Verification};
+use dhx_geom::Relation;
+use serde::{Deserialize, Serialize};
+
+/// `"units"`: always SI in machine output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Units {
+    /// `"m"`.
+    pub length: String,
+    /// `"rad"`.
+    pub angle: String,
+}
+
+/// One row of `"joints"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointEntry {
+    /// The joint's name in the source.
+    pub name: String,
+    /// `"revolute"` or `"prismatic"`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Joint angle at the home pose (rad).
+    pub theta: f64,
+    /// Joint offset at the home pose (m).
+    pub d: f64,
+    /// Link length (m).
+    pub a: f64,
+    /// Twist (rad).
+    pub alpha: f64,
+    /// Hayati's β (rad), only on rows that use it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// +1 or −1.
+    pub sign: i8,
+    /// `"skew"`, `"parallel"`, `"intersecting"`, `"collinear"` or `"tool"`.
+    pub relation: String,
+}
+
+/// `"verification"`: the residuals of the table against its own input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VerificationEntry {
+    /// Whether every residual is within its limit.
+    pub passed: bool,
+    /// Random joint positions sampled (besides the home pose).
+    pub samples: usize,
+    /// Largest position error of any kind (m).
+    pub max_position_error: f64,
+    /// Largest rotation error of any kind (rad).
+    pub max_rotation_error: f64,
+    /// The position limit (m).
+    pub position_tolerance: f64,
+    /// The rotation limit (rad).
+    pub rotation_tolerance: f64,
+    /// Largest angle between a rebuilt and an input axis (rad).
+    pub axis_angle: f64,
+    /// Largest distance of a rebuilt frame origin from its input axis (m).
+    pub axis_offset: f64,
+    /// Rebuilt tip against the input tool point (m).
+    pub tool_position: f64,
+    /// Rebuilt tip against the input tool frame (rad).
+    pub tool_angle: f64,
+    /// DH forward kinematics against the axes' product of exponentials (m).
+    pub fk_position: f64,
+    /// The same, rotation (rad).
+    pub fk_angle: f64,
+}
+
+impl From<&Verification> for VerificationEntry {
+    fn from(v: &Verification) -> Self {
+        Self {
+            passed: v.passed(),
+            samples: v.samples,
+            max_position_error: v.max_position(),
+            max_rotation_error: v.max_rotation(),
+            position_tolerance: v.length_tolerance,
+            rotation_tolerance: v.angle_tolerance,
+            axis_angle: v.axis_angle,
+            axis_offset: v.axis_offset,
+            tool_position: v.tool_position,
+            tool_angle: v.tool_angle,
+            fk_position: v.fk_position,
+            fk_angle: v.fk_angle,
+        }
+    }
+}
+
+/// The DH-table document of `docs/formats.md`, plus dhx's own `verification` and `choices`
+/// (readers ignore keys they do not know).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DhDocument {
+    /// Format version, `"1"`.
+    pub dhx: String,
+    /// The robot's name.
+    pub robot: String,
+    /// The input it came from.
+    pub source: String,
+    /// `"standard"` or `"modified"`.
+    pub convention: String,
+    /// SI units.
+    pub units: Units,
+    /// World → first DH frame, 4x4 row-major.
+    pub base: [[f64; 4]; 4],
+    /// Last DH frame → tip, 4x4 row-major.
+    pub tool: [[f64; 4]; 4],
+    /// The rows, base to tip.
+    pub joints: Vec<JointEntry>,
+    /// Warnings about the geometry.
+    pub warnings: Vec<String>,
+    /// How the table reproduces its input.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verification: Option<VerificationEntry>,
+    /// The arbitrary choices made, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub choices: Vec<String>,
+}
+
+impl DhDocument {
+    /// The document of an extraction of `robot` read from `source`.
+    pub fn new(robot: &str, source: &str, x: &Extraction) -> Self {
+        let t = &x.table;
+        Self {
+            dhx: FORMAT_VERSION.into(),
+            robot: robot.into(),
+            source: source.into(),
+            convention: t.convention.as_str().into(),
+            units: Units {
+                length: "m".into(),
+                angle: "rad".into(),
+            },
+            base: to_rows(&t.base),
+            tool: to_rows(&t.tool),
+            joints: t.rows.iter().map(entry).collect(),
+            warnings: x.warnings.iter().map(|w| w.message.clone()).collect(),
+            verification: Some((&x.verification).into()),
+            choices: x.choice_texts(),
+        }
+    }
+
+    /// The table this document describes.
+    ///
+    /// # Errors
+    /// A wrong version, convention, joint type, sign or relation, or a base/tool that is not
+    /// a rigid transform, named by element.
+    pub fn table(&self) -> Result<DhTable, FormatError> {
+        check_version(&self.dhx)?;
+        let convention = match self.convention.as_str() {
+            "standard" => Convention::Standard,
+            "modified" => Convention::Modified,
+            other => {
+                return Err(FormatError::invalid(
+                    "convention",
+                    format!("unknown convention {other:?} (standard or modified)"),
+                ));
+            }
+        };
+        if self.units.length != "m" || self.units.angle != "rad" {
+            return Err(FormatError::invalid(
+                "units",
+                "machine documents are SI: {\"length\": \"m\", \"angle\": \"rad\"}",
+            ));
+        }
+        let rows = self
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| row(i, j))
+            .collect::<Result<_, _>>()?;
+        let base = from_rows(&self.base.map(|r| r.to_vec()), "base")?;
+        let tool = from_rows(&self.tool.map(|r| r.to_vec()), "tool")?;
+        Ok(DhTable {
+            convention,
+            base,
+            tool,
+            rows,
+        })
+    }
+}
+
+fn entry(r: &DhRow) -> JointEntry {
+    JointEntry {
+        name: r.name.clone(),
+        kind: r.kind.as_str().into(),
+        theta: r.theta + 0.0,
+        d: r.d + 0.0,
+        a: r.a + 0.0,
+        alpha: r.alpha + 0.0,
+        beta: r.beta.map(|b| b + 0.0),
+        sign: if r.sign < 0.0 { -1 } else { 1 },
+        relation: r.relation.as_str().into(),
+    }
+}
+
+fn row(i: usize, j: &JointEntry) -> Result<DhRow, FormatError> {
+    let at = |f: &str| format!("joints[{i}].{f}");
+    let kind = match j.kind.as_str() {
+        "revolute" => JointKind::Revolute,
+        "prismatic" => JointKind::Prismatic,
+        other => {
+            return Err(FormatError::invalid(
+                at("type"),
+                format!("unknown joint type {other:?}"),
+            ));
+        }
+    };
+    let relation = match j.relation.as_str() {
+        "skew" => RowRelation::Axes(Relation::Skew),
+        "parallel" => RowRelation::Axes(Relation::Parallel),
+        "intersecting" => RowRelation::Axes(Relation::Intersecting),
+        "collinear" => RowRelation::Axes(Relation::Collinear),
+        "tool" => RowRelation::Tool,
+        other => {
+            return Err(FormatError::invalid(
+                at("relation"),
+                format!("unknown relation {other:?}"),
+            ));
+        }
+    };
+    if j.sign != 1 && j.sign != -1 {
+        return Err(FormatError::invalid(at("sign"), "must be 1 or -1"));
+    }
+    Ok(DhRow {
+        name: j.name.clone(),
+        kind,
+        theta: j.theta,
+        d: j.d,
+        a: j.a,
+        alpha: j.alpha,
+        beta: j.beta,
+        sign: f64::from(j.sign),
+        relation,
+    })
+}
+
+/// Reads a DH-table JSON document.
+///
+/// # Errors
+/// Syntax errors with their line and column, and a wrong major version.
+pub fn read_dh(text: &str) -> Result<DhDocument, FormatError> {
+    let doc: DhDocument = serde_json::from_str(text).map_err(FormatError::from_json)?;
+    check_version(&doc.dhx)?;
+    Ok(doc)
+}

@@ -1,0 +1,281 @@
+//! One document, five renderings: JSON, YAML, CSV for programs (SI), a text table and
+//! Markdown for people (degrees, metres or millimetres).
+
+use crate::{DhDocument, FormatError};
+use std::fmt::Write as _;
+
+/// The output formats of `dhx extract`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputFormat {
+    /// Aligned text for a terminal.
+    Table,
+    /// The JSON document of the formats.
+    Json,
+    /// One row per joint, SI units.
+    Csv,
+    /// A Markdown table for reports and pull requests.
+    Markdown,
+    /// The JSON document as YAML.
+    Yaml,
+}
+
+/// The length unit of the human renderings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LengthUnit {
+    /// Metres, six decimals (micrometres).
+    Metre,
+    /// Millimetres, three decimals.
+    Millimetre,
+}
+
+impl LengthUnit {
+    fn factor(self) -> f64 {
+        match self {
+            LengthUnit::Metre => 1.0,
+            LengthUnit::Millimetre => 1e3,
+        }
+    }
+    fn name(self) -> &'static str {
+        match self {
+            LengthUnit::Metre => "m",
+            LengthUnit::Millimetre => "mm",
+        }
+    }
+    fn decimals(self) -> usize {
+        match self {
+            LengthUnit::Metre => 6,
+            LengthUnit::Millimetre => 3,
+        }
+    }
+}
+
+/// Renders `doc` in `format`; `unit` applies to the human renderings only.
+///
+/// # Errors
+/// Only if the CSV or YAML writer fails.
+pub fn render(
+    doc: &DhDocument,
+    format: OutputFormat,
+    unit: LengthUnit,
+) -> Result<String, FormatError> {
+    match format {
+        OutputFormat::Json => {
+            let mut s = serde_json::to_string_pretty(doc).expect("plain data serialises");
+            s.push('\n');
+            Ok(s)
+        }
+        OutputFormat::Yaml => serde_saphyr::to_string(doc).map_err(|e| FormatError::Write {
+            format: "yaml",
+            message: e.to_string(),
+        }),
+        OutputFormat::Csv => csv(doc),
+        OutputFormat::Table => Ok(table(doc, unit)),
+        OutputFormat::Markdown => Ok(markdown(doc, unit)),
+    }
+}
+
+fn csv(doc: &DhDocument) -> Result<String, FormatError> {
+    let err = |e: csv::Error| FormatError::Write {
+        format: "csv",
+        message: e.to_string(),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "name", "type", "theta", "d", "a", "alpha", "beta", "sign", "relation",
+    ])
+    .map_err(err)?;
+    for j in &doc.joints {
+        w.write_record([
+            j.name.clone(),
+            j.kind.clone(),
+            j.theta.to_string(),
+            j.d.to_string(),
+            j.a.to_string(),
+            j.alpha.to_string(),
+            j.beta.map(|b| b.to_string()).unwrap_or_default(),
+            j.sign.to_string(),
+            j.relation.clone(),
+        ])
+        .map_err(err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| FormatError::Write {
+        format: "csv",
+        message: e.to_string(),
+    })?;
+    Ok(String::from_utf8(bytes).expect("csv of UTF-8 fields is UTF-8"))
+}
+
+/// Column headers: modified rows hold a, alpha of the previous axis.
+fn headers(doc: &DhDocument, unit: LengthUnit) -> [String; 9] {
+    let u = unit.name();
+    let (a, alpha) = if doc.convention == "modified" {
+        (format!("a(i-1) ({u})"), "alpha(i-1) (deg)".to_string())
+    } else {
+        (format!("a ({u})"), "alpha (deg)".to_string())
+    };
+    [
+        "#".into(),
+        "joint".into(),
+        "type".into(),
+        "theta (deg)".into(),
+        format!("d ({u})"),
+        a,
+        alpha,
+        "beta (deg)".into(),
+        "relation".into(),
+    ]
+}
+
+fn cells(doc: &DhDocument, unit: LengthUnit) -> Vec<[String; 9]> {
+    let (f, p) = (unit.factor(), unit.decimals());
+    let deg = |v: f64| format!("{:.4}", v.to_degrees() + 0.0);
+    let len = |v: f64| format!("{:.p$}", v * f + 0.0);
+    doc.joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            [
+                (i + 1).to_string(),
+                j.name.clone(),
+                j.kind.clone(),
+                deg(j.theta),
+                len(j.d),
+                len(j.a),
+                deg(j.alpha),
+                j.beta.map(deg).unwrap_or_else(|| "-".into()),
+                j.relation.clone(),
+            ]
+        })
+        .collect()
+}
+
+/// `x y z` in the unit and roll/pitch/yaw (URDF's fixed-axis XYZ) in degrees.
+fn pose_text(m: &[[f64; 4]; 4], unit: LengthUnit) -> String {
+    let r = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
+    let identity = (r - nalgebra::Matrix3::identity()).norm() < 1e-12
+        && m.iter().take(3).all(|row| row[3].abs() < 1e-12);
+    if identity {
+        return "identity".into();
+    }
+    let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(r).euler_angles();
+    let (f, p) = (unit.factor(), unit.decimals());
+    format!(
+        "xyz = ({:.p$}, {:.p$}, {:.p$}) {}, rpy = ({:.4}, {:.4}, {:.4}) deg",
+        m[0][3] * f + 0.0,
+        m[1][3] * f + 0.0,
+        m[2][3] * f + 0.0,
+        unit.name(),
+        roll.to_degrees() + 0.0,
+        pitch.to_degrees() + 0.0,
+        yaw.to_degrees() + 0.0
+    )
+}
+
+fn verification_text(doc: &DhDocument) -> String {
+    match &doc.verification {
+        Some(v) => format!(
+            "{}: largest position error {:.2e} m (limit {:.2e}), rotation {:.2e} rad (limit {:.2e}), {} random poses",
+            if v.passed { "passed" } else { "FAILED" },
+            v.max_position_error,
+            v.position_tolerance,
+            v.max_rotation_error,
+            v.rotation_tolerance,
+            v.samples
+        ),
+        None => "not run".into(),
+    }
+}
+
+fn table(doc: &DhDocument, unit: LengthUnit) -> String {
+    let head = headers(doc, unit);
+    let body = cells(doc, unit);
+    let has_beta = doc.joints.iter().any(|j| j.beta.is_some());
+    let cols: Vec<usize> = (0..9).filter(|&c| c != 7 || has_beta).collect();
+    let width = |c: usize| {
+        body.iter()
+            .map(|r| r[c].chars().count())
+            .chain(std::iter::once(head[c].chars().count()))
+            .max()
+            .unwrap_or(0)
+    };
+    let widths: Vec<usize> = (0..9).map(width).collect();
+    let numeric = |c: usize| (3..=7).contains(&c) || c == 0;
+    let line = |row: &[String; 9]| {
+        let mut s = String::new();
+        for &c in &cols {
+            let w = widths[c];
+            if numeric(c) {
+                let _ = write!(s, "{:>w$}  ", row[c]);
+            } else {
+                let _ = write!(s, "{:<w$}  ", row[c]);
+            }
+        }
+        s.trim_end().to_string() + "\n"
+    };
+    let mut out = format!(
+        "{} ({}): {} DH, lengths in {}, angles in degrees\n\n",
+        doc.robot,
+        doc.source,
+        doc.convention,
+        unit.name()
+    );
+    out += &line(&head);
+    for r in &body {
+        out += &line(r);
+    }
+    let _ = writeln!(out, "\nbase: {}", pose_text(&doc.base, unit));
+    let _ = writeln!(out, "tool: {}", pose_text(&doc.tool, unit));
+    let _ = writeln!(out, "verification: {}", verification_text(doc));
+    if !doc.warnings.is_empty() {
+        out += "\nwarnings:\n";
+        for w in &doc.warnings {
+            let _ = writeln!(out, "  - {w}");
+        }
+    }
+    if !doc.choices.is_empty() {
+        out += "\nchoices:\n";
+        for c in &doc.choices {
+            let _ = writeln!(out, "  - {c}");
+        }
+    }
+    out
+}
+
+fn markdown(doc: &DhDocument, unit: LengthUnit) -> String {
+    let head = headers(doc, unit);
+    let has_beta = doc.joints.iter().any(|j| j.beta.is_some());
+    let cols: Vec<usize> = (0..9).filter(|&c| c != 7 || has_beta).collect();
+    let row = |r: &[String; 9]| {
+        let parts: Vec<&str> = cols.iter().map(|&c| r[c].as_str()).collect();
+        format!("| {} |\n", parts.join(" | "))
+    };
+    let mut out = format!(
+        "### {} — {} DH\n\nSource: `{}`. Lengths in {}, angles in degrees.\n\n",
+        doc.robot,
+        doc.convention,
+        doc.source,
+        unit.name()
+    );
+    out += &row(&head);
+    let sep: Vec<&str> = cols
+        .iter()
+        .map(|&c| {
+            if (3..=7).contains(&c) || c == 0 {
+                "---:"
+            } else {
+                "---"
+            }
+        })
+        .collect();
+    let _ = writeln!(out, "| {} |", sep.join(" | "));
+    for r in &cells(doc, unit) {
+        out += &row(r);
+    }
+    let _ = writeln!(out, "\n- base: {}", pose_text(&doc.base, unit));
+    let _ = writeln!(out, "- tool: {}", pose_text(&doc.tool, unit));
+    let _ = writeln!(out, "- verification: {}", verification_text(doc));
+    for w in &doc.warnings {
+        let _ = writeln!(out, "- warning: {w}");
+    }
+    out
+}
