@@ -1,1 +1,54 @@
-fn main() {}
+//! `dhx`: exact Denavit–Hartenberg parameters from joint axes.
+//!
+//! The binary is glue: it parses arguments, calls the libraries and prints. Exit codes:
+//! 0 success, 1 an unexpected failure (e.g. the output cannot be written), 2 bad arguments,
+//! 3 bad input (the file names the element), 4 the table failed its own verification.
+
+mod args;
+mod extract_cmd;
+mod output;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+/// A failure with the exit code it maps to.
+pub struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+impl Failure {
+    /// Bad input: exit code 3.
+    pub fn input(error: anyhow::Error) -> Self {
+        Self { code: 3, error }
+    }
+    /// Verification failed: exit code 4.
+    pub fn verification(error: anyhow::Error) -> Self {
+        Self { code: 4, error }
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(error: anyhow::Error) -> Self {
+        Self { code: 1, error }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            if !output::is_broken_pipe(&f.error) {
+                eprintln!("dhx: error: {:#}", f.error);
+            }
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+fn run(cli: args::Cli) -> Result<(), Failure> {
+    match cli.command {
+        args::Command::Extract(a) => extract_cmd::run(&a),
+    }
+}

@@ -1,1 +1,6 @@
-mod a {}
+//! dhx's integration tests: the command as a user runs it, checked by independent routes
+//! (published tables, forward kinematics).
+
+mod cli;
+mod harness;
+mod published;

@@ -1,0 +1,114 @@
+//! Command-line arguments (clap).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Exact Denavit-Hartenberg parameters of serial manipulators.
+#[derive(Parser)]
+#[command(name = "dhx", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Extract a verified DH table from joint axes (an axes JSON file).
+    Extract(ExtractArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ConventionArg {
+    /// Standard (distal) DH: Rz(theta) Tz(d) Tx(a) Rx(alpha).
+    Standard,
+    /// Modified (proximal, Craig) DH: Rx(alpha) Tx(a) Rz(theta) Tz(d).
+    Modified,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum FormatArg {
+    /// Aligned text for people (degrees, --length-unit).
+    Table,
+    /// The DH JSON document (SI).
+    Json,
+    /// One row per joint (SI).
+    Csv,
+    /// A Markdown table (degrees, --length-unit).
+    Markdown,
+    /// The JSON document as YAML (SI).
+    Yaml,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LengthArg {
+    M,
+    Mm,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum InputUnitArg {
+    M,
+    Mm,
+    Cm,
+    In,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum XRuleArg {
+    /// Home joint angles in (-90, 90] deg; a may be negative (matches most published tables).
+    HomeZero,
+    /// The paper's rule: X from axis i to axis i+1, a >= 0.
+    APositive,
+}
+
+#[derive(Args)]
+pub struct ExtractArgs {
+    /// The input: an axes JSON file (docs/formats.md).
+    pub input: PathBuf,
+    /// The DH convention of the table.
+    #[arg(long, value_enum, default_value = "standard")]
+    pub convention: ConventionArg,
+    /// The output format.
+    #[arg(long, short = 'f', value_enum, default_value = "table")]
+    pub format: FormatArg,
+    /// Write the output to FILE (atomically) instead of standard output.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Length unit of the table and markdown output (machine formats are always metres).
+    #[arg(long, value_enum, default_value = "m")]
+    pub length_unit: LengthArg,
+    /// Override the input's length unit.
+    #[arg(long, value_enum)]
+    pub units: Option<InputUnitArg>,
+    /// Axes closer than this to parallel (rad) are treated as parallel.
+    #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = non_negative)]
+    pub angular_tol: f64,
+    /// Distances below this fraction of the model size count as zero.
+    #[arg(long, value_name = "FRACTION", default_value_t = 1e-9, value_parser = non_negative)]
+    pub rel_tol: f64,
+    /// An absolute linear tolerance in metres (replaces --rel-tol).
+    #[arg(long, value_name = "M", value_parser = non_negative)]
+    pub linear_tol: Option<f64>,
+    /// Pairs within this angle (deg) of parallel, but not parallel, are "nearly parallel".
+    #[arg(long, value_name = "DEG", default_value_t = 1.0, value_parser = non_negative)]
+    pub near_parallel: f64,
+    /// Use Hayati's beta for nearly parallel pairs (standard convention).
+    #[arg(long)]
+    pub hayati: bool,
+    /// The rule that fixes each X axis' sense where geometry leaves it free.
+    #[arg(long, value_enum, default_value = "home-zero")]
+    pub x_rule: XRuleArg,
+    /// Random joint positions the verification samples.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub samples: usize,
+}
+
+/// A tolerance: a finite number, zero or more.
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number >= 0, got {s}"))
+    }
+}

@@ -1,0 +1,164 @@
+//! The command line: formats, options, exit codes, bad input.
+
+use crate::harness::{joint_samples, run, temp_file};
+use dhx_formats::read_dh;
+
+const PUMA: &str = "assets/axes/puma560.axes.json";
+
+#[test]
+fn default_table_is_verified() {
+    let r = run(&["extract", PUMA]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("verification: passed"), "{}", r.stdout);
+    assert!(r.stdout.contains("intersecting") && r.stdout.contains("parallel"));
+    let mm = run(&["extract", PUMA, "--length-unit", "mm"]);
+    assert!(mm.stdout.contains("671.830"), "{}", mm.stdout);
+}
+
+#[test]
+fn every_machine_format_says_the_same() {
+    let json = run(&["extract", PUMA, "-f", "json"]);
+    assert_eq!(json.code, 0);
+    let doc = read_dh(&json.stdout).unwrap();
+    assert_eq!(doc.units.length, "m");
+    assert!(doc.verification.as_ref().unwrap().passed);
+    let yaml = run(&["extract", PUMA, "-f", "yaml"]);
+    let from_yaml: dhx_formats::DhDocument = serde_saphyr::from_str(&yaml.stdout).unwrap();
+    assert_eq!(from_yaml, doc);
+    let csv = run(&["extract", PUMA, "-f", "csv"]);
+    let mut reader = csv::Reader::from_reader(csv.stdout.as_bytes());
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), doc.joints.len());
+    for (rec, j) in rows.iter().zip(&doc.joints) {
+        assert_eq!(&rec[0], j.name);
+        assert_eq!(rec[3].parse::<f64>().unwrap(), j.d);
+        assert_eq!(rec[5].parse::<f64>().unwrap(), j.alpha);
+    }
+    let md = run(&["extract", PUMA, "-f", "markdown"]);
+    assert_eq!(
+        md.stdout.lines().filter(|l| l.starts_with("| ")).count(),
+        7 + 1
+    );
+}
+
+#[test]
+fn standard_and_modified_tables_move_alike() {
+    let s = read_dh(&run(&["extract", PUMA, "-f", "json"]).stdout)
+        .unwrap()
+        .table()
+        .unwrap();
+    let m = run(&["extract", PUMA, "-f", "json", "--convention", "modified"]);
+    let doc = read_dh(&m.stdout).unwrap();
+    assert_eq!(doc.convention, "modified");
+    let m = doc.table().unwrap();
+    for q in joint_samples(6, 16, 11) {
+        assert!((s.fk(&q).to_homogeneous() - m.fk(&q).to_homogeneous()).norm() < 1e-12);
+    }
+}
+
+#[test]
+fn output_file_is_written_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("puma.json");
+    let r = run(&["extract", PUMA, "-f", "json", "-o", out.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.is_empty());
+    read_dh(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    // an unwritable destination is an error that leaves nothing behind
+    let bad = dir.path().join("missing-folder").join("x.json");
+    let r = run(&["extract", PUMA, "-o", bad.to_str().unwrap()]);
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("cannot write"), "{}", r.stderr);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+/// Each bad input: exit code 3, and the message names the file and the element.
+fn check_bad(text: &str, expect: &[&str]) {
+    let (_dir, path) = temp_file("robot.json", text);
+    let r = run(&["extract", path.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{text}: {}", r.stderr);
+    assert!(r.stderr.contains("robot.json"), "{}", r.stderr);
+    for e in expect {
+        assert!(
+            r.stderr.contains(e),
+            "{text}: expected {e:?} in {}",
+            r.stderr
+        );
+    }
+    assert!(!r.stderr.contains("panicked"));
+}
+
+#[test]
+fn bad_input_names_the_file_and_the_element() {
+    check_bad("{\"dhx\": \"1\", \"axes\": [", &["line 1"]);
+    check_bad("not json", &["line 1, column"]);
+    check_bad(r#"{"dhx": "7", "axes": []}"#, &["version \"7\""]);
+    check_bad(r#"{"dhx": "1", "axes": []}"#, &["axes", "no axis"]);
+    check_bad(
+        r#"{"dhx": "1", "axes": [{"point": [0,0,0], "direction": [0,0,0]}]}"#,
+        &["axes[0].direction", "zero length"],
+    );
+    check_bad(
+        r#"{"dhx": "1", "axes": [{"point": [0,0,0], "direction": [NaN,0,1]}]}"#,
+        &["line 1"],
+    );
+    check_bad(
+        r#"{"dhx": "1", "axes": [{"name": "J1", "point": [0,0,0], "direction": [0,0,1]},
+        {"name": "J2", "point": null, "direction": null, "evidence": 0}]}"#,
+        &["axes[1].direction", "J2", "no evidence"],
+    );
+    check_bad(
+        r#"{"dhx": "1", "axes": [{"point": [5e7,0,0], "direction": [0,0,1]}]}"#,
+        &["from the origin"],
+    );
+    let missing = run(&["extract", "no/such/file.json"]);
+    assert_eq!(missing.code, 3);
+    assert!(missing.stderr.contains("no/such/file.json"));
+    let (_d, urdf) = temp_file("robot.xyz", "x");
+    let r = run(&["extract", urdf.to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("robot.xyz"));
+    assert_eq!(run(&["extract", PUMA, "--angular-tol=-1"]).code, 2);
+    assert_eq!(run(&["extract", PUMA, "--convention", "sideways"]).code, 2);
+}
+
+#[test]
+fn ill_conditioned_axes_warn_and_fail_strict_verification_with_exit_4() {
+    // 2.2e-9 rad from parallel: plain DH puts the common normal ~1.6e8 m away. Within the
+    // default tolerances the table still reproduces the axes (to ~1e-9 m), with a warning;
+    // under tolerances of zero it cannot, and that is exit code 4 with the table shown.
+    let text = r#"{"dhx": "1", "axes": [
+        {"name": "J1", "point": [0, 0, 0], "direction": [0, 0, 1]},
+        {"name": "J2", "point": [0.4, 0, 0], "direction": [2e-9, 1e-9, 1]}],
+        "tool_point": [0.7, 0, 0]}"#;
+    let (_dir, path) = temp_file("near.json", text);
+    let p = path.to_str().unwrap();
+    let r = run(&["extract", p]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("from parallel"), "{}", r.stdout);
+    let strict = ["extract", p, "--angular-tol", "0", "--linear-tol", "0"];
+    let r = run(&strict);
+    assert_eq!(r.code, 4, "{}\n{}", r.stdout, r.stderr);
+    assert!(r.stderr.contains("--hayati"), "{}", r.stderr);
+    assert!(r.stdout.contains("FAILED"), "the table is still shown");
+    // Hayati rows are well-conditioned: they verify even under zero tolerances.
+    let h = run(&[&strict[..], &["--hayati", "-f", "json"]].concat());
+    assert_eq!(h.code, 0, "{}", h.stderr);
+    assert!(read_dh(&h.stdout).unwrap().joints[0].beta.is_some());
+    // and a generous angular tolerance treats the pair as parallel
+    let par = run(&["extract", p, "--angular-tol", "1e-8", "-f", "json"]);
+    assert_eq!(read_dh(&par.stdout).unwrap().joints[0].relation, "parallel");
+}
+
+#[test]
+fn units_are_converted_to_metres() {
+    let text = r#"{"dhx": "1", "units": {"length": "mm"}, "axes": [
+        {"point": [0, 0, 0], "direction": [0, 0, 1]},
+        {"point": [500, 0, 0], "direction": [0, 0, 1]}],
+        "tool_point": [800, 0, 0]}"#;
+    let (_dir, path) = temp_file("planar.json", text);
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    let t = read_dh(&r.stdout).unwrap();
+    assert_eq!(t.joints[0].a, 0.5);
+    assert!((t.joints[1].a - 0.3).abs() < 1e-15);
+}

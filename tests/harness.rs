@@ -1,0 +1,59 @@
+//! Running the `dhx` binary and reading what it writes.
+
+use assert_cmd::Command;
+use std::path::PathBuf;
+
+/// The repository root (assets are found from here).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `dhx` with the repository root as working directory.
+pub fn dhx() -> Command {
+    let mut c = Command::cargo_bin("dhx").expect("the dhx binary is built");
+    c.current_dir(root());
+    c
+}
+
+/// What one run gave.
+pub struct Run {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Runs `dhx` with `args`.
+pub fn run(args: &[&str]) -> Run {
+    let out = dhx().args(args).output().expect("dhx runs");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// Writes `text` into a fresh temporary folder as `name`; returns the folder and the path.
+pub fn temp_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).expect("write the fixture");
+    (dir, path)
+}
+
+/// Seeded joint positions in [−π, π).
+pub fn joint_samples(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut s = seed;
+    (0..count)
+        .map(|_| {
+            (0..n)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+                    std::f64::consts::PI * (2.0 * u - 1.0)
+                })
+                .collect()
+        })
+        .collect()
+}
