@@ -37,6 +37,9 @@ pub struct JointAxis {
     pub point: Option<Point3<f64>>,
     /// The axis direction (any non-zero length).
     pub direction: Vector3<f64>,
+    /// The joint's position range `(lower, upper)` (rad or m), if the source gives one;
+    /// carried into the table and used to sample verification poses.
+    pub limits: Option<(f64, f64)>,
 }
 
 impl JointAxis {
@@ -47,6 +50,7 @@ impl JointAxis {
             kind: JointKind::Revolute,
             point: Some(point),
             direction,
+            limits: None,
         }
     }
 
@@ -61,6 +65,7 @@ impl JointAxis {
             kind: JointKind::Prismatic,
             point,
             direction,
+            limits: None,
         }
     }
 }

@@ -66,6 +66,34 @@ pub struct Extraction {
 }
 
 impl Extraction {
+    /// Checks the table against the source's own forward kinematics `source_fk` (tip pose in
+    /// the source's world frame, for joint positions ordered as the rows) at the home pose
+    /// and `samples` seeded random joint positions within the joints' limits, and records
+    /// the result in [`Extraction::verification`].
+    ///
+    /// # Errors
+    /// [`ExtractError::VerificationFailed`] when the errors exceed the verification limits.
+    pub fn check_source(
+        mut self,
+        source_fk: &dyn Fn(&[f64]) -> Pose,
+        samples: usize,
+    ) -> Result<Self, ExtractError> {
+        let table = &self.table;
+        let check = crate::verify::compare_fk(
+            &crate::verify::ranges(table),
+            &|q| table.fk(q),
+            source_fk,
+            samples,
+            self.scale,
+        );
+        self.verification.source = Some(check);
+        if self.verification.passed() {
+            Ok(self)
+        } else {
+            Err(ExtractError::VerificationFailed(Box::new(self)))
+        }
+    }
+
     /// The choices in words, naming the joints.
     pub fn choice_texts(&self) -> Vec<String> {
         let names: Vec<&str> = self.table.rows.iter().map(|r| r.name.as_str()).collect();
@@ -137,13 +165,32 @@ fn to_pose(f: &Frame) -> Pose {
     frame(f.o, f.x, f.z)
 }
 
+/// The model size (m) that linear tolerances scale with: the diagonal of the bounding box of
+/// the world origin, the axis points and the tool point, or 1 m where that is zero (a lone
+/// axis through the origin has no length of its own). Non-finite points are skipped.
+pub fn model_size(robot: &RobotAxes) -> f64 {
+    let mut lo = Point3::origin();
+    let mut hi = Point3::origin();
+    let tool = match robot.tool {
+        Tool::Point(p) => Some(p),
+        Tool::Frame(f) => Some(Point3::from(f.translation.vector)),
+        Tool::None => None,
+    };
+    for p in robot.axes.iter().filter_map(|a| a.point).chain(tool) {
+        if p.coords.iter().all(|v| v.is_finite()) {
+            lo = lo.inf(&p);
+            hi = hi.sup(&p);
+        }
+    }
+    let diag = (hi - lo).norm();
+    if diag > 0.0 { diag } else { 1.0 }
+}
+
 /// Checks every number and returns the model size: the diagonal of the bounding box of the
 /// world origin, the axis points and the tool point (1 m if that is zero, e.g. a lone axis
 /// through the origin, which has no length of its own).
 fn validate_and_scale(robot: &RobotAxes) -> Result<f64, ExtractError> {
-    let mut lo = Point3::origin();
-    let mut hi = Point3::origin();
-    let mut include = |p: &Point3<f64>, what: &dyn Fn() -> String| -> Result<(), ExtractError> {
+    let include = |p: &Point3<f64>, what: &dyn Fn() -> String| -> Result<(), ExtractError> {
         let dist = p.coords.norm();
         if dist > MAX_COORDINATE {
             return Err(ExtractError::TooFar {
@@ -152,8 +199,6 @@ fn validate_and_scale(robot: &RobotAxes) -> Result<f64, ExtractError> {
                 limit: MAX_COORDINATE,
             });
         }
-        lo = lo.inf(p);
-        hi = hi.sup(p);
         Ok(())
     };
     for (i, axis) in robot.axes.iter().enumerate() {
@@ -204,8 +249,7 @@ fn validate_and_scale(robot: &RobotAxes) -> Result<f64, ExtractError> {
             })?;
         }
     }
-    let diag = (hi - lo).norm();
-    Ok(if diag > 0.0 { diag } else { 1.0 })
+    Ok(model_size(robot))
 }
 
 fn row(robot: &RobotAxes, p: &Placement, i: usize) -> DhRow {
@@ -219,6 +263,7 @@ fn row(robot: &RobotAxes, p: &Placement, i: usize) -> DhRow {
         beta: None,
         sign: 1.0,
         relation: p.relations[i],
+        limits: robot.axes[i].limits,
     }
 }
 

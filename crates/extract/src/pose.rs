@@ -16,7 +16,13 @@ pub(crate) fn frame(origin: Point3<f64>, x: Vector3<f64>, z: Vector3<f64>) -> Po
 
 /// The angle of `to` from `from` about `axis` (all unit, both ⟂ `axis`), in (−π, π].
 pub(crate) fn angle_about(from: &Vector3<f64>, to: &Vector3<f64>, axis: &Vector3<f64>) -> f64 {
-    from.cross(to).dot(axis).atan2(from.dot(to))
+    let a = from.cross(to).dot(axis).atan2(from.dot(to));
+    // atan2(−0, −1) = −π: keep the half-open range (−π, π].
+    if a <= -std::f64::consts::PI {
+        std::f64::consts::PI
+    } else {
+        a
+    }
 }
 
 /// The rotation angle (rad) of a rotation matrix, robust near 0 and π.

@@ -47,6 +47,8 @@ pub struct DhRow {
     pub sign: f64,
     /// How this row's axis relates to the next.
     pub relation: RowRelation,
+    /// The source joint's position range `(lower, upper)` (rad or m), if known.
+    pub limits: Option<(f64, f64)>,
 }
 
 impl DhRow {
@@ -69,6 +71,7 @@ impl DhRow {
             beta: None,
             sign: 1.0,
             relation: RowRelation::Tool,
+            limits: None,
         }
     }
 
@@ -188,6 +191,7 @@ impl DhTable {
                 kind: row.kind,
                 point: Some(Point3::from(f.translation.vector)),
                 direction: f.rotation * Vector3::z(),
+                limits: row.limits,
             })
             .collect();
         RobotAxes {

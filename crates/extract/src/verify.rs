@@ -35,23 +35,43 @@ pub struct Verification {
     pub fk_angle: f64,
     /// How many random joint positions were sampled (plus the home pose).
     pub samples: usize,
+    /// The table against the source's own kinematics (e.g. a URDF's chain of origins and
+    /// axis motions), when the caller ran [`crate::Extraction::check_source`].
+    pub source: Option<SourceCheck>,
     /// The angular limit applied.
     pub angle_tolerance: f64,
     /// The linear limit applied (m).
     pub length_tolerance: f64,
 }
 
+/// The largest tip errors of a table against a source's own forward kinematics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SourceCheck {
+    /// Largest tip position error (m).
+    pub position: f64,
+    /// Largest tip rotation error (rad).
+    pub rotation: f64,
+    /// Joint positions compared: the home pose and this many minus one random ones.
+    pub samples: usize,
+}
+
 impl Verification {
     /// Largest position error of any kind (m).
     pub fn max_position(&self) -> f64 {
+        let source = self.source.map_or(0.0, |s| s.position);
         self.axis_offset
             .max(self.tool_position)
             .max(self.fk_position)
+            .max(source)
     }
 
     /// Largest rotation error of any kind (rad).
     pub fn max_rotation(&self) -> f64 {
-        self.axis_angle.max(self.tool_angle).max(self.fk_angle)
+        let source = self.source.map_or(0.0, |s| s.rotation);
+        self.axis_angle
+            .max(self.tool_angle)
+            .max(self.fk_angle)
+            .max(source)
     }
 
     /// Whether every residual is within its limit.
@@ -74,6 +94,65 @@ impl Verification {
 
 /// Seed of the verification samples: fixed, so reports are reproducible.
 const SEED: u64 = 0x0d4c_5eed;
+
+/// A joint as the sampler sees it: its kind and its position range, if known.
+pub type JointRange = (JointKind, Option<(f64, f64)>);
+
+/// Fills `q` with a random joint position: within the joint's limits where it has finite
+/// ones, else a full turn (revolute) or ±half the model size (prismatic).
+fn sample_joints(rng: &mut SplitMix64, joints: &[JointRange], scale: f64, q: &mut [f64]) {
+    for (qi, (kind, limits)) in q.iter_mut().zip(joints) {
+        *qi = match (limits, kind) {
+            (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                rng.uniform(*lo, *hi)
+            }
+            (_, JointKind::Revolute) => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+            (_, JointKind::Prismatic) => rng.uniform(-0.5 * scale, 0.5 * scale),
+        };
+    }
+}
+
+/// The largest difference between two forward-kinematics functions of the same joints, at
+/// the home pose and `samples` seeded random joint positions (within limits where known;
+/// prismatic joints without limits move ±`scale`/2).
+///
+/// ```
+/// use dhx_extract::{compare_fk, JointKind, Pose};
+/// let joints = [(JointKind::Revolute, Some((-1.0, 1.0)))];
+/// let a = |q: &[f64]| Pose::rotation(nalgebra::Vector3::z() * q[0]);
+/// let b = |q: &[f64]| Pose::rotation(nalgebra::Vector3::z() * (q[0] + 1e-6));
+/// let d = compare_fk(&joints, &a, &b, 10, 1.0);
+/// assert!((d.rotation - 1e-6).abs() < 1e-12 && d.samples == 11);
+/// ```
+pub fn compare_fk(
+    joints: &[JointRange],
+    a: &dyn Fn(&[f64]) -> Pose,
+    b: &dyn Fn(&[f64]) -> Pose,
+    samples: usize,
+    scale: f64,
+) -> SourceCheck {
+    let mut rng = SplitMix64::new(SEED ^ 0x5eed_50c3);
+    let mut q = vec![0.0; joints.len()];
+    let (mut position, mut rotation): (f64, f64) = (0.0, 0.0);
+    for k in 0..=samples {
+        if k > 0 {
+            sample_joints(&mut rng, joints, scale, &mut q);
+        }
+        let (x, y) = (a(&q), b(&q));
+        position = position.max((x.translation.vector - y.translation.vector).norm());
+        rotation = rotation.max(rotation_angle(&(x.rotation.inverse() * y.rotation)));
+    }
+    SourceCheck {
+        position,
+        rotation,
+        samples: samples + 1,
+    }
+}
+
+/// The joints of a table as the sampler sees them.
+pub(crate) fn ranges(table: &DhTable) -> Vec<JointRange> {
+    table.rows.iter().map(|r| (r.kind, r.limits)).collect()
+}
 
 pub(crate) fn verify(
     table: &DhTable,
@@ -117,13 +196,9 @@ pub(crate) fn verify(
     let mut q = home.clone();
     let (mut fk_position, mut fk_angle): (f64, f64) = (0.0, 0.0);
     let samples = cfg.samples();
+    let joint_ranges = ranges(table);
     for _ in 0..samples {
-        for (qi, (kind, _)) in q.iter_mut().zip(&joints) {
-            *qi = match kind {
-                JointKind::Revolute => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
-                JointKind::Prismatic => rng.uniform(-0.5 * scale, 0.5 * scale),
-            };
-        }
+        sample_joints(&mut rng, &joint_ranges, scale, &mut q);
         let dh = table.fk(&q);
         let poe = poe_fk(&joints, &q, &tip_home);
         fk_position = fk_position.max((dh.translation.vector - poe.translation.vector).norm());
@@ -138,6 +213,7 @@ pub(crate) fn verify(
         fk_position,
         fk_angle,
         samples,
+        source: None,
         angle_tolerance: rows * (tol.angular + 1e-12),
         length_tolerance: rows * (tol.linear + tol.angular * scale + 1e-12 * scale),
     }
