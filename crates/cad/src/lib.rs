@@ -1,0 +1,34 @@
+//! Model sources for dhx: robot descriptions in, ordered joint axes out.
+//!
+//! Today: URDF. [`read_urdf`] parses and validates a URDF (through `urdf-rs`, in one module)
+//! into a [`UrdfModel`]; [`select_chain`] picks the serial chain from a base link to a tip
+//! link; [`Chain::axes`] gives the joint axes at the home pose in the base link frame for the
+//! DH engine, and [`Chain::fk`] the chain's own forward kinematics to verify the table
+//! against. [`dh_to_urdf`] writes a DH table back as a URDF.
+//!
+//! ```
+//! let urdf = r#"<robot name="r">
+//!   <link name="base"/><link name="l1"/><link name="tip"/>
+//!   <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>
+//!     <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/></joint>
+//!   <joint name="t" type="fixed"><parent link="l1"/><child link="tip"/>
+//!     <origin xyz="0.5 0 0"/></joint>
+//! </robot>"#;
+//! let model = dhx_cad::read_urdf(urdf, "r.urdf").unwrap();
+//! let chain = dhx_cad::select_chain(&model, None, None).unwrap();
+//! assert_eq!(chain.tip, "tip");
+//! let axes = chain.axes();
+//! assert_eq!(axes.axes[0].point.unwrap().z, 0.3);
+//! ```
+
+mod dh_urdf;
+mod error;
+mod urdf_chain;
+mod urdf_io;
+mod urdf_model;
+
+pub use dh_urdf::dh_to_urdf;
+pub use error::UrdfError;
+pub use urdf_chain::{Chain, select_chain, tree_text};
+pub use urdf_io::{read_urdf, write_urdf};
+pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel};

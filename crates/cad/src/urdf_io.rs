@@ -1,0 +1,186 @@
+//! The only module that touches `urdf-rs`: URDF text ⇄ [`UrdfModel`].
+
+use crate::UrdfError;
+use crate::urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel};
+use std::collections::HashMap;
+
+/// Reads a URDF document. `file` names it in messages (and `.xacro` files are refused).
+///
+/// # Errors
+/// [`UrdfError::Xacro`] for xacro files, [`UrdfError::Parse`] for XML that is not URDF, and
+/// the validation errors of [`UrdfModel::new`].
+pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
+    // A xacro file is refused by name, or when what the kinematics needs is unexpanded:
+    // expanded files often keep the namespace and stray macros (e.g. in transmissions).
+    let xacro = || UrdfError::Xacro {
+        file: file.to_string(),
+    };
+    if file.ends_with(".xacro") {
+        return Err(xacro());
+    }
+    let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
+    let robot = urdf_rs::read_from_string(text).map_err(|e| {
+        if text.contains("<xacro:") || unexpanded(text) {
+            xacro()
+        } else {
+            UrdfError::Parse {
+                message: e.to_string(),
+            }
+        }
+    })?;
+    let names = robot.links.iter().map(|l| &l.name).chain(
+        robot
+            .joints
+            .iter()
+            .flat_map(|j| [&j.name, &j.parent.link, &j.child.link]),
+    );
+    if names.into_iter().any(|n| unexpanded(n)) {
+        return Err(xacro());
+    }
+    let joint_lines = element_lines(text, "joint");
+    let link_lines = element_lines(text, "link");
+    let joints = robot
+        .joints
+        .iter()
+        .map(|j| {
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => UrdfJointKind::Revolute,
+                urdf_rs::JointType::Continuous => UrdfJointKind::Continuous,
+                urdf_rs::JointType::Prismatic => UrdfJointKind::Prismatic,
+                urdf_rs::JointType::Fixed => UrdfJointKind::Fixed,
+                urdf_rs::JointType::Floating => UrdfJointKind::Floating,
+                urdf_rs::JointType::Planar => UrdfJointKind::Planar,
+                urdf_rs::JointType::Spherical => UrdfJointKind::Spherical,
+            };
+            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            let limits = (matches!(kind, UrdfJointKind::Revolute | UrdfJointKind::Prismatic)
+                && lo.is_finite()
+                && hi.is_finite()
+                && lo < hi)
+                .then_some((lo, hi));
+            UrdfJoint {
+                name: j.name.clone(),
+                kind,
+                parent: j.parent.link.clone(),
+                child: j.child.link.clone(),
+                xyz: j.origin.xyz.0,
+                rpy: j.origin.rpy.0,
+                axis: j.axis.xyz.0,
+                limits,
+                mimic: j.mimic.as_ref().map(|m| Mimic {
+                    joint: m.joint.clone(),
+                    multiplier: m.multiplier.unwrap_or(1.0),
+                    offset: m.offset.unwrap_or(0.0),
+                }),
+                line: joint_lines.get(&j.name).copied(),
+            }
+        })
+        .collect();
+    let links = robot.links.iter().map(|l| l.name.clone()).collect();
+    UrdfModel::new(robot.name, links, joints, &link_lines)
+}
+
+/// Writes a model as URDF text (links carry no geometry or inertia).
+///
+/// # Errors
+/// [`UrdfError::Write`] if the XML writer fails.
+pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
+    let links = model
+        .links()
+        .iter()
+        .map(|name| urdf_rs::Link {
+            name: name.clone(),
+            inertial: urdf_rs::Inertial::default(),
+            visual: Vec::new(),
+            collision: Vec::new(),
+        })
+        .collect();
+    let joints = model
+        .joints()
+        .iter()
+        .map(|j| urdf_rs::Joint {
+            name: j.name.clone(),
+            joint_type: match j.kind {
+                UrdfJointKind::Revolute => urdf_rs::JointType::Revolute,
+                UrdfJointKind::Continuous => urdf_rs::JointType::Continuous,
+                UrdfJointKind::Prismatic => urdf_rs::JointType::Prismatic,
+                UrdfJointKind::Fixed => urdf_rs::JointType::Fixed,
+                UrdfJointKind::Floating => urdf_rs::JointType::Floating,
+                UrdfJointKind::Planar => urdf_rs::JointType::Planar,
+                UrdfJointKind::Spherical => urdf_rs::JointType::Spherical,
+            },
+            origin: urdf_rs::Pose {
+                xyz: urdf_rs::Vec3(j.xyz),
+                rpy: urdf_rs::Vec3(j.rpy),
+            },
+            parent: urdf_rs::LinkName {
+                link: j.parent.clone(),
+            },
+            child: urdf_rs::LinkName {
+                link: j.child.clone(),
+            },
+            axis: urdf_rs::Axis {
+                xyz: urdf_rs::Vec3(j.axis),
+            },
+            limit: urdf_rs::JointLimit {
+                lower: j.limits.map_or(0.0, |l| l.0),
+                upper: j.limits.map_or(0.0, |l| l.1),
+                ..urdf_rs::JointLimit::default()
+            },
+            calibration: None,
+            dynamics: None,
+            mimic: None,
+            safety_controller: None,
+        })
+        .collect();
+    let robot = urdf_rs::Robot {
+        name: model.name().to_string(),
+        version: None,
+        links,
+        joints,
+        materials: Vec::new(),
+    };
+    urdf_rs::write_to_string(&robot).map_err(|e| UrdfError::Write {
+        message: e.to_string(),
+    })
+}
+
+/// The 1-based line of each `<tag name="…">` element in `text`.
+fn element_lines(text: &str, tag: &str) -> HashMap<String, usize> {
+    let open = format!("<{tag}");
+    let mut out = HashMap::new();
+    let mut from = 0;
+    while let Some(pos) = text[from..].find(&open) {
+        let start = from + pos;
+        from = start + open.len();
+        let rest = &text[from..];
+        if !rest.starts_with(|c: char| c.is_whitespace()) {
+            continue;
+        }
+        let end = rest.find('>').unwrap_or(rest.len());
+        let head = &rest[..end];
+        if let Some(n) = head.find("name=") {
+            let value = &head[n + 5..];
+            if let Some(q) = value.chars().next().filter(|c| *c == '"' || *c == '\'')
+                && let Some(close) = value[1..].find(q)
+            {
+                let line = text[..start].matches('\n').count() + 1;
+                out.entry(value[1..1 + close].to_string()).or_insert(line);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn element_lines_are_found() {
+        let text =
+            "<robot>\n<link name=\"a\"/>\n  <joint type=\"fixed\" name='j'>\n</joint></robot>";
+        assert_eq!(element_lines(text, "joint").get("j"), Some(&3));
+        assert_eq!(element_lines(text, "link").get("a"), Some(&2));
+    }
+}

@@ -1,0 +1,273 @@
+//! A URDF robot as dhx needs it: links, joints with their raw numbers, and the tree.
+
+use crate::UrdfError;
+use dhx_extract::Pose;
+use nalgebra::{Rotation3, Translation3, Unit, Vector3};
+use std::collections::HashMap;
+
+/// URDF joint types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UrdfJointKind {
+    /// Rotation within limits.
+    Revolute,
+    /// Rotation without limits.
+    Continuous,
+    /// Translation.
+    Prismatic,
+    /// No motion: folded into its neighbours.
+    Fixed,
+    /// Six degrees of freedom (not a DH joint).
+    Floating,
+    /// Two translations and a rotation (not a DH joint).
+    Planar,
+    /// Three rotations (not a DH joint).
+    Spherical,
+}
+
+impl UrdfJointKind {
+    /// The URDF type name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            UrdfJointKind::Revolute => "revolute",
+            UrdfJointKind::Continuous => "continuous",
+            UrdfJointKind::Prismatic => "prismatic",
+            UrdfJointKind::Fixed => "fixed",
+            UrdfJointKind::Floating => "floating",
+            UrdfJointKind::Planar => "planar",
+            UrdfJointKind::Spherical => "spherical",
+        }
+    }
+
+    /// Whether the joint is one DH row (revolute, continuous or prismatic).
+    pub fn is_movable(self) -> bool {
+        matches!(
+            self,
+            UrdfJointKind::Revolute | UrdfJointKind::Continuous | UrdfJointKind::Prismatic
+        )
+    }
+}
+
+/// A `<mimic>` element: `q = multiplier · q(joint) + offset`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mimic {
+    /// The joint mimicked.
+    pub joint: String,
+    /// Defaults to 1.
+    pub multiplier: f64,
+    /// Defaults to 0.
+    pub offset: f64,
+}
+
+/// One `<joint>`, with the numbers exactly as written (metres, radians).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfJoint {
+    /// `name`.
+    pub name: String,
+    /// `type`.
+    pub kind: UrdfJointKind,
+    /// `<parent link>`.
+    pub parent: String,
+    /// `<child link>`.
+    pub child: String,
+    /// `<origin xyz>`.
+    pub xyz: [f64; 3],
+    /// `<origin rpy>`: fixed-axis roll about X, then pitch about Y, then yaw about Z.
+    pub rpy: [f64; 3],
+    /// `<axis xyz>` in the joint frame (default `1 0 0`), not normalised.
+    pub axis: [f64; 3],
+    /// `<limit lower upper>` when both are finite and `lower < upper`.
+    pub limits: Option<(f64, f64)>,
+    /// `<mimic>`.
+    pub mimic: Option<Mimic>,
+    /// 1-based line of the element in its file, when known.
+    pub line: Option<usize>,
+}
+
+impl UrdfJoint {
+    /// The joint frame in the parent link frame: `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`.
+    pub fn origin(&self) -> Pose {
+        let [r, p, y] = self.rpy;
+        let [x, yy, z] = self.xyz;
+        Pose::from_parts(
+            Translation3::new(x, yy, z),
+            Rotation3::from_euler_angles(r, p, y),
+        )
+    }
+
+    /// The unit axis in the joint frame.
+    pub fn unit_axis(&self) -> Vector3<f64> {
+        Vector3::from(self.axis).normalize()
+    }
+
+    /// The joint's motion at position `q` (identity for fixed joints).
+    pub fn motion(&self, q: f64) -> Pose {
+        match self.kind {
+            UrdfJointKind::Revolute | UrdfJointKind::Continuous => Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::from(self.axis)), q),
+            ),
+            UrdfJointKind::Prismatic => {
+                let t = self.unit_axis() * q;
+                Pose::translation(t.x, t.y, t.z)
+            }
+            _ => Pose::identity(),
+        }
+    }
+}
+
+/// A validated URDF: every joint joins existing links, every link has at most one parent,
+/// and there are no cycles.
+#[derive(Debug, Clone)]
+pub struct UrdfModel {
+    name: String,
+    links: Vec<String>,
+    joints: Vec<UrdfJoint>,
+    /// child link → index of the joint above it.
+    parent_joint: HashMap<String, usize>,
+}
+
+impl UrdfModel {
+    /// Validates and indexes a robot. `link_lines` gives the line of each link, if known.
+    ///
+    /// # Errors
+    /// No links, duplicate names, a joint with a missing link, NaN or infinite numbers, a
+    /// zero axis on a movable joint, a link with two parents, a cycle.
+    pub fn new(
+        name: String,
+        links: Vec<String>,
+        joints: Vec<UrdfJoint>,
+        link_lines: &HashMap<String, usize>,
+    ) -> Result<Self, UrdfError> {
+        if links.is_empty() {
+            return Err(UrdfError::NoLinks);
+        }
+        let mut seen = HashMap::new();
+        for l in &links {
+            if seen.insert(l.as_str(), ()).is_some() {
+                return Err(UrdfError::Duplicate {
+                    element: "link",
+                    name: l.clone(),
+                    line: link_lines.get(l).copied(),
+                });
+            }
+        }
+        let mut joint_names = HashMap::new();
+        let mut parent_joint: HashMap<String, usize> = HashMap::new();
+        for (i, j) in joints.iter().enumerate() {
+            if joint_names.insert(j.name.as_str(), ()).is_some() {
+                return Err(UrdfError::Duplicate {
+                    element: "joint",
+                    name: j.name.clone(),
+                    line: j.line,
+                });
+            }
+            for (role, link) in [("parent", &j.parent), ("child", &j.child)] {
+                if !seen.contains_key(link.as_str()) {
+                    return Err(UrdfError::MissingLink {
+                        joint: j.name.clone(),
+                        role,
+                        link: link.clone(),
+                        line: j.line,
+                    });
+                }
+            }
+            let bad = |why: String| UrdfError::BadJoint {
+                joint: j.name.clone(),
+                why,
+                line: j.line,
+            };
+            if !j.xyz.iter().chain(&j.rpy).all(|v| v.is_finite()) {
+                return Err(bad("<origin> has a number that is NaN or infinite".into()));
+            }
+            if j.kind.is_movable() {
+                if !j.axis.iter().all(|v| v.is_finite()) {
+                    return Err(bad("<axis> has a number that is NaN or infinite".into()));
+                }
+                let norm = Vector3::from(j.axis).norm();
+                if norm < 1e-12 {
+                    return Err(bad(format!("<axis xyz> has zero length ({norm:e})")));
+                }
+            }
+            if let Some(&other) = parent_joint.get(&j.child) {
+                return Err(UrdfError::NotATree {
+                    link: j.child.clone(),
+                    why: format!(
+                        "is the child of joints {:?} and {:?}",
+                        joints[other].name, j.name
+                    ),
+                });
+            }
+            parent_joint.insert(j.child.clone(), i);
+        }
+        let model = Self {
+            name,
+            links,
+            joints,
+            parent_joint,
+        };
+        for link in &model.links {
+            let mut at = link.as_str();
+            let mut steps = 0;
+            while let Some(j) = model.parent_of(at) {
+                at = &j.parent;
+                steps += 1;
+                if steps > model.joints.len() {
+                    return Err(UrdfError::NotATree {
+                        link: link.clone(),
+                        why: "is in a cycle of joints".into(),
+                    });
+                }
+            }
+        }
+        Ok(model)
+    }
+
+    /// The robot's `name`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// All links, in file order.
+    pub fn links(&self) -> &[String] {
+        &self.links
+    }
+
+    /// All joints, in file order.
+    pub fn joints(&self) -> &[UrdfJoint] {
+        &self.joints
+    }
+
+    /// The joint whose child is `link`.
+    pub fn parent_of(&self, link: &str) -> Option<&UrdfJoint> {
+        self.parent_joint.get(link).map(|&i| &self.joints[i])
+    }
+
+    /// The joints whose parent is `link`, in file order.
+    pub fn children_of(&self, link: &str) -> Vec<&UrdfJoint> {
+        self.joints.iter().filter(|j| j.parent == link).collect()
+    }
+
+    /// Links that are no joint's child.
+    pub fn roots(&self) -> Vec<&str> {
+        self.links
+            .iter()
+            .filter(|l| !self.parent_joint.contains_key(l.as_str()))
+            .map(String::as_str)
+            .collect()
+    }
+
+    pub(crate) fn has_link(&self, link: &str) -> bool {
+        self.links.iter().any(|l| l == link)
+    }
+
+    pub(crate) fn no_such_link(&self, link: &str) -> UrdfError {
+        let mut known: Vec<&str> = self.links.iter().map(String::as_str).take(12).collect();
+        if self.links.len() > 12 {
+            known.push("...");
+        }
+        UrdfError::NoSuchLink {
+            link: link.to_string(),
+            known: known.join(", "),
+        }
+    }
+}
