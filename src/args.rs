@@ -13,8 +13,40 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// Extract a verified DH table from joint axes (an axes JSON file).
+    /// Extract a verified DH table from a URDF or an axes JSON file.
     Extract(ExtractArgs),
+    /// Show a URDF's tree of links and joints, with the tips a chain can end at.
+    Chains(ChainsArgs),
+}
+
+#[derive(Args)]
+pub struct ChainsArgs {
+    /// The URDF file.
+    pub input: PathBuf,
+}
+
+/// How the input is read.
+#[derive(Args)]
+pub struct SourceArgs {
+    /// URDF: the chain's base link (default: the root link).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// URDF: the chain's tip link (default: the leaf at the end of the longest chain).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    /// URDF: round rpy angles near multiples of 90 deg, axes near coordinate axes and tiny
+    /// lengths to exact values, and report how far that moves the robot.
+    #[arg(long)]
+    pub snap: bool,
+    /// With --snap: the largest angle (rad) that is rounded.
+    #[arg(long, value_name = "RAD", default_value_t = 2e-3, value_parser = non_negative)]
+    pub snap_angle: f64,
+    /// With --snap: the largest length (m) that is rounded to zero.
+    #[arg(long, value_name = "M", default_value_t = 1e-6, value_parser = non_negative)]
+    pub snap_length: f64,
+    /// Axes files: override the input's length unit.
+    #[arg(long, value_enum)]
+    pub units: Option<InputUnitArg>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -37,6 +69,10 @@ pub enum FormatArg {
     Markdown,
     /// The JSON document as YAML (SI).
     Yaml,
+    /// The DH model as a URDF (one joint per row about its DH Z axis).
+    Urdf,
+    /// A Robotics Toolbox for Python DHRobot definition.
+    Python,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -63,8 +99,10 @@ pub enum XRuleArg {
 
 #[derive(Args)]
 pub struct ExtractArgs {
-    /// The input: an axes JSON file (docs/formats.md).
+    /// The input: a URDF (.urdf) or an axes JSON file (.json, docs/formats.md).
     pub input: PathBuf,
+    #[command(flatten)]
+    pub source: SourceArgs,
     /// The DH convention of the table.
     #[arg(long, value_enum, default_value = "standard")]
     pub convention: ConventionArg,
@@ -77,9 +115,6 @@ pub struct ExtractArgs {
     /// Length unit of the table and markdown output (machine formats are always metres).
     #[arg(long, value_enum, default_value = "m")]
     pub length_unit: LengthArg,
-    /// Override the input's length unit.
-    #[arg(long, value_enum)]
-    pub units: Option<InputUnitArg>,
     /// Axes closer than this to parallel (rad) are treated as parallel.
     #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = non_negative)]
     pub angular_tol: f64,

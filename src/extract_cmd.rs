@@ -1,10 +1,13 @@
-//! `dhx extract`: read axes, run the engine, render.
+//! `dhx extract`: read the input, run the engine, verify against the source, render.
 
 use crate::Failure;
-use crate::args::{ConventionArg, ExtractArgs, FormatArg, InputUnitArg, LengthArg, XRuleArg};
+use crate::args::{ConventionArg, ExtractArgs, FormatArg, LengthArg, XRuleArg};
 use crate::output;
+use crate::source::{self, SOURCE_SAMPLES};
 use anyhow::anyhow;
-use dhx_extract::{Config, Convention, ExtractError, NearParallel, ToleranceConfig, XRule};
+use dhx_extract::{
+    Config, Convention, ExtractError, Extraction, NearParallel, ToleranceConfig, XRule,
+};
 use dhx_formats::{DhDocument, LengthUnit, OutputFormat};
 
 /// The engine's options from the arguments (clap has checked the numbers).
@@ -33,62 +36,60 @@ fn config(a: &ExtractArgs) -> Config {
     }
 }
 
+fn failed(shown: &str, x: Box<Extraction>) -> (Extraction, Option<Failure>) {
+    let msg = format!(
+        "{shown}: the DH table does not reproduce its source: {}; the axes are numerically degenerate for DH here (often nearly parallel axes): raise --angular-tol to treat them as parallel, or use --hayati",
+        x.verification.summary()
+    );
+    (*x, Some(Failure::verification(anyhow!(msg))))
+}
+
 pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     let cfg = config(a);
-    let path = &a.input;
-    let shown = path.display().to_string();
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    if ext != "json" {
-        return Err(Failure::input(anyhow!(
-            "{shown}: cannot read a {:?} file; dhx extract reads axes JSON files (docs/formats.md)",
-            ext
-        )));
-    }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::input(anyhow!("{shown}: cannot read: {e}")))?;
-    let units = a.units.map(|u| match u {
-        InputUnitArg::M => 1.0,
-        InputUnitArg::Mm => 1e-3,
-        InputUnitArg::Cm => 1e-2,
-        InputUnitArg::In => 0.0254,
-    });
-    let doc = dhx_formats::read_axes(&text, units)
-        .map_err(|e| Failure::input(anyhow!("{shown}: {e}")))?;
-    let robot = doc.robot.clone().unwrap_or_else(|| {
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        stem.strip_suffix(".axes").unwrap_or(&stem).to_string()
-    });
-    let (extraction, failure) = match dhx_extract::extract(&doc.axes, &cfg) {
+    let shown = a.input.display().to_string();
+    let loaded = source::load(&a.input, &a.source)?;
+    let (mut extraction, mut failure) = match dhx_extract::extract(&loaded.axes, &cfg) {
         Ok(x) => (x, None),
-        Err(ExtractError::VerificationFailed(x)) => {
-            let msg = format!(
-                "{shown}: the DH table does not reproduce the input axes: {}; the axes are numerically degenerate for DH here (often nearly parallel axes): raise --angular-tol to treat them as parallel, or use --hayati",
-                x.verification.summary()
-            );
-            (*x, Some(Failure::verification(anyhow!(msg))))
-        }
+        Err(ExtractError::VerificationFailed(x)) => failed(&shown, x),
         Err(e) => return Err(Failure::input(anyhow!("{shown}: {e}"))),
     };
-    let dh = DhDocument::new(&robot, &shown, &extraction);
-    let format = match a.format {
-        FormatArg::Table => OutputFormat::Table,
-        FormatArg::Json => OutputFormat::Json,
-        FormatArg::Csv => OutputFormat::Csv,
-        FormatArg::Markdown => OutputFormat::Markdown,
-        FormatArg::Yaml => OutputFormat::Yaml,
-    };
+    if let (Some(chain), None) = (&loaded.chain, &failure) {
+        match extraction.check_source(&|q| chain.fk(q), SOURCE_SAMPLES) {
+            Ok(x) => extraction = x,
+            Err(ExtractError::VerificationFailed(x)) => (extraction, failure) = failed(&shown, x),
+            Err(e) => return Err(Failure::input(anyhow!("{shown}: {e}"))),
+        }
+    }
+    let mut dh = DhDocument::new(&loaded.robot, &shown, &extraction);
+    dh.warnings.extend(loaded.notes.iter().cloned());
+    dh.snap = loaded.snap.clone();
+    dh.chain = loaded.chain.as_ref().map(|c| dhx_formats::ChainEntry {
+        base: c.base.clone(),
+        tip: c.tip.clone(),
+    });
     let unit = match a.length_unit {
         LengthArg::M => LengthUnit::Metre,
         LengthArg::Mm => LengthUnit::Millimetre,
     };
-    let text = dhx_formats::render(&dh, format, unit).map_err(|e| Failure::from(anyhow!(e)))?;
-    if format != OutputFormat::Table && format != OutputFormat::Markdown {
+    let rendered = match a.format {
+        FormatArg::Table => dhx_formats::render(&dh, OutputFormat::Table, unit),
+        FormatArg::Json => dhx_formats::render(&dh, OutputFormat::Json, unit),
+        FormatArg::Csv => dhx_formats::render(&dh, OutputFormat::Csv, unit),
+        FormatArg::Markdown => dhx_formats::render(&dh, OutputFormat::Markdown, unit),
+        FormatArg::Yaml => dhx_formats::render(&dh, OutputFormat::Yaml, unit),
+        FormatArg::Python => dhx_formats::render_python(&dh),
+        FormatArg::Urdf => {
+            let (base, tip) = match &loaded.chain {
+                Some(c) => (c.base.clone(), c.tip.clone()),
+                None => ("base_link".to_string(), "tool".to_string()),
+            };
+            let text = dhx_cad::dh_to_urdf(&extraction.table, &loaded.robot, &base, &tip)
+                .map_err(|e| Failure::from(anyhow!(e)))?;
+            Ok(text)
+        }
+    };
+    let text = rendered.map_err(|e| Failure::input(anyhow!("{shown}: {e}")))?;
+    if !matches!(a.format, FormatArg::Table | FormatArg::Markdown) {
         for w in &dh.warnings {
             eprintln!("dhx: warning: {w}");
         }

@@ -5,8 +5,10 @@
 //! 3 bad input (the file names the element), 4 the table failed its own verification.
 
 mod args;
+mod chains_cmd;
 mod extract_cmd;
 mod output;
+mod source;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -50,5 +52,6 @@ fn main() -> ExitCode {
 fn run(cli: args::Cli) -> Result<(), Failure> {
     match cli.command {
         args::Command::Extract(a) => extract_cmd::run(&a),
+        args::Command::Chains(a) => chains_cmd::run(&a),
     }
 }

@@ -150,6 +150,7 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
             kind,
             point,
             direction: dir,
+            limits: None,
         });
     }
     let tool = match (&file.tool_frame, &file.tool_point) {

@@ -38,6 +38,9 @@ pub struct JointEntry {
     pub sign: i8,
     /// `"skew"`, `"parallel"`, `"intersecting"`, `"collinear"` or `"tool"`.
     pub relation: String,
+    /// The joint position range `[lower, upper]` of q (rad or m), when the source gives one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<[f64; 2]>,
 }
 
 /// `"verification"`: the residuals of the table against its own input.
@@ -67,6 +70,26 @@ pub struct VerificationEntry {
     pub fk_position: f64,
     /// The same, rotation (rad).
     pub fk_angle: f64,
+    /// DH forward kinematics against the source's own (e.g. the URDF chain) (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_position: Option<f64>,
+    /// The same, rotation (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_rotation: Option<f64>,
+    /// Joint positions compared with the source (the home pose included).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_samples: Option<usize>,
+}
+
+/// `"snap"`: what `--snap` rounded, and how far that moves the robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SnapEntry {
+    /// How many numbers of the source were rounded.
+    pub changed: usize,
+    /// Largest tip position change between the source and the snapped source (m).
+    pub position_change: f64,
+    /// Largest tip rotation change (rad).
+    pub rotation_change: f64,
 }
 
 impl From<&Verification> for VerificationEntry {
@@ -84,6 +107,9 @@ impl From<&Verification> for VerificationEntry {
             tool_angle: v.tool_angle,
             fk_position: v.fk_position,
             fk_angle: v.fk_angle,
+            source_position: v.source.map(|s| s.position),
+            source_rotation: v.source.map(|s| s.rotation),
+            source_samples: v.source.map(|s| s.samples),
         }
     }
 }
@@ -116,6 +142,21 @@ pub struct DhDocument {
     /// The arbitrary choices made, in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub choices: Vec<String>,
+    /// What `--snap` rounded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub snap: Option<SnapEntry>,
+    /// For tree sources (URDF): the chain's base and tip links.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<ChainEntry>,
+}
+
+/// `"chain"`: which part of a tree the table describes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChainEntry {
+    /// The base link (`base` is relative to it).
+    pub base: String,
+    /// The tip link (`tool` ends at it).
+    pub tip: String,
 }
 
 impl DhDocument {
@@ -137,6 +178,8 @@ impl DhDocument {
             warnings: x.warnings.iter().map(|w| w.message.clone()).collect(),
             verification: Some((&x.verification).into()),
             choices: x.choice_texts(),
+            snap: None,
+            chain: None,
         }
     }
 
@@ -191,6 +234,7 @@ fn entry(r: &DhRow) -> JointEntry {
         beta: r.beta.map(|b| b + 0.0),
         sign: if r.sign < 0.0 { -1 } else { 1 },
         relation: r.relation.as_str().into(),
+        limits: r.limits.map(|(lo, hi)| [lo, hi]),
     }
 }
 
@@ -232,6 +276,7 @@ fn row(i: usize, j: &JointEntry) -> Result<DhRow, FormatError> {
         beta: j.beta,
         sign: f64::from(j.sign),
         relation,
+        limits: j.limits.map(|[lo, hi]| (lo, hi)),
     })
 }
 

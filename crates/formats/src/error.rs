@@ -29,6 +29,9 @@ pub enum FormatError {
         /// What is wrong with it.
         why: String,
     },
+    /// The table cannot be written in this format (e.g. Hayati rows as a toolbox DHRobot).
+    #[error("{0}")]
+    Unsupported(String),
     /// Writing CSV or YAML failed.
     #[error("could not write {format}: {message}")]
     Write {

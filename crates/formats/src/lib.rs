@@ -14,11 +14,13 @@ mod axes_file;
 mod dh_file;
 mod error;
 mod matrix;
+mod python;
 mod render;
 
 pub use axes_file::{AxesDocument, read_axes, write_axes};
-pub use dh_file::{DhDocument, JointEntry, VerificationEntry, read_dh};
+pub use dh_file::{ChainEntry, DhDocument, JointEntry, SnapEntry, VerificationEntry, read_dh};
 pub use error::FormatError;
+pub use python::render_python;
 pub use render::{LengthUnit, OutputFormat, render};
 
 /// The format version dhx writes; readers accept any `"1"` or `"1.x"`.

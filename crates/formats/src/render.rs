@@ -128,8 +128,8 @@ fn headers(doc: &DhDocument, unit: LengthUnit) -> [String; 9] {
 
 fn cells(doc: &DhDocument, unit: LengthUnit) -> Vec<[String; 9]> {
     let (f, p) = (unit.factor(), unit.decimals());
-    let deg = |v: f64| format!("{:.4}", v.to_degrees() + 0.0);
-    let len = |v: f64| format!("{:.p$}", v * f + 0.0);
+    let deg = |v: f64| fixed(v.to_degrees(), 4);
+    let len = |v: f64| fixed(v * f, p);
     doc.joints
         .iter()
         .enumerate()
@@ -149,6 +149,16 @@ fn cells(doc: &DhDocument, unit: LengthUnit) -> Vec<[String; 9]> {
         .collect()
 }
 
+/// `v` with `decimals` decimals, without the sign of a value that rounds to zero.
+fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
 /// `x y z` in the unit and roll/pitch/yaw (URDF's fixed-axis XYZ) in degrees.
 fn pose_text(m: &[[f64; 4]; 4], unit: LengthUnit) -> String {
     let r = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
@@ -160,14 +170,14 @@ fn pose_text(m: &[[f64; 4]; 4], unit: LengthUnit) -> String {
     let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(r).euler_angles();
     let (f, p) = (unit.factor(), unit.decimals());
     format!(
-        "xyz = ({:.p$}, {:.p$}, {:.p$}) {}, rpy = ({:.4}, {:.4}, {:.4}) deg",
-        m[0][3] * f + 0.0,
-        m[1][3] * f + 0.0,
-        m[2][3] * f + 0.0,
+        "xyz = ({}, {}, {}) {}, rpy = ({}, {}, {}) deg",
+        fixed(m[0][3] * f, p),
+        fixed(m[1][3] * f, p),
+        fixed(m[2][3] * f, p),
         unit.name(),
-        roll.to_degrees() + 0.0,
-        pitch.to_degrees() + 0.0,
-        yaw.to_degrees() + 0.0
+        fixed(roll.to_degrees(), 4),
+        fixed(pitch.to_degrees(), 4),
+        fixed(yaw.to_degrees(), 4)
     )
 }
 

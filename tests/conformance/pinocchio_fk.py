@@ -1,0 +1,198 @@
+"""Conformance of dhx on real URDFs nobody here wrote, checked by independent implementations.
+
+For every serial chain below (the arms, and a few legs, that the PyPI package
+`example-robot-data` ships), run `dhx extract URDF --format json` and compare the DH table's
+forward kinematics with Pinocchio's at seeded random joint positions within the joints'
+limits; then run the `--format python` output as written and compare the Robotics Toolbox
+for Python's `fkine` with Pinocchio too. Everything must agree within 1e-9 m and 1e-9 rad.
+
+    python tests/conformance/pinocchio_fk.py path/to/dhx
+"""
+
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import sysconfig
+
+import numpy as np
+import pinocchio as pin
+
+TOL = 1e-9
+SAMPLES = 50
+
+# (file under example-robot-data/robots, base link or None, tip link or None)
+CHAINS = [
+    ("ur_description/urdf/ur3_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur5_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur10_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur3_joint_limited_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur5_joint_limited_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur10_joint_limited_robot.urdf", None, "tool0"),
+    ("ur_description/urdf/ur5_gripper.urdf", None, "tool0"),
+    ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp"),
+    ("panda_description/urdf/panda.urdf", None, "panda_leftfinger"),
+    ("panda_description/urdf/panda_collision.urdf", None, "panda_hand_tcp"),
+    ("kinova_description/robots/kinova.urdf", None, "j2s6s200_end_effector"),
+    ("xarm_description/urdf/xarm7.urdf", None, None),
+    ("z1_description/urdf/z1.urdf", None, None),
+    ("so_arm_description/urdf/so100.urdf", None, None),
+    ("so_arm_description/urdf/so101.urdf", None, None),
+    ("talos_data/robots/talos_left_arm.urdf", None, None),
+    ("tiago_description/robots/tiago_no_hand.urdf", None, "wrist_ft_tool_link"),
+    ("baxter_description/urdf/baxter.urdf", None, "right_hand_link"),
+    ("baxter_description/urdf/baxter.urdf", None, "left_hand_link"),
+    ("b1_description/urdf/b1-z1.urdf", None, None),
+    ("anymal_b_simple_description/robots/anymal-kinova.urdf", None, "j2s6s200_end_effector"),
+    ("hextilt_description/urdf/hextilt_flying_arm_5.urdf", None, None),
+    ("borinot_description/urdf/borinot_flying_arm_2.urdf", None, None),
+    ("double_pendulum_description/urdf/double_pendulum.urdf", None, None),
+    ("double_pendulum_description/urdf/double_pendulum_continuous.urdf", None, None),
+    ("asr_twodof_description/urdf/TwoDofs.urdf", None, None),
+    ("finger_edu_description/robots/finger_edu.urdf", None, None),
+    ("solo_description/robots/solo12.urdf", None, "FL_FOOT"),
+    ("anymal_c_simple_description/urdf/anymal.urdf", None, "LF_FOOT"),
+    ("go2_description/urdf/go2.urdf", None, "FL_foot"),
+]
+
+
+def robots_dir():
+    for base in {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}:
+        d = pathlib.Path(base) / "cmeel.prefix/share/example-robot-data/robots"
+        if d.is_dir():
+            return d
+    sys.exit("example-robot-data is not installed (pip install example-robot-data)")
+
+
+def rot(axis, t):
+    c, s = math.cos(t), math.sin(t)
+    if axis == "x":
+        return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+    if axis == "y":
+        return np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1.0]])
+    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def trans(x, y, z):
+    t = np.eye(4)
+    t[:3, 3] = [x, y, z]
+    return t
+
+
+def dh_fk(doc, q):
+    """FK(q) = base * A_1(q_1) ... A_n(q_n) * tool, exactly as docs/formats.md defines it."""
+    t = np.array(doc["base"], dtype=float)
+    for j, qi in zip(doc["joints"], q):
+        theta, d = j["theta"], j["d"]
+        if j["type"] == "revolute":
+            theta += j["sign"] * qi
+        else:
+            d += j["sign"] * qi
+        twist = rot("x", j["alpha"])
+        if "beta" in j:
+            twist = twist @ rot("y", j["beta"])
+        if doc["convention"] == "standard":
+            a = rot("z", theta) @ trans(0, 0, d) @ trans(j["a"], 0, 0) @ twist
+        else:
+            a = twist @ trans(j["a"], 0, 0) @ rot("z", theta) @ trans(0, 0, d)
+        t = t @ a
+    return t @ np.array(doc["tool"], dtype=float)
+
+
+def pin_fk(model, data, names, base, tip, q):
+    full = pin.neutral(model)
+    for name, qi in zip(names, q):
+        j = model.joints[model.getJointId(name)]
+        if j.nq == 1:
+            full[j.idx_q] = qi
+        elif j.nq == 2:  # continuous joints are (cos, sin)
+            full[j.idx_q], full[j.idx_q + 1] = math.cos(qi), math.sin(qi)
+        else:
+            raise ValueError(f"joint {name} has nq = {j.nq}")
+    pin.framesForwardKinematics(model, data, full)
+    rel = data.oMf[model.getFrameId(base)].inverse() * data.oMf[model.getFrameId(tip)]
+    return rel.homogeneous
+
+
+def errors(a, b):
+    dp = np.linalg.norm(a[:3, 3] - b[:3, 3])
+    r = a[:3, :3].T @ b[:3, :3]
+    # atan2 of the rotation's axis vector and trace: exact near 0, where acos loses 1e-8
+    v = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    dr = math.atan2(np.linalg.norm(v), np.trace(r) - 1.0)
+    return dp, dr
+
+
+def samples(doc, rng):
+    out = [np.zeros(len(doc["joints"]))]
+    for _ in range(SAMPLES):
+        q = []
+        for j in doc["joints"]:
+            lo, hi = j.get("limits", [-math.pi, math.pi])
+            q.append(rng.uniform(lo, hi))
+        out.append(np.array(q))
+    return out
+
+
+def run_dhx(dhx, path, base, tip, fmt, extra=()):
+    cmd = [dhx, "extract", str(path), "--format", fmt, *extra]
+    if base:
+        cmd += ["--base", base]
+    if tip:
+        cmd += ["--tip", tip]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"dhx exited {r.returncode}: {r.stderr.strip()}")
+    return r.stdout
+
+
+def check(dhx, root, rel, base, tip, convention):
+    path = root / rel
+    doc = json.loads(run_dhx(dhx, path, base, tip, "json", ["--convention", convention]))
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    # the base is the URDF's root link unless given: Pinocchio's first body frame
+    base_link = base if base is not None else model.frames[1].name
+    tip_link = doc["chain"]["tip"]
+    if tip is not None and tip_link != tip:
+        raise RuntimeError(f"dhx chose tip {tip_link!r}, not {tip!r}")
+    names = [j["name"] for j in doc["joints"]]
+    rng = np.random.default_rng(20121)
+    worst_p = worst_r = 0.0
+    qs = samples(doc, rng)
+    for q in qs:
+        p, r = errors(dh_fk(doc, q), pin_fk(model, data, names, base_link, tip_link, q))
+        worst_p, worst_r = max(worst_p, p), max(worst_r, r)
+    code = run_dhx(dhx, path, base, tip, "python", ["--convention", convention])
+    scope = {}
+    exec(compile(code, f"{rel}.py", "exec"), scope)
+    robot = scope["robot"]
+    rtb_p = rtb_r = 0.0
+    for q in qs:
+        p, r = errors(robot.fkine(q).A, pin_fk(model, data, names, base_link, tip_link, q))
+        rtb_p, rtb_r = max(rtb_p, p), max(rtb_r, r)
+    ok = max(worst_p, worst_r, rtb_p, rtb_r) <= TOL
+    return ok, f"{len(names)} joints to {tip_link}: dhx {worst_p:.1e} m {worst_r:.1e} rad; toolbox {rtb_p:.1e} m {rtb_r:.1e} rad"
+
+
+def main():
+    dhx = sys.argv[1] if len(sys.argv) > 1 else "target/release/dhx"
+    root = robots_dir()
+    passed = failed = 0
+    for rel, base, tip in CHAINS:
+        for convention in ("standard", "modified"):
+            label = f"{rel} [{tip or 'default tip'}, {convention}]"
+            try:
+                ok, what = check(dhx, root, rel, base, tip, convention)
+            except Exception as e:  # a failure of one robot never stops the rest
+                ok, what = False, f"{type(e).__name__}: {e}"
+            print(f"{'ok  ' if ok else 'FAIL'} {label}: {what}")
+            passed += ok
+            failed += not ok
+    print(f"conformance: {passed} passed, {failed} failed")
+    sys.exit(0 if failed == 0 else 1)
+
+
+if __name__ == "__main__":
+    main()

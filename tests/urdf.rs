@@ -1,0 +1,287 @@
+//! URDF robots: every bundled robot verifies, the three published robots give their
+//! published geometry, the URDF the tool writes moves as the original, and bad URDFs are
+//! named errors.
+
+use crate::harness::{joint_samples, root, run, temp_file};
+use dhx_formats::read_dh;
+use std::f64::consts::PI;
+
+/// Every bundled URDF, with the tip to use where the default is ambiguous.
+const ROBOTS: &[(&str, Option<&str>)] = &[
+    ("puma560", None),
+    ("kuka_kr5_arc", None),
+    ("ur5", None),
+    ("ur5_gripper", Some("tool0")),
+    ("scara", None),
+    ("tilted", None),
+    ("rounded", None),
+];
+
+fn extract_json(name: &str, tip: Option<&str>, extra: &[&str]) -> dhx_formats::DhDocument {
+    let path = format!("assets/robots/{name}.urdf");
+    let mut args = vec!["extract", path.as_str(), "-f", "json"];
+    if let Some(t) = tip {
+        args.extend(["--tip", t]);
+    }
+    args.extend_from_slice(extra);
+    let r = run(&args);
+    assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+    read_dh(&r.stdout).unwrap()
+}
+
+fn chain(name: &str, tip: Option<&str>) -> dhx_cad::Chain {
+    let text = std::fs::read_to_string(root().join(format!("assets/robots/{name}.urdf"))).unwrap();
+    let model = dhx_cad::read_urdf(&text, name).unwrap();
+    dhx_cad::select_chain(&model, None, tip).unwrap()
+}
+
+#[test]
+fn every_bundled_robot_verifies_against_its_urdf_in_both_conventions() {
+    for &(name, tip) in ROBOTS {
+        for convention in ["standard", "modified"] {
+            let doc = extract_json(name, tip, &["--convention", convention]);
+            let v = doc.verification.clone().unwrap();
+            assert!(v.passed, "{name} {convention}");
+            assert_eq!(
+                v.source_samples,
+                Some(101),
+                "{name}: compared with the URDF chain"
+            );
+            assert!(v.source_position.unwrap() < 1e-12, "{name}");
+            // and independently here: the DH FK against the URDF chain's own FK
+            let table = doc.table().unwrap();
+            let c = chain(name, tip);
+            for q in joint_samples(table.rows.len(), 20, 5) {
+                let (a, b) = (table.fk(&q), c.fk(&q));
+                assert!(
+                    (a.to_homogeneous() - b.to_homogeneous()).norm() < 1e-12,
+                    "{name} {q:?}"
+                );
+            }
+        }
+    }
+}
+
+fn wrap_abs(a: f64) -> f64 {
+    // twists compared up to the sense of the axes: |alpha| folded into [0, pi/2]
+    let a = a.rem_euclid(PI);
+    a.min(PI - a)
+}
+
+/// The published DH tables and dhx's table of a real-style URDF of the same robot share the
+/// link geometry: |a|, the twists up to axis sense, and |d| of every row but the tool row
+/// (whose d depends on where the tool frame is).
+#[test]
+fn published_robots_have_their_published_geometry() {
+    let text = std::fs::read_to_string(root().join("assets/published-dh.json")).unwrap();
+    let published: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for robot in published["robots"].as_array().unwrap() {
+        let name = robot["name"].as_str().unwrap();
+        let doc = extract_json(name, None, &[]);
+        let want = robot["joints"].as_array().unwrap();
+        assert_eq!(doc.joints.len(), want.len());
+        for (i, (w, g)) in want.iter().zip(&doc.joints).enumerate() {
+            let f = |k: &str| w[k].as_f64().unwrap();
+            assert!(
+                (f("a").abs() - g.a.abs()).abs() < 1e-9,
+                "{name} row {} a",
+                i + 1
+            );
+            if i + 1 < want.len() {
+                assert!(
+                    (f("d").abs() - g.d.abs()).abs() < 1e-9,
+                    "{name} row {} d",
+                    i + 1
+                );
+                let (x, y) = (wrap_abs(f("alpha")), wrap_abs(g.alpha));
+                assert!((x - y).abs() < 1e-9, "{name} row {} alpha", i + 1);
+            }
+        }
+    }
+}
+
+#[test]
+fn names_and_limits_are_carried() {
+    let doc = extract_json("puma560", None, &[]);
+    assert_eq!(doc.joints[1].name, "joint_2");
+    assert_eq!(doc.joints[0].limits, Some([-2.792527, 2.792527]));
+    let chain = doc.chain.unwrap();
+    assert_eq!(
+        (chain.base.as_str(), chain.tip.as_str()),
+        ("base_link", "tool0")
+    );
+    let tilted = extract_json("tilted", None, &[]);
+    assert_eq!(tilted.joints[0].limits, None, "continuous joints have none");
+    assert_eq!(tilted.joints[2].kind, "prismatic");
+}
+
+/// `--format urdf` writes a URDF that dhx's own parser reads back to the same kinematics.
+#[test]
+fn the_written_urdf_moves_as_the_original() {
+    for &(name, tip) in ROBOTS {
+        for convention in ["standard", "modified"] {
+            let path = format!("assets/robots/{name}.urdf");
+            let mut args = vec![
+                "extract",
+                path.as_str(),
+                "-f",
+                "urdf",
+                "--convention",
+                convention,
+            ];
+            if let Some(t) = tip {
+                args.extend(["--tip", t]);
+            }
+            let r = run(&args);
+            assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+            let model = dhx_cad::read_urdf(&r.stdout, "written.urdf").unwrap();
+            let original = chain(name, tip);
+            let written = dhx_cad::select_chain(&model, None, None).unwrap();
+            assert_eq!(written.base, original.base);
+            assert_eq!(written.tip, original.tip);
+            let n = original.movable().count();
+            assert_eq!(written.movable().count(), n);
+            for q in joint_samples(n, 20, 9) {
+                let (a, b) = (original.fk(&q), written.fk(&q));
+                let err = (a.to_homogeneous() - b.to_homogeneous()).norm();
+                assert!(err < 1e-9, "{name} {convention}: {err:e} at {q:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn an_ambiguous_tip_lists_the_candidates_and_chains_shows_the_tree() {
+    let r = run(&["extract", "assets/robots/ur5_gripper.urdf"]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("finger_left, finger_right") && r.stderr.contains("--tip"));
+    let t = run(&["chains", "assets/robots/ur5_gripper.urdf"]);
+    assert_eq!(t.code, 0);
+    assert!(
+        t.stdout
+            .contains("tool0   (tip candidate: 6 movable joints)"),
+        "{}",
+        t.stdout
+    );
+    // the mimic joint is reported, not hidden
+    let doc = extract_json("ur5_gripper", Some("finger_right"), &[]);
+    assert!(doc.warnings.iter().any(|w| w.contains("mimics")));
+}
+
+#[test]
+fn snap_rounds_the_source_and_reports_the_change() {
+    let plain = extract_json("rounded", None, &[]);
+    assert!(plain.warnings.iter().any(|w| w.contains("from parallel")));
+    assert_eq!(plain.joints[1].relation, "skew");
+    let snapped = extract_json("rounded", None, &["--snap"]);
+    assert_eq!(snapped.joints[1].relation, "parallel");
+    assert_eq!(snapped.joints[1].alpha, 0.0);
+    let s = snapped.snap.unwrap();
+    assert_eq!(s.changed, 2);
+    // 3.67e-6 rad of rounding over the 0.3 m to the tool, and the rotation itself
+    assert!(
+        s.rotation_change > 3e-6 && s.rotation_change < 1e-5,
+        "{}",
+        s.rotation_change
+    );
+    assert!(
+        s.position_change > 1e-7 && s.position_change < 1e-5,
+        "{}",
+        s.position_change
+    );
+}
+
+/// A minimal URDF around `joints` (links a, b, c declared).
+fn urdf(joints: &str) -> String {
+    format!(
+        "<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n<link name=\"c\"/>\n{joints}\n</robot>\n"
+    )
+}
+
+const J1: &str = r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
+
+fn check_bad(text: &str, args: &[&str], expect: &[&str]) {
+    let (_dir, path) = temp_file("robot.urdf", text);
+    let mut all = vec!["extract", path.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let r = run(&all);
+    assert_eq!(r.code, 3, "{text}\n{}", r.stderr);
+    assert!(r.stderr.contains("robot.urdf"), "{}", r.stderr);
+    for e in expect {
+        assert!(r.stderr.contains(e), "expected {e:?} in {}", r.stderr);
+    }
+    assert!(!r.stderr.contains("panicked"));
+}
+
+#[test]
+fn bad_urdfs_are_named_errors() {
+    check_bad(
+        "<robot name=\"r\"><link name=\"a\">",
+        &[],
+        &["not a valid URDF"],
+    );
+    check_bad(
+        &urdf(&J1.replace("child link=\"b\"", "child link=\"zz\"")),
+        &[],
+        &["joint \"j1\" (line 5)", "child link \"zz\" does not exist"],
+    );
+    check_bad(
+        &urdf(&J1.replace("0 0 1", "0 0 0")),
+        &[],
+        &["joint \"j1\"", "zero length"],
+    );
+    check_bad(
+        &urdf(&J1.replace("0 0 0.1", "0 NaN 0.1")),
+        &[],
+        &["joint \"j1\"", "NaN"],
+    );
+    let cycle = format!(
+        "{J1}\n{}",
+        J1.replace("j1", "j2")
+            .replace("parent link=\"a\"", "parent link=\"b\"")
+            .replace("child link=\"b\"", "child link=\"a\"")
+    );
+    check_bad(&urdf(&cycle), &[], &["a URDF must be a tree"]);
+    let two_parents = format!(
+        "{J1}\n{}",
+        J1.replace("j1", "j2")
+            .replace("parent link=\"a\"", "parent link=\"c\"")
+    );
+    check_bad(
+        &urdf(&two_parents),
+        &[],
+        &["link \"b\" is the child of joints \"j1\" and \"j2\""],
+    );
+    check_bad(
+        &urdf(J1),
+        &["--tip", "nope"],
+        &["there is no link \"nope\""],
+    );
+    check_bad(
+        &urdf(J1),
+        &["--base", "b", "--tip", "a"],
+        &["\"a\" is not below link \"b\""],
+    );
+    let floating = format!(
+        "{J1}\n<joint name=\"f\" type=\"floating\"><parent link=\"b\"/><child link=\"c\"/></joint>"
+    );
+    check_bad(
+        &urdf(&floating),
+        &["--tip", "c"],
+        &["joint \"f\"", "floating"],
+    );
+    check_bad(
+        "<robot name=\"r\" xmlns:xacro=\"x\"><xacro:macro name=\"m\"/><link name=\"${p}a\"/></robot>",
+        &[],
+        &["xacro", "expand it first"],
+    );
+    let (_d, xacro) = temp_file("arm.urdf.xacro", &urdf(J1));
+    let r = run(&["extract", xacro.to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("xacro arm.urdf.xacro") || r.stderr.contains("expand it first"));
+    check_bad(
+        &urdf(""),
+        &["--base", "a", "--tip", "a"],
+        &["no revolute or prismatic joint"],
+    );
+}
