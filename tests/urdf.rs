@@ -15,6 +15,7 @@ const ROBOTS: &[(&str, Option<&str>)] = &[
     ("scara", None),
     ("tilted", None),
     ("rounded", None),
+    ("iiwa14", None),
 ];
 
 fn extract_json(name: &str, tip: Option<&str>, extra: &[&str]) -> dhx_formats::DhDocument {

@@ -54,7 +54,18 @@ CHAINS = [
     ("solo_description/robots/solo12.urdf", None, "FL_FOOT"),
     ("anymal_c_simple_description/urdf/anymal.urdf", None, "LF_FOOT"),
     ("go2_description/urdf/go2.urdf", None, "FL_foot"),
+    # dhx's own bundled robots, checked by the same independent implementations
+    ("repo:assets/robots/puma560.urdf", None, None),
+    ("repo:assets/robots/kuka_kr5_arc.urdf", None, None),
+    ("repo:assets/robots/ur5.urdf", None, None),
+    ("repo:assets/robots/ur5_gripper.urdf", None, "finger_left"),
+    ("repo:assets/robots/scara.urdf", None, None),
+    ("repo:assets/robots/tilted.urdf", None, None),
+    ("repo:assets/robots/rounded.urdf", None, None),
+    ("repo:assets/robots/iiwa14.urdf", None, None),
 ]
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def robots_dir():
@@ -148,7 +159,7 @@ def run_dhx(dhx, path, base, tip, fmt, extra=()):
 
 
 def check(dhx, root, rel, base, tip, convention):
-    path = root / rel
+    path = REPO / rel[5:] if rel.startswith("repo:") else root / rel
     doc = json.loads(run_dhx(dhx, path, base, tip, "json", ["--convention", convention]))
     model = pin.buildModelFromUrdf(str(path))
     data = model.createData()
