@@ -8,6 +8,10 @@
 //! feet of the common normal, the intersection point, or the normal through a chosen point of a
 //! parallel pair.
 //!
+//! The fits of [`fit_plane`], [`fit_line`] and [`fit_circle`] (algebraic start, geometric
+//! least-squares refinement with the parameters' covariance) turn measured or tessellated
+//! points into these lines: a circle's axis is a joint axis.
+//!
 //! Everything is `f64` and unit-free: lengths are in whatever unit the caller's points are in
 //! (dhx uses metres). No I/O happens here.
 //!
@@ -25,12 +29,17 @@
 
 mod dual;
 mod error;
+mod fit;
 mod line;
 mod line_pair;
 mod tolerance;
 
 pub use dual::{Dual, DualVector};
 pub use error::GeomError;
+pub use fit::{
+    Circle, FitError, FittedLine, Plane, circle_through, fit_circle, fit_line, fit_plane,
+    refine_circle,
+};
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};
 pub use tolerance::Tolerance;

@@ -1,0 +1,445 @@
+//! Least-squares fits of points: planes, lines, and circles in space.
+//!
+//! A circle is fitted in two steps: an algebraic fit in the best plane of the points (fast,
+//! closed form, biased for short arcs and noisy points), then a full geometric least-squares
+//! refinement (Levenberg–Marquardt over centre, normal and radius, minimising the true 3D
+//! distances of the points from the circle). The refinement also gives the covariance of the
+//! parameters, from which the uncertainty of the circle's axis follows.
+
+use nalgebra::{Matrix3, Matrix6, Point3, SymmetricEigen, Vector3, Vector6};
+use thiserror::Error;
+
+/// Why points could not be fitted.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FitError {
+    /// Fewer points than the shape needs.
+    #[error("{found} points are too few: a {shape} needs at least {needed}")]
+    TooFewPoints {
+        /// The shape.
+        shape: &'static str,
+        /// Points needed.
+        needed: usize,
+        /// Points given.
+        found: usize,
+    },
+    /// The points do not determine the shape (all equal, collinear, …).
+    #[error("the points do not determine a {shape}: {why}")]
+    Degenerate {
+        /// The shape.
+        shape: &'static str,
+        /// Why.
+        why: &'static str,
+    },
+}
+
+/// A fitted plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plane {
+    /// The centroid of the points (on the plane).
+    pub point: Point3<f64>,
+    /// Unit normal (sense arbitrary).
+    pub normal: Vector3<f64>,
+    /// RMS distance of the points from the plane.
+    pub rms: f64,
+}
+
+/// A fitted line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FittedLine {
+    /// The centroid of the points (on the line).
+    pub point: Point3<f64>,
+    /// Unit direction (sense arbitrary).
+    pub direction: Vector3<f64>,
+    /// RMS distance of the points from the line.
+    pub rms: f64,
+}
+
+/// A fitted circle in space, with the uncertainty of its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    /// Centre.
+    pub center: Point3<f64>,
+    /// Unit normal of its plane: the circle's axis direction (sense arbitrary).
+    pub normal: Vector3<f64>,
+    /// Radius.
+    pub radius: f64,
+    /// RMS 3D distance of the points from the circle.
+    pub rms: f64,
+    /// Standard uncertainty (rad) of the axis direction.
+    pub sigma_direction: f64,
+    /// Standard uncertainty of the centre across the axis (the axis' position).
+    pub sigma_position: f64,
+    /// Standard uncertainty of the radius.
+    pub sigma_radius: f64,
+}
+
+impl Circle {
+    /// The 3D distance of `p` from the circle.
+    pub fn distance(&self, p: &Point3<f64>) -> f64 {
+        let d = p - self.center;
+        let h = d.dot(&self.normal);
+        let rho = (d - self.normal * h).norm();
+        h.hypot(rho - self.radius)
+    }
+}
+
+fn centroid(points: &[Point3<f64>]) -> Point3<f64> {
+    let sum = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords);
+    Point3::from(sum / points.len() as f64)
+}
+
+/// Eigen-decomposition of the points' scatter about their centroid, eigenvalues ascending.
+fn scatter(points: &[Point3<f64>]) -> (Point3<f64>, [f64; 3], [Vector3<f64>; 3]) {
+    let c = centroid(points);
+    let mut m = Matrix3::zeros();
+    for p in points {
+        let d = p - c;
+        m += d * d.transpose();
+    }
+    let eig = SymmetricEigen::new(m);
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let vals = idx.map(|i| eig.eigenvalues[i].max(0.0));
+    let vecs = idx.map(|i| eig.eigenvectors.column(i).into_owned());
+    (c, vals, vecs)
+}
+
+/// The least-squares plane of `points` (at least 3, not collinear).
+///
+/// # Errors
+/// Too few points, or points that are (numerically) collinear.
+pub fn fit_plane(points: &[Point3<f64>]) -> Result<Plane, FitError> {
+    if points.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            shape: "plane",
+            needed: 3,
+            found: points.len(),
+        });
+    }
+    let (c, vals, vecs) = scatter(points);
+    if vals[1] <= 1e-24 * vals[2].max(f64::MIN_POSITIVE) || vals[2] == 0.0 {
+        return Err(FitError::Degenerate {
+            shape: "plane",
+            why: "they are collinear or all equal",
+        });
+    }
+    Ok(Plane {
+        point: c,
+        normal: vecs[0].normalize(),
+        rms: (vals[0] / points.len() as f64).sqrt(),
+    })
+}
+
+/// The least-squares line of `points` (at least 2, not all equal).
+///
+/// # Errors
+/// Too few points, or all points equal.
+pub fn fit_line(points: &[Point3<f64>]) -> Result<FittedLine, FitError> {
+    if points.len() < 2 {
+        return Err(FitError::TooFewPoints {
+            shape: "line",
+            needed: 2,
+            found: points.len(),
+        });
+    }
+    let (c, vals, vecs) = scatter(points);
+    if vals[2] == 0.0 {
+        return Err(FitError::Degenerate {
+            shape: "line",
+            why: "they are all equal",
+        });
+    }
+    Ok(FittedLine {
+        point: c,
+        direction: vecs[2].normalize(),
+        rms: ((vals[0] + vals[1]) / points.len() as f64).sqrt(),
+    })
+}
+
+/// The circle through three points, or `None` when they are (nearly) collinear.
+pub fn circle_through(
+    a: &Point3<f64>,
+    b: &Point3<f64>,
+    c: &Point3<f64>,
+) -> Option<(Point3<f64>, Vector3<f64>, f64)> {
+    let (u, v) = (b - a, c - a);
+    let n = u.cross(&v);
+    let nn = n.norm_squared();
+    if nn <= 1e-24 * u.norm_squared() * v.norm_squared() || nn == 0.0 {
+        return None;
+    }
+    // centre = a + (|u|² v × n + |v|² n × u) / (2 |n|²)
+    let center = a + (v.cross(&n) * u.norm_squared() + n.cross(&u) * v.norm_squared()) / (2.0 * nn);
+    Some((center, n / nn.sqrt(), (center - a).norm()))
+}
+
+/// Two unit vectors completing `n` (unit) to a right-handed basis.
+fn basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = n.cross(&helper).normalize();
+    (e1, n.cross(&e1))
+}
+
+/// Circle residuals `[h, ρ − r]` of every point and their Jacobian (rows of 6: centre,
+/// tilt of the normal along e1, e2, radius).
+fn normal_equations(
+    points: &[Point3<f64>],
+    c: &Point3<f64>,
+    n: &Vector3<f64>,
+    r: f64,
+) -> (Matrix6<f64>, Vector6<f64>, f64) {
+    let (e1, e2) = basis(n);
+    let mut jtj = Matrix6::zeros();
+    let mut jtr = Vector6::zeros();
+    let mut cost = 0.0;
+    for p in points {
+        let d = p - c;
+        let h = d.dot(n);
+        let w = d - n * h;
+        let rho = w.norm();
+        let wh = if rho > 0.0 { w / rho } else { e1 };
+        let jh = Vector6::new(-n.x, -n.y, -n.z, d.dot(&e1), d.dot(&e2), 0.0);
+        let jr = Vector6::new(
+            -wh.x,
+            -wh.y,
+            -wh.z,
+            -h * wh.dot(&e1),
+            -h * wh.dot(&e2),
+            -1.0,
+        );
+        let (rh, rr) = (h, rho - r);
+        jtj += jh * jh.transpose() + jr * jr.transpose();
+        jtr += jh * rh + jr * rr;
+        cost += rh * rh + rr * rr;
+    }
+    (jtj, jtr, cost)
+}
+
+fn circle_cost(points: &[Point3<f64>], c: &Point3<f64>, n: &Vector3<f64>, r: f64) -> f64 {
+    points
+        .iter()
+        .map(|p| {
+            let d = p - c;
+            let h = d.dot(n);
+            let rho = (d - n * h).norm();
+            h * h + (rho - r) * (rho - r)
+        })
+        .sum()
+}
+
+/// Geometric least-squares circle from a starting guess (Levenberg–Marquardt).
+///
+/// # Errors
+/// Too few points (a circle needs 3).
+pub fn refine_circle(
+    points: &[Point3<f64>],
+    center: Point3<f64>,
+    normal: Vector3<f64>,
+    radius: f64,
+) -> Result<Circle, FitError> {
+    let m = points.len();
+    if m < 3 {
+        return Err(FitError::TooFewPoints {
+            shape: "circle",
+            needed: 3,
+            found: m,
+        });
+    }
+    let (mut c, mut n, mut r) = (center, normal.normalize(), radius);
+    let (mut jtj, mut jtr, mut cost) = normal_equations(points, &c, &n, r);
+    let mut lambda = 1e-3;
+    for _ in 0..200 {
+        let mut a = jtj;
+        for i in 0..6 {
+            a[(i, i)] += lambda * jtj[(i, i)].max(1e-30);
+        }
+        let Some(step) = a.cholesky().map(|ch| ch.solve(&(-jtr))) else {
+            lambda *= 10.0;
+            continue;
+        };
+        let (e1, e2) = basis(&n);
+        let c2 = c + Vector3::new(step[0], step[1], step[2]);
+        let n2 = (n + e1 * step[3] + e2 * step[4]).normalize();
+        let r2 = r + step[5];
+        let cost2 = circle_cost(points, &c2, &n2, r2);
+        if cost2 <= cost {
+            let small = step.norm() <= 1e-15 * (1.0 + r.abs() + c.coords.norm());
+            (c, n, r) = (c2, n2, r2);
+            (jtj, jtr, cost) = normal_equations(points, &c, &n, r);
+            lambda = (lambda / 3.0).max(1e-12);
+            if small || cost2 >= cost * (1.0 - 1e-15) && step.norm() < 1e-12 * (1.0 + r) {
+                break;
+            }
+        } else {
+            lambda *= 4.0;
+            if lambda > 1e12 {
+                break;
+            }
+        }
+    }
+    let dof = (2 * m).saturating_sub(6).max(1) as f64;
+    let s2 = cost / dof;
+    let cov = jtj
+        .try_inverse()
+        .unwrap_or_else(|| Matrix6::from_element(f64::INFINITY));
+    let p = Matrix3::identity() - n * n.transpose();
+    let cc = cov.fixed_view::<3, 3>(0, 0).into_owned();
+    let sigma_position = (s2 * (p * cc * p).trace()).max(0.0).sqrt();
+    let sigma_direction = (s2 * (cov[(3, 3)] + cov[(4, 4)])).max(0.0).sqrt();
+    let sigma_radius = (s2 * cov[(5, 5)]).max(0.0).sqrt();
+    Ok(Circle {
+        center: c,
+        normal: n,
+        radius: r.abs(),
+        rms: (cost / m as f64).sqrt(),
+        sigma_direction,
+        sigma_position,
+        sigma_radius,
+    })
+}
+
+/// Fits a circle to points in space: plane, algebraic circle in the plane (Kåsa), then the
+/// geometric refinement of [`refine_circle`].
+///
+/// # Errors
+/// Fewer than 3 points; points that are collinear or all equal.
+///
+/// ```
+/// use dhx_geom::fit_circle;
+/// use nalgebra::Point3;
+/// // 40 degrees of a circle of radius 0.5 about the z axis, at height 1
+/// let pts: Vec<_> = (0..9).map(|k| {
+///     let t = (k as f64 * 5.0_f64).to_radians();
+///     Point3::new(0.5 * t.cos(), 0.5 * t.sin(), 1.0)
+/// }).collect();
+/// let c = fit_circle(&pts).unwrap();
+/// assert!((c.radius - 0.5).abs() < 1e-12 && c.normal.z.abs() > 1.0 - 1e-12);
+/// ```
+pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
+    if points.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            shape: "circle",
+            needed: 3,
+            found: points.len(),
+        });
+    }
+    let plane = fit_plane(points).map_err(|_| FitError::Degenerate {
+        shape: "circle",
+        why: "they are collinear or all equal",
+    })?;
+    let (e1, e2) = basis(&plane.normal);
+    // Kåsa: u² + v² + A u + B v + C = 0 in least squares, on coordinates scaled to O(1).
+    let scale = points
+        .iter()
+        .map(|p| (p - plane.point).norm())
+        .fold(0.0, f64::max);
+    let mut ata = Matrix3::zeros();
+    let mut atb = Vector3::zeros();
+    for p in points {
+        let d = (p - plane.point) / scale;
+        let (u, v) = (d.dot(&e1), d.dot(&e2));
+        let row = Vector3::new(u, v, 1.0);
+        ata += row * row.transpose();
+        atb += row * -(u * u + v * v);
+    }
+    let sol = ata.lu().solve(&atb).ok_or(FitError::Degenerate {
+        shape: "circle",
+        why: "the algebraic fit is singular",
+    })?;
+    let (cu, cv) = (-sol[0] / 2.0, -sol[1] / 2.0);
+    let r2 = cu * cu + cv * cv - sol[2];
+    if r2.is_nan() || r2 <= 0.0 {
+        return Err(FitError::Degenerate {
+            shape: "circle",
+            why: "no real circle fits",
+        });
+    }
+    let center = plane.point + (e1 * cu + e2 * cv) * scale;
+    refine_circle(points, center, plane.normal, r2.sqrt() * scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn arc(
+        center: Point3<f64>,
+        n: Vector3<f64>,
+        r: f64,
+        from: f64,
+        span: f64,
+        k: usize,
+    ) -> Vec<Point3<f64>> {
+        let n = n.normalize();
+        let (e1, e2) = basis(&n);
+        (0..k)
+            .map(|i| {
+                let t = from + span * i as f64 / (k - 1) as f64;
+                center + (e1 * t.cos() + e2 * t.sin()) * r
+            })
+            .collect()
+    }
+
+    proptest! {
+        /// Exact arcs of any orientation, position and span ≥ 10° give the circle back.
+        #[test]
+        fn exact_arcs_are_recovered(
+            c in prop::array::uniform3(-2.0..2.0f64), n in prop::array::uniform3(-1.0..1.0f64),
+            r in 0.01..1.5f64, from in -3.0..3.0f64, span in 0.17..6.2f64, k in 3usize..60,
+        ) {
+            let n = Vector3::from(n);
+            prop_assume!(n.norm() > 0.1);
+            let pts = arc(Point3::from(c), n, r, from, span, k);
+            let fit = fit_circle(&pts).unwrap();
+            let scale = 1.0 + Vector3::from(c).norm();
+            prop_assert!((fit.center - Point3::from(c)).norm() < 1e-9 * scale / span.min(1.0));
+            prop_assert!(fit.normal.cross(&n.normalize()).norm() < 1e-9 / span.min(1.0));
+            prop_assert!((fit.radius - r).abs() < 1e-9 * scale);
+        }
+
+        #[test]
+        fn circle_through_three_points(c in prop::array::uniform3(-2.0..2.0f64), r in 0.1..2.0f64) {
+            let pts = arc(Point3::from(c), Vector3::new(0.3, -0.2, 0.9), r, 0.1, 2.0, 3);
+            let (center, _, radius) = circle_through(&pts[0], &pts[1], &pts[2]).unwrap();
+            prop_assert!((center - Point3::from(c)).norm() < 1e-9);
+            prop_assert!((radius - r).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn degenerate_points_are_refused() {
+        let line: Vec<_> = (0..5).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+        assert!(matches!(
+            fit_circle(&line),
+            Err(FitError::Degenerate { .. })
+        ));
+        assert!(matches!(
+            fit_circle(&line[..2]),
+            Err(FitError::TooFewPoints { found: 2, .. })
+        ));
+        let l = fit_line(&line).unwrap();
+        assert!(l.direction.x.abs() > 1.0 - 1e-12 && l.rms < 1e-15);
+    }
+
+    #[test]
+    fn uncertainty_grows_as_the_arc_shrinks() {
+        // deterministic "noise": a fixed zig-zag of 1e-5 off the circle
+        let noisy = |span: f64| {
+            let mut pts = arc(Point3::origin(), Vector3::z(), 0.5, 0.0, span, 41);
+            for (i, p) in pts.iter_mut().enumerate() {
+                p.z += if i % 2 == 0 { 1e-5 } else { -1e-5 };
+                p.x += if i % 3 == 0 { 1e-5 } else { -0.5e-5 };
+            }
+            fit_circle(&pts).unwrap()
+        };
+        let (long, short) = (noisy(3.0), noisy(0.35));
+        assert!(short.sigma_direction > 3.0 * long.sigma_direction);
+        assert!(short.sigma_position > 3.0 * long.sigma_position);
+    }
+}

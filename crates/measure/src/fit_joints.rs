@@ -1,0 +1,428 @@
+//! From traced points to joint axes: a robust geometric fit per joint, the axis sense from
+//! the commanded values, uncertainties, and the home position of the target as tool point.
+
+use crate::MeasureError;
+use crate::read_traces::{TraceJoint, TracePoint, Traces};
+use dhx_extract::{JointAxis, JointKind, RobotAxes, Tool};
+use dhx_geom::{Circle, FittedLine, circle_through, fit_circle, fit_line, refine_circle};
+use nalgebra::{Point3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Options of the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasureConfig {
+    /// Joints (names as in the file, or `J<k>` / `<k>` for numbered ones) that are prismatic.
+    pub prismatic: Vec<String>,
+    /// Arcs spanning less than this (rad) get a warning with the axis uncertainty. Default 45°.
+    pub short_arc: f64,
+    /// Seed of the robust step's random samples (fixed: results are reproducible).
+    pub seed: u64,
+}
+
+impl Default for MeasureConfig {
+    fn default() -> Self {
+        Self {
+            prismatic: Vec::new(),
+            short_arc: 45f64.to_radians(),
+            seed: 0x0d4c_7ace,
+        }
+    }
+}
+
+/// What the fit of one joint found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointFit {
+    /// The joint.
+    pub name: String,
+    /// Revolute (circle) or prismatic (line).
+    pub kind: JointKind,
+    /// Points used.
+    pub points: usize,
+    /// File lines of the points rejected as outliers.
+    pub rejected_lines: Vec<u64>,
+    /// Radius of the traced circle (m); `None` for prismatic joints.
+    pub radius: Option<f64>,
+    /// RMS distance of the used points from the fitted circle or line (m).
+    pub rms: f64,
+    /// The motion traced: arc angle (rad) or travel (m).
+    pub span: f64,
+    /// Standard uncertainty of the axis direction (rad).
+    pub sigma_direction: f64,
+    /// Standard uncertainty of the axis position across the axis (m).
+    pub sigma_position: f64,
+    /// Measured motion over commanded motion (1 for a controller whose q is right), when
+    /// the file has `q`.
+    pub q_ratio: Option<f64>,
+}
+
+/// Joint axes measured from traces.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    /// The axes (device frame, metres) and the home target position as tool point.
+    pub axes: RobotAxes,
+    /// One fit per joint.
+    pub fits: Vec<JointFit>,
+    /// Short arcs, rejected points, disagreeing q, assumed home positions.
+    pub warnings: Vec<String>,
+}
+
+/// Points farther than this many standard deviations from the fit are outliers: for a
+/// residual of two Gaussian components (across the circle's plane and radially) 99.9% of
+/// good points lie within √χ²₂(0.999) = 3.72 σ.
+const OUTLIER_SIGMAS: f64 = 3.72;
+
+/// Median of χ²₂, to turn a median squared distance into σ².
+const MEDIAN_CHI2_2: f64 = 1.386_294_361_119_890_6;
+
+/// LMedS, then refit and re-flag: the circle of the points, robust to a minority of
+/// outliers. Returns the circle and which points it kept.
+fn robust_circle(
+    points: &[Point3<f64>],
+    rng: &mut ChaCha8Rng,
+) -> Result<(Circle, Vec<bool>), String> {
+    let m = points.len();
+    let fit = |pts: &[Point3<f64>]| fit_circle(pts).map_err(|e| e.to_string());
+    if m < 7 {
+        return Ok((fit(points)?, vec![true; m]));
+    }
+    let mut best: Option<(f64, Point3<f64>, Vector3<f64>, f64)> = None;
+    let mut d2 = vec![0.0; m];
+    for _ in 0..400 {
+        let (a, b, c) = (
+            rng.random_range(0..m),
+            rng.random_range(0..m),
+            rng.random_range(0..m),
+        );
+        if a == b || b == c || a == c {
+            continue;
+        }
+        let Some((center, normal, radius)) = circle_through(&points[a], &points[b], &points[c])
+        else {
+            continue;
+        };
+        for (d, p) in d2.iter_mut().zip(points) {
+            let v = p - center;
+            let h = v.dot(&normal);
+            let rho = (v - normal * h).norm();
+            *d = h * h + (rho - radius) * (rho - radius);
+        }
+        let mut sorted = d2.clone();
+        sorted.sort_by(f64::total_cmp);
+        let med = sorted[m / 2];
+        if best.is_none_or(|b| med < b.0) {
+            best = Some((med, center, normal, radius));
+        }
+    }
+    let Some((med, center, normal, radius)) = best else {
+        return Ok((fit(points)?, vec![true; m]));
+    };
+    let floor = 1e-12 * (1.0 + center.coords.norm() + radius);
+    let sigma = (med / MEDIAN_CHI2_2).sqrt();
+    let seed = Circle {
+        center,
+        normal,
+        radius,
+        rms: sigma,
+        sigma_direction: 0.0,
+        sigma_position: 0.0,
+        sigma_radius: 0.0,
+    };
+    let mut keep: Vec<bool> = points
+        .iter()
+        .map(|p| seed.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
+        .collect();
+    let mut circle = seed;
+    for _ in 0..5 {
+        let used: Vec<Point3<f64>> = points
+            .iter()
+            .zip(&keep)
+            .filter(|k| *k.1)
+            .map(|k| *k.0)
+            .collect();
+        if used.len() < 3 {
+            return Err(format!(
+                "only {} of {m} points agree on one circle",
+                used.len()
+            ));
+        }
+        circle = refine_circle(&used, circle.center, circle.normal, circle.radius)
+            .map_err(|e| e.to_string())?;
+        let n = used.len() as f64;
+        let sigma = circle.rms * (2.0 * n / (2.0 * n - 6.0).max(1.0)).sqrt() / 2f64.sqrt();
+        let next: Vec<bool> = points
+            .iter()
+            .map(|p| circle.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
+            .collect();
+        if next == keep {
+            break;
+        }
+        keep = next;
+    }
+    Ok((circle, keep))
+}
+
+/// Iterative rejection for lines (σ from the RMS of the kept points).
+fn robust_line(points: &[Point3<f64>]) -> Result<(FittedLine, Vec<bool>), String> {
+    let mut keep = vec![true; points.len()];
+    let mut line = fit_line(points).map_err(|e| e.to_string())?;
+    for _ in 0..5 {
+        let floor = 1e-12 * (1.0 + line.point.coords.norm());
+        let next: Vec<bool> = points
+            .iter()
+            .map(|p| {
+                let d = (p - line.point).cross(&line.direction).norm();
+                d <= (OUTLIER_SIGMAS * line.rms / 2f64.sqrt()).max(floor)
+            })
+            .collect();
+        if next == keep {
+            break;
+        }
+        keep = next;
+        let used: Vec<Point3<f64>> = points
+            .iter()
+            .zip(&keep)
+            .filter(|k| *k.1)
+            .map(|k| *k.0)
+            .collect();
+        line = fit_line(&used).map_err(|e| e.to_string())?;
+    }
+    Ok((line, keep))
+}
+
+fn basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = n.cross(&helper).normalize();
+    (e1, n.cross(&e1))
+}
+
+fn is_prismatic(cfg: &MeasureConfig, name: &str, index: usize) -> bool {
+    cfg.prismatic.iter().any(|p| {
+        p == name || p.parse::<usize>().ok() == Some(index + 1) || *p == format!("J{}", index + 1)
+    })
+}
+
+/// The points in the order of increasing motion: by q when every point has one, else as
+/// the rows come.
+fn ordered(points: &[(TracePoint, bool)]) -> Vec<TracePoint> {
+    let mut used: Vec<TracePoint> = points.iter().filter(|p| p.1).map(|p| p.0).collect();
+    if used.iter().all(|p| p.q.is_some()) {
+        used.sort_by(|a, b| a.q.unwrap_or(0.0).total_cmp(&b.q.unwrap_or(0.0)));
+    }
+    used
+}
+
+fn fit_joint(
+    joint: &TraceJoint,
+    index: usize,
+    cfg: &MeasureConfig,
+    rng: &mut ChaCha8Rng,
+    warnings: &mut Vec<String>,
+) -> Result<(JointAxis, JointFit), MeasureError> {
+    let name = &joint.name;
+    let err = |why: String| MeasureError::Joint {
+        joint: name.clone(),
+        why,
+    };
+    let m = joint.points.len();
+    let prismatic = is_prismatic(cfg, name, index);
+    let needed = if prismatic { 2 } else { 3 };
+    if m < needed {
+        return Err(err(format!(
+            "{m} point(s) are too few: a {} joint needs at least {needed}",
+            if prismatic { "prismatic" } else { "revolute" }
+        )));
+    }
+    let pts: Vec<Point3<f64>> = joint.points.iter().map(|p| p.point).collect();
+    let has_q = joint.points.iter().all(|p| p.q.is_some());
+    let (axis, fit) = if prismatic {
+        let (line, keep) = robust_line(&pts).map_err(err)?;
+        let tagged: Vec<(TracePoint, bool)> = joint
+            .points
+            .iter()
+            .copied()
+            .zip(keep.iter().copied())
+            .collect();
+        let seq = ordered(&tagged);
+        let (first, last) = (seq[0], seq[seq.len() - 1]);
+        let travel = (last.point - first.point).dot(&line.direction);
+        let dir = if travel < 0.0 {
+            -line.direction
+        } else {
+            line.direction
+        };
+        let span = travel.abs();
+        let q_ratio = match (has_q, first.q, last.q) {
+            (true, Some(a), Some(b)) if b > a => Some(span / (b - a)),
+            _ => None,
+        };
+        let n = seq.len() as f64;
+        let sigma_direction = if span > 0.0 {
+            line.rms * (12.0 / n).sqrt() / span
+        } else {
+            f64::INFINITY
+        };
+        (
+            JointAxis::prismatic(name.clone(), Some(line.point), dir),
+            JointFit {
+                name: name.clone(),
+                kind: JointKind::Prismatic,
+                points: seq.len(),
+                rejected_lines: rejected(&tagged),
+                radius: None,
+                rms: line.rms,
+                span,
+                sigma_direction,
+                sigma_position: line.rms / n.sqrt(),
+                q_ratio,
+            },
+        )
+    } else {
+        let (circle, keep) = robust_circle(&pts, rng).map_err(err)?;
+        let tagged: Vec<(TracePoint, bool)> = joint
+            .points
+            .iter()
+            .copied()
+            .zip(keep.iter().copied())
+            .collect();
+        if circle.radius <= (10.0 * circle.rms).max(1e-9) {
+            return Err(err(format!(
+                "the traced circle has radius {:.3e} m: the target lies on this joint's axis; fix it off every axis",
+                circle.radius
+            )));
+        }
+        let seq = ordered(&tagged);
+        let (e1, e2) = basis(&circle.normal);
+        let angle = |p: &Point3<f64>| {
+            let d = p - circle.center;
+            d.dot(&e2).atan2(d.dot(&e1))
+        };
+        let mut sweep = 0.0;
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        for w in seq.windows(2) {
+            let mut step = angle(&w[1].point) - angle(&w[0].point);
+            step = (step + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+            sweep += step;
+            lo = lo.min(sweep);
+            hi = hi.max(sweep);
+        }
+        let normal = if sweep < 0.0 {
+            -circle.normal
+        } else {
+            circle.normal
+        };
+        let span = hi - lo;
+        let q_ratio = match (
+            has_q,
+            seq.first().and_then(|p| p.q),
+            seq.last().and_then(|p| p.q),
+        ) {
+            (true, Some(a), Some(b)) if b > a => Some(sweep.abs() / (b - a)),
+            _ => None,
+        };
+        if span < cfg.short_arc {
+            warnings.push(format!(
+                "joint {name}: the arc spans only {:.1} deg, so its axis is uncertain by {:.2e} rad in direction and {:.2e} m in position (1 sigma); trace a longer arc",
+                span.to_degrees(),
+                circle.sigma_direction,
+                circle.sigma_position
+            ));
+        }
+        (
+            JointAxis::revolute(name.clone(), circle.center, normal),
+            JointFit {
+                name: name.clone(),
+                kind: JointKind::Revolute,
+                points: seq.len(),
+                rejected_lines: rejected(&tagged),
+                radius: Some(circle.radius),
+                rms: circle.rms,
+                span,
+                sigma_direction: circle.sigma_direction,
+                sigma_position: circle.sigma_position,
+                q_ratio,
+            },
+        )
+    };
+    if !fit.rejected_lines.is_empty() {
+        warnings.push(format!(
+            "joint {name}: {} point(s) rejected as outliers (file lines {})",
+            fit.rejected_lines.len(),
+            fit.rejected_lines
+                .iter()
+                .map(u64::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    if let Some(r) = fit.q_ratio
+        && (r - 1.0).abs() > 0.05
+    {
+        warnings.push(format!(
+            "joint {name}: the measured motion is {r:.4} times the commanded one: check the unit of q (rad for revolute, m for prismatic) or the joint's gearing"
+        ));
+    }
+    Ok((axis, fit))
+}
+
+fn rejected(tagged: &[(TracePoint, bool)]) -> Vec<u64> {
+    tagged.iter().filter(|t| !t.1).map(|t| t.0.line).collect()
+}
+
+/// Fits every joint's axis and finds the target's home position (the tool point).
+///
+/// Axis sense: rotation (or travel) with increasing q — or, without q, along the rows — is
+/// positive about (along) the direction, so the DH sign matches the controller.
+///
+/// # Errors
+/// A joint with too few points, collinear points, a target on its axis, or a `--prismatic`
+/// name that is not a joint.
+pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured, MeasureError> {
+    for p in &cfg.prismatic {
+        let known = traces.joints.iter().enumerate().any(|(i, j)| {
+            *p == j.name || p.parse::<usize>().ok() == Some(i + 1) || *p == format!("J{}", i + 1)
+        });
+        if !known {
+            return Err(MeasureError::UnknownJoint(p.clone()));
+        }
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let mut warnings = Vec::new();
+    let mut axes = Vec::new();
+    let mut fits = Vec::new();
+    for (i, joint) in traces.joints.iter().enumerate() {
+        let (axis, fit) = fit_joint(joint, i, cfg, &mut rng, &mut warnings)?;
+        axes.push(axis);
+        fits.push(fit);
+    }
+    // The target at the home pose: rows with q = 0 (every joint starts from home), averaged;
+    // without q, the first row of the first joint.
+    let home: Vec<Point3<f64>> = traces
+        .joints
+        .iter()
+        .flat_map(|j| j.points.iter())
+        .filter(|p| p.q.is_some_and(|q| q.abs() <= 1e-12))
+        .map(|p| p.point)
+        .collect();
+    let tool = if home.is_empty() {
+        warnings.push(
+            "no row has q = 0: the first row of the first joint is taken as the target's home position".into(),
+        );
+        traces.joints[0].points[0].point
+    } else {
+        Point3::from(home.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / home.len() as f64)
+    };
+    Ok(Measured {
+        axes: RobotAxes {
+            axes,
+            tool: Tool::Point(tool),
+        },
+        fits,
+        warnings,
+    })
+}
