@@ -46,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             robot["source"].as_str().unwrap_or("unknown source"),
             table.rows.len() + 1
         );
-        let out = dhx_formats::write_axes(Some(name), Some(&about), &table.axes());
+        let out = dhx_formats::write_axes(Some(name), Some(&about), &table.axes(), &[]);
         let path = format!("{root}/assets/axes/{name}.axes.json");
         std::fs::write(&path, out)?;
         println!("wrote {path}");

@@ -17,6 +17,19 @@ pub enum Command {
     Extract(ExtractArgs),
     /// Show a URDF's tree of links and joints, with the tips a chain can end at.
     Chains(ChainsArgs),
+    /// Write the joint axes of a URDF, traces CSV or axes file as an axes JSON file.
+    Axes(AxesArgs),
+}
+
+#[derive(Args)]
+pub struct AxesArgs {
+    /// The input: a URDF, a traces CSV or an axes JSON file.
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -44,9 +57,12 @@ pub struct SourceArgs {
     /// With --snap: the largest length (m) that is rounded to zero.
     #[arg(long, value_name = "M", default_value_t = 1e-6, value_parser = non_negative)]
     pub snap_length: f64,
-    /// Axes files: override the input's length unit.
+    /// Axes files and traces: the input's length unit (traces: when the header gives none).
     #[arg(long, value_enum)]
     pub units: Option<InputUnitArg>,
+    /// Traces: the joints that are prismatic (names, or 1-based numbers), comma-separated.
+    #[arg(long, value_name = "J,...", value_delimiter = ',')]
+    pub prismatic: Vec<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -99,8 +115,12 @@ pub enum XRuleArg {
 
 #[derive(Args)]
 pub struct ExtractArgs {
-    /// The input: a URDF (.urdf) or an axes JSON file (.json, docs/formats.md).
+    /// The input: a URDF (.urdf), measured traces (.csv) or an axes JSON file (.json).
     pub input: PathBuf,
+    /// Compare the table with this nominal DH table (JSON): every parameter's deviation and
+    /// the target position error between the two robots.
+    #[arg(long, value_name = "DH.json")]
+    pub nominal: Option<PathBuf>,
     #[command(flatten)]
     pub source: SourceArgs,
     /// The DH convention of the table.

@@ -44,6 +44,37 @@ fn failed(shown: &str, x: Box<Extraction>) -> (Extraction, Option<Failure>) {
     (*x, Some(Failure::verification(anyhow!(msg))))
 }
 
+/// Joint positions at which a measured and a nominal robot are compared.
+const NOMINAL_SAMPLES: usize = 200;
+
+fn nominal(path: &std::path::Path, x: &Extraction) -> Result<dhx_formats::NominalEntry, Failure> {
+    let shown = path.display().to_string();
+    let text = source::read_text(path)?;
+    let bad = |e: &dyn std::fmt::Display| Failure::input(anyhow!("{shown}: {e}"));
+    let doc = dhx_formats::read_dh(&text).map_err(|e| bad(&e))?;
+    let table = doc.table().map_err(|e| bad(&e))?;
+    let c = dhx_extract::compare_tables(&x.table, &table, NOMINAL_SAMPLES, x.scale)
+        .map_err(|e| bad(&e))?;
+    Ok(dhx_formats::NominalEntry {
+        source: shown,
+        deviations: c
+            .rows
+            .iter()
+            .map(|r| dhx_formats::DeviationEntry {
+                name: r.name.clone(),
+                theta: r.theta,
+                d: r.d,
+                a: r.a,
+                alpha: r.alpha,
+            })
+            .collect(),
+        position_max: c.position_max,
+        position_rms: c.position_rms,
+        samples: c.samples,
+        target: [c.target.x, c.target.y, c.target.z],
+    })
+}
+
 pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     let cfg = config(a);
     let shown = a.input.display().to_string();
@@ -63,6 +94,25 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     let mut dh = DhDocument::new(&loaded.robot, &shown, &extraction);
     dh.warnings.extend(loaded.notes.iter().cloned());
     dh.snap = loaded.snap.clone();
+    dh.measurement = loaded.measurement.as_ref().map(|fits| {
+        fits.iter()
+            .map(|f| dhx_formats::MeasurementEntry {
+                name: f.name.clone(),
+                kind: f.kind.as_str().into(),
+                points: f.points,
+                rejected_lines: f.rejected_lines.clone(),
+                radius: f.radius,
+                rms: f.rms,
+                span: f.span,
+                sigma_direction: f.sigma_direction,
+                sigma_position: f.sigma_position,
+                q_ratio: f.q_ratio,
+            })
+            .collect()
+    });
+    if let Some(path) = &a.nominal {
+        dh.nominal = Some(nominal(path, &extraction)?);
+    }
     dh.chain = loaded.chain.as_ref().map(|c| dhx_formats::ChainEntry {
         base: c.base.clone(),
         tip: c.tip.clone(),

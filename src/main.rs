@@ -5,6 +5,7 @@
 //! 3 bad input (the file names the element), 4 the table failed its own verification.
 
 mod args;
+mod axes_cmd;
 mod chains_cmd;
 mod extract_cmd;
 mod output;
@@ -53,5 +54,6 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
     match cli.command {
         args::Command::Extract(a) => extract_cmd::run(&a),
         args::Command::Chains(a) => chains_cmd::run(&a),
+        args::Command::Axes(a) => axes_cmd::run(&a),
     }
 }

@@ -23,12 +23,15 @@ pub struct Loaded {
     pub notes: Vec<String>,
     /// What `--snap` did.
     pub snap: Option<SnapEntry>,
+    /// Traces: the fit of each joint.
+    pub measurement: Option<Vec<dhx_measure::JointFit>>,
 }
 
 /// The input kinds dhx reads.
 enum Kind {
     Axes,
     Urdf,
+    Traces,
 }
 
 fn kind(path: &Path, text: &str) -> Option<Kind> {
@@ -39,6 +42,7 @@ fn kind(path: &Path, text: &str) -> Option<Kind> {
     match ext.as_str() {
         "json" => Some(Kind::Axes),
         "urdf" | "xacro" | "xml" => Some(Kind::Urdf),
+        "csv" => Some(Kind::Traces),
         _ if text.trim_start().starts_with('<') => Some(Kind::Urdf),
         _ if text.trim_start().starts_with('{') => Some(Kind::Axes),
         _ => None,
@@ -58,30 +62,61 @@ fn file_stem(path: &Path) -> String {
     stem.strip_suffix(".axes").unwrap_or(&stem).to_string()
 }
 
+fn units(a: &SourceArgs) -> Option<f64> {
+    a.units.map(|u| match u {
+        InputUnitArg::M => 1.0,
+        InputUnitArg::Mm => 1e-3,
+        InputUnitArg::Cm => 1e-2,
+        InputUnitArg::In => 0.0254,
+    })
+}
+
+fn only_urdf(a: &SourceArgs, shown: &str) -> Result<(), Failure> {
+    if a.base.is_some() || a.tip.is_some() || a.snap {
+        return Err(Failure::input(anyhow!(
+            "{shown}: --base, --tip and --snap apply to URDF input"
+        )));
+    }
+    Ok(())
+}
+
 pub fn load(path: &Path, a: &SourceArgs) -> Result<Loaded, Failure> {
     let shown = path.display().to_string();
     let text = read_text(path)?;
     let bad = |e: &dyn std::fmt::Display| Failure::input(anyhow!("{shown}: {e}"));
     match kind(path, &text) {
         Some(Kind::Axes) => {
-            if a.base.is_some() || a.tip.is_some() || a.snap {
+            only_urdf(a, &shown)?;
+            if !a.prismatic.is_empty() {
                 return Err(Failure::input(anyhow!(
-                    "{shown}: --base, --tip and --snap apply to URDF input, not to an axes file"
+                    "{shown}: --prismatic applies to traces; an axes file gives each axis' type"
                 )));
             }
-            let units = a.units.map(|u| match u {
-                InputUnitArg::M => 1.0,
-                InputUnitArg::Mm => 1e-3,
-                InputUnitArg::Cm => 1e-2,
-                InputUnitArg::In => 0.0254,
-            });
-            let doc = dhx_formats::read_axes(&text, units).map_err(|e| bad(&e))?;
+            let doc = dhx_formats::read_axes(&text, units(a)).map_err(|e| bad(&e))?;
             Ok(Loaded {
                 robot: doc.robot.unwrap_or_else(|| file_stem(path)),
                 axes: doc.axes,
                 chain: None,
                 notes: Vec::new(),
                 snap: None,
+                measurement: None,
+            })
+        }
+        Some(Kind::Traces) => {
+            only_urdf(a, &shown)?;
+            let traces = dhx_measure::read_traces(&text, units(a)).map_err(|e| bad(&e))?;
+            let cfg = dhx_measure::MeasureConfig {
+                prismatic: a.prismatic.clone(),
+                ..dhx_measure::MeasureConfig::default()
+            };
+            let m = dhx_measure::axes_from_traces(&traces, &cfg).map_err(|e| bad(&e))?;
+            Ok(Loaded {
+                robot: file_stem(path),
+                axes: m.axes,
+                chain: None,
+                notes: m.warnings,
+                snap: None,
+                measurement: Some(m.fits),
             })
         }
         Some(Kind::Urdf) => {
@@ -119,16 +154,22 @@ pub fn load(path: &Path, a: &SourceArgs) -> Result<Loaded, Failure> {
             } else {
                 model.name().to_string()
             };
+            if !a.prismatic.is_empty() {
+                return Err(Failure::input(anyhow!(
+                    "{shown}: --prismatic applies to traces; a URDF gives each joint's type"
+                )));
+            }
             Ok(Loaded {
                 robot,
                 axes: chain.axes(),
                 chain: Some(chain),
                 notes,
                 snap,
+                measurement: None,
             })
         }
         None => Err(Failure::input(anyhow!(
-            "{shown}: not a file dhx reads: give an axes JSON file (.json) or a URDF (.urdf)"
+            "{shown}: not a file dhx reads: give a URDF (.urdf), measured traces (.csv) or an axes JSON file (.json)"
         ))),
     }
 }

@@ -34,6 +34,7 @@
 
 mod axes;
 mod choice;
+mod compare;
 mod config;
 mod error;
 mod extraction;
@@ -46,6 +47,7 @@ mod verify;
 
 pub use axes::{JointAxis, JointKind, RobotAxes, Tool};
 pub use choice::Choice;
+pub use compare::{RowDeviation, TableComparison, compare_tables};
 pub use config::{Config, Convention, NearParallel, ToleranceConfig, XRule};
 pub use error::ExtractError;
 pub use extraction::{Extraction, Warning, WarningKind, extract, model_size};

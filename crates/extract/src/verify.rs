@@ -100,7 +100,12 @@ pub type JointRange = (JointKind, Option<(f64, f64)>);
 
 /// Fills `q` with a random joint position: within the joint's limits where it has finite
 /// ones, else a full turn (revolute) or ±half the model size (prismatic).
-fn sample_joints(rng: &mut SplitMix64, joints: &[JointRange], scale: f64, q: &mut [f64]) {
+pub(crate) fn sample_joints(
+    rng: &mut SplitMix64,
+    joints: &[JointRange],
+    scale: f64,
+    q: &mut [f64],
+) {
     for (qi, (kind, limits)) in q.iter_mut().zip(joints) {
         *qi = match (limits, kind) {
             (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() && lo < hi => {

@@ -31,7 +31,20 @@ struct AxisEntry {
     #[serde(default)]
     direction: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fit_rms: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     evidence: Option<u64>,
+}
+
+/// Optional per-axis diagnostics of an axes file (`radius`, `fit_rms`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisDiagnostics {
+    /// Radius of the circle the axis was fitted from (m).
+    pub radius: Option<f64>,
+    /// RMS distance of the fitted points from it (m).
+    pub fit_rms: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -168,8 +181,14 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
     })
 }
 
-/// Writes an axes file (metres). `about` documents where the values come from.
-pub fn write_axes(robot: Option<&str>, about: Option<&str>, axes: &RobotAxes) -> String {
+/// Writes an axes file (metres). `about` documents where the values come from;
+/// `diagnostics` (one per axis, or empty) adds `radius` and `fit_rms`.
+pub fn write_axes(
+    robot: Option<&str>,
+    about: Option<&str>,
+    axes: &RobotAxes,
+    diagnostics: &[AxisDiagnostics],
+) -> String {
     let file = AxesFile {
         dhx: FORMAT_VERSION.into(),
         robot: robot.map(str::to_string),
@@ -178,8 +197,11 @@ pub fn write_axes(robot: Option<&str>, about: Option<&str>, axes: &RobotAxes) ->
         axes: axes
             .axes
             .iter()
-            .map(|a| AxisEntry {
+            .enumerate()
+            .map(|(i, a)| AxisEntry {
                 name: Some(a.name.clone()),
+                radius: diagnostics.get(i).and_then(|d| d.radius),
+                fit_rms: diagnostics.get(i).and_then(|d| d.fit_rms),
                 kind: Some(a.kind.as_str().into()),
                 point: a.point.map(|p| p.coords.iter().map(|v| v + 0.0).collect()),
                 direction: Some(a.direction.normalize().iter().map(|v| v + 0.0).collect()),
@@ -257,7 +279,7 @@ mod tests {
             "tool_point": [1, 2, 3]}"#;
         let doc = read_axes(text, None).unwrap();
         assert_eq!(doc.axes.axes[1].point, None);
-        let again = read_axes(&write_axes(None, None, &doc.axes), None).unwrap();
+        let again = read_axes(&write_axes(None, None, &doc.axes, &[]), None).unwrap();
         assert_eq!(again.axes.axes[0].point, doc.axes.axes[0].point);
         assert_eq!(again.axes.axes[0].direction, Vector3::z());
         assert_eq!(again.axes.tool, doc.axes.tool);

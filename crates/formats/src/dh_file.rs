@@ -148,6 +148,72 @@ pub struct DhDocument {
     /// For tree sources (URDF): the chain's base and tip links.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chain: Option<ChainEntry>,
+    /// For measured traces: the fit of each joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<Vec<MeasurementEntry>>,
+    /// With `--nominal`: the table against the nominal one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<NominalEntry>,
+}
+
+/// One joint's fit from measured traces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeasurementEntry {
+    /// The joint.
+    pub name: String,
+    /// `"revolute"` (circle fit) or `"prismatic"` (line fit).
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Points used.
+    pub points: usize,
+    /// File lines of the rows rejected as outliers.
+    pub rejected_lines: Vec<u64>,
+    /// Circle radius (m), revolute joints only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// RMS distance of the used points from the fit (m).
+    pub rms: f64,
+    /// Arc angle (rad) or travel (m) traced.
+    pub span: f64,
+    /// Standard uncertainty of the axis direction (rad).
+    pub sigma_direction: f64,
+    /// Standard uncertainty of the axis position (m).
+    pub sigma_position: f64,
+    /// Measured over commanded motion, when the file has q.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q_ratio: Option<f64>,
+}
+
+/// One row measured minus nominal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DeviationEntry {
+    /// The joint.
+    pub name: String,
+    /// Δθ (rad).
+    pub theta: f64,
+    /// Δd (m).
+    pub d: f64,
+    /// Δa (m).
+    pub a: f64,
+    /// Δα (rad).
+    pub alpha: f64,
+}
+
+/// `"nominal"`: the measured table against a nominal table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NominalEntry {
+    /// The nominal table's file.
+    pub source: String,
+    /// Row by row, measured minus nominal.
+    pub deviations: Vec<DeviationEntry>,
+    /// Largest distance between the robots' target positions after registration (m).
+    pub position_max: f64,
+    /// RMS of that distance (m).
+    pub position_rms: f64,
+    /// Joint positions compared.
+    pub samples: usize,
+    /// The target in the nominal tip frame, as registered (m).
+    pub target: [f64; 3],
 }
 
 /// `"chain"`: which part of a tree the table describes.
@@ -180,6 +246,8 @@ impl DhDocument {
             choices: x.choice_texts(),
             snap: None,
             chain: None,
+            measurement: None,
+            nominal: None,
         }
     }
 

@@ -17,8 +17,11 @@ mod matrix;
 mod python;
 mod render;
 
-pub use axes_file::{AxesDocument, read_axes, write_axes};
-pub use dh_file::{ChainEntry, DhDocument, JointEntry, SnapEntry, VerificationEntry, read_dh};
+pub use axes_file::{AxesDocument, AxisDiagnostics, read_axes, write_axes};
+pub use dh_file::{
+    ChainEntry, DeviationEntry, DhDocument, JointEntry, MeasurementEntry, NominalEntry, SnapEntry,
+    VerificationEntry, read_dh,
+};
 pub use error::FormatError;
 pub use python::render_python;
 pub use render::{LengthUnit, OutputFormat, render};

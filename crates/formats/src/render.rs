@@ -236,6 +236,12 @@ fn table(doc: &DhDocument, unit: LengthUnit) -> String {
     let _ = writeln!(out, "\nbase: {}", pose_text(&doc.base, unit));
     let _ = writeln!(out, "tool: {}", pose_text(&doc.tool, unit));
     let _ = writeln!(out, "verification: {}", verification_text(doc));
+    if let Some(m) = &doc.measurement {
+        out += &measurement_text(m, unit);
+    }
+    if let Some(n) = &doc.nominal {
+        out += &nominal_text(n, unit);
+    }
     if !doc.warnings.is_empty() {
         out += "\nwarnings:\n";
         for w in &doc.warnings {
@@ -248,6 +254,76 @@ fn table(doc: &DhDocument, unit: LengthUnit) -> String {
             let _ = writeln!(out, "  - {c}");
         }
     }
+    out
+}
+
+fn measurement_text(m: &[crate::MeasurementEntry], unit: LengthUnit) -> String {
+    let (f, u) = (unit.factor(), unit.name());
+    let mut out = format!(
+        "\nmeasured axes (1 sigma):\n  {:<10} {:>6} {:>9} {:>12} {:>12} {:>14} {:>14} {:>8}\n",
+        "joint",
+        "points",
+        "rejected",
+        format!("radius ({u})"),
+        format!("rms ({u})"),
+        "sigma dir (rad)",
+        format!("sigma pos ({u})"),
+        "span"
+    );
+    for j in m {
+        let span = if j.kind == "prismatic" {
+            format!("{} {u}", fixed(j.span * f, 3))
+        } else {
+            format!("{} deg", fixed(j.span.to_degrees(), 1))
+        };
+        let _ = writeln!(
+            out,
+            "  {:<10} {:>6} {:>9} {:>12} {:>12} {:>14.3e} {:>14} {:>8}",
+            j.name,
+            j.points,
+            j.rejected_lines.len(),
+            j.radius
+                .map(|r| fixed(r * f, 4))
+                .unwrap_or_else(|| "-".into()),
+            format!("{:.2e}", j.rms * f),
+            j.sigma_direction,
+            format!("{:.2e}", j.sigma_position * f),
+            span
+        );
+    }
+    out
+}
+
+fn nominal_text(n: &crate::NominalEntry, unit: LengthUnit) -> String {
+    let (f, u) = (unit.factor(), unit.name());
+    let mut out = format!(
+        "\nagainst the nominal table {} (measured - nominal):\n  {:<10} {:>12} {:>12} {:>12} {:>12}\n",
+        n.source,
+        "joint",
+        "theta (deg)",
+        format!("d ({u})"),
+        format!("a ({u})"),
+        "alpha (deg)"
+    );
+    for d in &n.deviations {
+        let _ = writeln!(
+            out,
+            "  {:<10} {:>12} {:>12} {:>12} {:>12}",
+            d.name,
+            fixed(d.theta.to_degrees(), 4),
+            fixed(d.d * f, unit.decimals()),
+            fixed(d.a * f, unit.decimals()),
+            fixed(d.alpha.to_degrees(), 4)
+        );
+    }
+    out += "  (the first and last rows also hold the placement of the base and tool frames, which a\n  measurement and a nominal table do not share)\n";
+    let _ = writeln!(
+        out,
+        "  target position error after registering the two robots: max {} {u}, RMS {} {u} over {} poses",
+        fixed(n.position_max * f, unit.decimals()),
+        fixed(n.position_rms * f, unit.decimals()),
+        n.samples
+    );
     out
 }
 

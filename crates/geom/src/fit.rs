@@ -363,10 +363,47 @@ pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
     refine_circle(points, center, plane.normal, r2.sqrt() * scale)
 }
 
+/// The rigid motion `(R, t)` that best maps `from` onto `to` (least squares of
+/// `|R a + t − b|`, Kabsch's method), or `None` for fewer than 3 pairs or unequal lengths.
+/// Point sets that are collinear leave the rotation about their line free; it is then the
+/// smallest rotation that fits.
+pub fn register_points(
+    from: &[Point3<f64>],
+    to: &[Point3<f64>],
+) -> Option<(nalgebra::Rotation3<f64>, Vector3<f64>)> {
+    if from.len() != to.len() || from.len() < 3 {
+        return None;
+    }
+    let (ca, cb) = (centroid(from), centroid(to));
+    let mut h = Matrix3::zeros();
+    for (a, b) in from.iter().zip(to) {
+        h += (a - ca) * (b - cb).transpose();
+    }
+    let svd = h.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = (v_t.transpose() * u.transpose()).determinant().signum();
+    let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, if d == 0.0 { 1.0 } else { d }));
+    let r = nalgebra::Rotation3::from_matrix_unchecked(v_t.transpose() * fix * u.transpose());
+    let t = cb.coords - r * ca.coords;
+    Some((r, t))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn registration_recovers_a_rigid_motion() {
+        let a: Vec<Point3<f64>> = (0..10)
+            .map(|i| Point3::new((i as f64).sin(), (i as f64 * 0.7).cos(), i as f64 * 0.1))
+            .collect();
+        let r = nalgebra::Rotation3::from_scaled_axis(Vector3::new(0.3, -1.2, 0.5));
+        let t = Vector3::new(1.0, -2.0, 0.5);
+        let b: Vec<Point3<f64>> = a.iter().map(|p| r * p + t).collect();
+        let (r2, t2) = register_points(&a, &b).unwrap();
+        assert!((r2.matrix() - r.matrix()).norm() < 1e-12 && (t2 - t).norm() < 1e-12);
+    }
 
     fn arc(
         center: Point3<f64>,

@@ -1,0 +1,33 @@
+//! `dhx axes`: the joint axes of any input, as an axes JSON file.
+
+use crate::args::AxesArgs;
+use crate::{Failure, output, source};
+use dhx_formats::AxisDiagnostics;
+
+pub fn run(a: &AxesArgs) -> Result<(), Failure> {
+    let loaded = source::load(&a.input, &a.source)?;
+    let diagnostics: Vec<AxisDiagnostics> = loaded
+        .measurement
+        .iter()
+        .flatten()
+        .map(|f| AxisDiagnostics {
+            radius: f.radius,
+            fit_rms: Some(f.rms),
+        })
+        .collect();
+    for w in &loaded.notes {
+        eprintln!("dhx: warning: {w}");
+    }
+    let about = format!("joint axes of {}, written by dhx axes", a.input.display());
+    let text = dhx_formats::write_axes(
+        Some(&loaded.robot),
+        Some(&about),
+        &loaded.axes,
+        &diagnostics,
+    );
+    match &a.output {
+        Some(file) => output::write_atomic(file, &text)?,
+        None => output::print(&text)?,
+    }
+    Ok(())
+}
