@@ -105,6 +105,18 @@ pub enum InputUnitArg {
     In,
 }
 
+impl InputUnitArg {
+    /// Metres per unit.
+    pub fn metres(self) -> f64 {
+        match self {
+            InputUnitArg::M => 1.0,
+            InputUnitArg::Mm => 1e-3,
+            InputUnitArg::Cm => 1e-2,
+            InputUnitArg::In => 0.0254,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 pub enum XRuleArg {
     /// Home joint angles in (-90, 90] deg; a may be negative (matches most published tables).

@@ -1,11 +1,12 @@
 //! `dhx axes`: the joint axes of any input, as an axes JSON file.
 
 use crate::args::AxesArgs;
-use crate::{Failure, output, source};
+use crate::extract_cmd::{input_failure, source_options};
+use crate::{Failure, output};
 use dhx_formats::AxisDiagnostics;
 
 pub fn run(a: &AxesArgs) -> Result<(), Failure> {
-    let loaded = source::load(&a.input, &a.source)?;
+    let loaded = dhx_pipeline::load(&a.input, &source_options(&a.source)).map_err(input_failure)?;
     let diagnostics: Vec<AxisDiagnostics> = loaded
         .measurement
         .iter()

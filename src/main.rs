@@ -9,7 +9,6 @@ mod axes_cmd;
 mod chains_cmd;
 mod extract_cmd;
 mod output;
-mod source;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -1,0 +1,139 @@
+//! From axes to the verified document every output is rendered from.
+
+use crate::PipelineError;
+use crate::input::{Loaded, SOURCE_SAMPLES, SourceOptions, load, read_text};
+use dhx_extract::{Config, ExtractError, Extraction};
+use dhx_formats::{ChainEntry, DeviationEntry, DhDocument, MeasurementEntry, NominalEntry};
+use std::path::Path;
+
+/// Joint positions at which a measured and a nominal robot are compared.
+pub const NOMINAL_SAMPLES: usize = 200;
+
+/// A verified extraction of one file.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// What was read.
+    pub loaded: Loaded,
+    /// The engine's result.
+    pub extraction: Extraction,
+    /// The document of every output.
+    pub document: DhDocument,
+}
+
+fn measurement(fits: &[dhx_measure::JointFit]) -> Vec<MeasurementEntry> {
+    fits.iter()
+        .map(|f| MeasurementEntry {
+            name: f.name.clone(),
+            kind: f.kind.as_str().into(),
+            points: f.points,
+            rejected_lines: f.rejected_lines.clone(),
+            radius: f.radius,
+            rms: f.rms,
+            span: f.span,
+            sigma_direction: f.sigma_direction,
+            sigma_position: f.sigma_position,
+            q_ratio: f.q_ratio,
+        })
+        .collect()
+}
+
+/// The measured (or extracted) table against a nominal DH table file.
+///
+/// # Errors
+/// The nominal file cannot be read, is not a DH table, or does not match the table.
+pub fn compare_nominal(path: &Path, x: &Extraction) -> Result<NominalEntry, PipelineError> {
+    let file = path.display().to_string();
+    let text = read_text(path)?;
+    let fmt = |source| PipelineError::Format {
+        file: file.clone(),
+        source,
+    };
+    let table = dhx_formats::read_dh(&text)
+        .and_then(|d| d.table())
+        .map_err(fmt)?;
+    let c = dhx_extract::compare_tables(&x.table, &table, NOMINAL_SAMPLES, x.scale).map_err(
+        |source| PipelineError::Extract {
+            file: file.clone(),
+            source,
+        },
+    )?;
+    Ok(NominalEntry {
+        source: file,
+        deviations: c
+            .rows
+            .iter()
+            .map(|r| DeviationEntry {
+                name: r.name.clone(),
+                theta: r.theta,
+                d: r.d,
+                a: r.a,
+                alpha: r.alpha,
+            })
+            .collect(),
+        position_max: c.position_max,
+        position_rms: c.position_rms,
+        samples: c.samples,
+        target: [c.target.x, c.target.y, c.target.z],
+    })
+}
+
+/// Extracts the DH table of loaded axes, verifies it (against the URDF chain too), and builds
+/// its document.
+///
+/// # Errors
+/// Axes the engine refuses, or [`PipelineError::Verification`] (with the outcome) when the
+/// table does not reproduce its source.
+pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineError> {
+    let file = loaded.file.clone();
+    let engine = |source| PipelineError::Extract {
+        file: file.clone(),
+        source,
+    };
+    let (extraction, failed) = match dhx_extract::extract(&loaded.axes, cfg) {
+        Ok(x) => (x, false),
+        Err(ExtractError::VerificationFailed(x)) => (*x, true),
+        Err(e) => return Err(engine(e)),
+    };
+    let (extraction, failed) = match (&loaded.chain, failed) {
+        (Some(chain), false) => match extraction.check_source(&|q| chain.fk(q), SOURCE_SAMPLES) {
+            Ok(x) => (x, false),
+            Err(ExtractError::VerificationFailed(x)) => (*x, true),
+            Err(e) => return Err(engine(e)),
+        },
+        (_, failed) => (extraction, failed),
+    };
+    let mut document = DhDocument::new(&loaded.robot, &loaded.file, &extraction);
+    document.warnings.extend(loaded.notes.iter().cloned());
+    document.snap = loaded.snap.clone();
+    document.chain = loaded.chain.as_ref().map(|c| ChainEntry {
+        base: c.base.clone(),
+        tip: c.tip.clone(),
+    });
+    document.measurement = loaded.measurement.as_deref().map(measurement);
+    let outcome = Outcome {
+        loaded,
+        extraction,
+        document,
+    };
+    if failed {
+        Err(PipelineError::Verification {
+            file,
+            summary: outcome.extraction.verification.summary(),
+            outcome: Box::new(outcome),
+        })
+    } else {
+        Ok(outcome)
+    }
+}
+
+/// [`load`] then [`extract_loaded`]: one file to a verified document.
+///
+/// # Errors
+/// As [`load`] and [`extract_loaded`].
+pub fn extract_file(
+    path: &Path,
+    o: &SourceOptions,
+    cfg: &Config,
+) -> Result<Outcome, PipelineError> {
+    extract_loaded(load(path, o)?, cfg)
+}

@@ -1,0 +1,83 @@
+use crate::Outcome;
+use thiserror::Error;
+
+/// Why a file gave no verified DH table. Every message starts with the file.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum PipelineError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Not a kind of file dhx reads.
+    #[error(
+        "{file}: not a file dhx reads: give a URDF (.urdf), measured traces (.csv) or an axes JSON file (.json)"
+    )]
+    UnknownKind {
+        /// The file.
+        file: String,
+    },
+    /// An option that does not apply to this kind of input.
+    #[error("{file}: {why}")]
+    Options {
+        /// The file.
+        file: String,
+        /// Which option and why.
+        why: String,
+    },
+    /// A bad axes file or DH table.
+    #[error("{file}: {source}")]
+    Format {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        source: dhx_formats::FormatError,
+    },
+    /// A bad URDF.
+    #[error("{file}: {source}")]
+    Urdf {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        source: dhx_cad::UrdfError,
+    },
+    /// Bad traces.
+    #[error("{file}: {source}")]
+    Traces {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        source: dhx_measure::MeasureError,
+    },
+    /// Axes the engine refuses.
+    #[error("{file}: {source}")]
+    Extract {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        source: dhx_extract::ExtractError,
+    },
+    /// The table does not reproduce its source; the outcome is attached to be shown.
+    #[error(
+        "{file}: the DH table does not reproduce its source: {summary}; the axes are numerically degenerate for DH here (often nearly parallel axes): raise --angular-tol to treat them as parallel, or use --hayati"
+    )]
+    Verification {
+        /// The file.
+        file: String,
+        /// The verification's summary.
+        summary: String,
+        /// The table and its report.
+        outcome: Box<Outcome>,
+    },
+}
+
+impl PipelineError {
+    /// Whether the input itself is at fault (rather than the verification).
+    pub fn is_input(&self) -> bool {
+        !matches!(self, PipelineError::Verification { .. })
+    }
+}

@@ -1,0 +1,203 @@
+//! Reading an input file into the engine's axes, whatever its kind.
+
+use crate::PipelineError;
+use dhx_cad::Chain;
+use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
+use dhx_formats::SnapEntry;
+use std::path::Path;
+
+/// Joint positions compared between a URDF and its DH table (besides the home pose).
+pub const SOURCE_SAMPLES: usize = 100;
+
+/// How an input is read (each option applies to some kinds only).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SourceOptions {
+    /// URDF: the chain's base link.
+    pub base: Option<String>,
+    /// URDF: the chain's tip link.
+    pub tip: Option<String>,
+    /// URDF: round rpy, axes and lengths (angle rad, length m).
+    pub snap: Option<(f64, f64)>,
+    /// Axes files and traces: metres per file unit.
+    pub units: Option<f64>,
+    /// Traces: the prismatic joints.
+    pub prismatic: Vec<String>,
+}
+
+/// An input, read.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The file as shown in messages.
+    pub file: String,
+    /// The robot's name.
+    pub robot: String,
+    /// The joint axes at the home pose.
+    pub axes: RobotAxes,
+    /// The URDF chain the axes came from (after `--snap`), to verify the table against.
+    pub chain: Option<Chain>,
+    /// Warnings the source itself gives (mimic joints, snapping, outliers).
+    pub notes: Vec<String>,
+    /// What `--snap` did.
+    pub snap: Option<SnapEntry>,
+    /// Traces: the fit of each joint.
+    pub measurement: Option<Vec<dhx_measure::JointFit>>,
+}
+
+/// The input kinds dhx reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    /// An axes JSON file.
+    Axes,
+    /// A URDF.
+    Urdf,
+    /// A measured-traces CSV.
+    Traces,
+}
+
+/// The kind of `path` from its name, else from how `text` starts.
+pub fn input_kind(path: &Path, text: &str) -> Option<InputKind> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "json" => Some(InputKind::Axes),
+        "urdf" | "xacro" | "xml" => Some(InputKind::Urdf),
+        "csv" => Some(InputKind::Traces),
+        _ if text.trim_start().starts_with('<') => Some(InputKind::Urdf),
+        _ if text.trim_start().starts_with('{') => Some(InputKind::Axes),
+        _ => None,
+    }
+}
+
+/// Reads a whole file, naming it in the error.
+///
+/// # Errors
+/// [`PipelineError::Read`].
+pub fn read_text(path: &Path) -> Result<String, PipelineError> {
+    std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
+        file: path.display().to_string(),
+        source,
+    })
+}
+
+fn file_stem(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    stem.strip_suffix(".axes").unwrap_or(&stem).to_string()
+}
+
+/// Reads `path` into joint axes.
+///
+/// # Errors
+/// The file cannot be read or is not a kind dhx reads, an option does not apply to it, or the
+/// file is bad (each error names the file and the element).
+pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
+    let file = path.display().to_string();
+    let text = read_text(path)?;
+    let options = |why: &str| PipelineError::Options {
+        file: file.clone(),
+        why: why.to_string(),
+    };
+    let kind =
+        input_kind(path, &text).ok_or_else(|| PipelineError::UnknownKind { file: file.clone() })?;
+    if kind != InputKind::Urdf && (o.base.is_some() || o.tip.is_some() || o.snap.is_some()) {
+        return Err(options("--base, --tip and --snap apply to URDF input"));
+    }
+    if kind != InputKind::Traces && !o.prismatic.is_empty() {
+        return Err(options(
+            "--prismatic applies to traces; this input gives each joint's type",
+        ));
+    }
+    match kind {
+        InputKind::Axes => {
+            let doc =
+                dhx_formats::read_axes(&text, o.units).map_err(|source| PipelineError::Format {
+                    file: file.clone(),
+                    source,
+                })?;
+            Ok(Loaded {
+                robot: doc.robot.unwrap_or_else(|| file_stem(path)),
+                file,
+                axes: doc.axes,
+                chain: None,
+                notes: Vec::new(),
+                snap: None,
+                measurement: None,
+            })
+        }
+        InputKind::Traces => {
+            let traces_err = |source| PipelineError::Traces {
+                file: file.clone(),
+                source,
+            };
+            let traces = dhx_measure::read_traces(&text, o.units).map_err(traces_err)?;
+            let cfg = dhx_measure::MeasureConfig {
+                prismatic: o.prismatic.clone(),
+                ..dhx_measure::MeasureConfig::default()
+            };
+            let m = dhx_measure::axes_from_traces(&traces, &cfg).map_err(traces_err)?;
+            Ok(Loaded {
+                robot: file_stem(path),
+                file,
+                axes: m.axes,
+                chain: None,
+                notes: m.warnings,
+                snap: None,
+                measurement: Some(m.fits),
+            })
+        }
+        InputKind::Urdf => {
+            let urdf_err = |source| PipelineError::Urdf {
+                file: file.clone(),
+                source,
+            };
+            let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
+            let chain = dhx_cad::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
+                .map_err(urdf_err)?;
+            let mut notes = chain.mimic_notes();
+            let (chain, snap) = match o.snap {
+                Some((angle, length)) => {
+                    let (snapped, changed) = chain.snapped(angle, length);
+                    let axes = chain.axes();
+                    let ranges: Vec<JointRange> =
+                        axes.axes.iter().map(|x| (x.kind, x.limits)).collect();
+                    let d = compare_fk(
+                        &ranges,
+                        &|q| chain.fk(q),
+                        &|q| snapped.fk(q),
+                        SOURCE_SAMPLES,
+                        model_size(&axes),
+                    );
+                    notes.push(format!(
+                        "--snap rounded {changed} numbers of the URDF; against the file as written the tip moves by up to {:.3e} m and {:.3e} rad",
+                        d.position, d.rotation
+                    ));
+                    let entry = SnapEntry {
+                        changed,
+                        position_change: d.position,
+                        rotation_change: d.rotation,
+                    };
+                    (snapped, Some(entry))
+                }
+                None => (chain, None),
+            };
+            let robot = if model.name().is_empty() {
+                file_stem(path)
+            } else {
+                model.name().to_string()
+            };
+            Ok(Loaded {
+                file,
+                robot,
+                axes: chain.axes(),
+                chain: Some(chain),
+                notes,
+                snap,
+                measurement: None,
+            })
+        }
+    }
+}

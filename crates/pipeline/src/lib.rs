@@ -1,0 +1,15 @@
+//! The one path from an input file to a verified DH document, shared by `dhx extract`,
+//! `dhx axes` and `dhx batch`.
+//!
+//! [`load`] reads any input dhx knows (URDF through `dhx-cad`, measured traces through
+//! `dhx-measure`, axes files through `dhx-formats`) into joint axes; [`extract_loaded`] runs
+//! the engine, verifies the table against the source's own kinematics where it has any, and
+//! builds the [`DhDocument`](dhx_formats::DhDocument) every output is rendered from.
+
+mod document;
+mod error;
+mod input;
+
+pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
+pub use error::PipelineError;
+pub use input::{InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, read_text};
