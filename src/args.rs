@@ -19,6 +19,8 @@ pub enum Command {
     Chains(ChainsArgs),
     /// Write the joint axes of a URDF, traces CSV or axes file as an axes JSON file.
     Axes(AxesArgs),
+    /// Extract, verify and compare many robots at once, for CI.
+    Batch(BatchArgs),
 }
 
 #[derive(Args)]
@@ -135,9 +137,8 @@ pub struct ExtractArgs {
     pub nominal: Option<PathBuf>,
     #[command(flatten)]
     pub source: SourceArgs,
-    /// The DH convention of the table.
-    #[arg(long, value_enum, default_value = "standard")]
-    pub convention: ConventionArg,
+    #[command(flatten)]
+    pub engine: EngineArgs,
     /// The output format.
     #[arg(long, short = 'f', value_enum, default_value = "table")]
     pub format: FormatArg,
@@ -147,6 +148,14 @@ pub struct ExtractArgs {
     /// Length unit of the table and markdown output (machine formats are always metres).
     #[arg(long, value_enum, default_value = "m")]
     pub length_unit: LengthArg,
+}
+
+/// The DH engine's options.
+#[derive(Args)]
+pub struct EngineArgs {
+    /// The DH convention of the table.
+    #[arg(long, value_enum, default_value = "standard")]
+    pub convention: ConventionArg,
     /// Axes closer than this to parallel (rad) are treated as parallel.
     #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = non_negative)]
     pub angular_tol: f64,
@@ -170,6 +179,40 @@ pub struct ExtractArgs {
     pub samples: usize,
 }
 
+#[derive(Args)]
+pub struct BatchArgs {
+    /// Files or folders to search for robots (URDFs, traces CSVs, axes JSON files).
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Folder of expected DH tables: `<id>.dh.json` for the robot at `<id>` (its path under
+    /// the searched folder).
+    #[arg(long, value_name = "DIR")]
+    pub expect: Option<PathBuf>,
+    /// Write missing expected tables and refresh differing ones (each is reported).
+    #[arg(long, requires = "expect")]
+    pub update_expect: bool,
+    /// Largest length difference (m) that counts as equal.
+    #[arg(long, value_name = "M", default_value_t = 1e-9, value_parser = non_negative)]
+    pub tol_length: f64,
+    /// Largest angle difference (rad) that counts as equal.
+    #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = non_negative)]
+    pub tol_angle: f64,
+    /// Write the JSON report to FILE.
+    #[arg(long, value_name = "FILE.json")]
+    pub report: Option<PathBuf>,
+    /// Write a JUnit XML report to FILE.
+    #[arg(long, value_name = "FILE.xml")]
+    pub junit: Option<PathBuf>,
+    /// Worker threads (default: one per core).
+    #[arg(long, short = 'j', value_name = "N", default_value_t = 0)]
+    pub jobs: usize,
+    /// Run only shard I of N (1-based), for splitting a batch over CI jobs.
+    #[arg(long, value_name = "I/N", value_parser = shard)]
+    pub shard: Option<(usize, usize)>,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+}
+
 /// A tolerance: a finite number, zero or more.
 fn non_negative(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
@@ -178,4 +221,23 @@ fn non_negative(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be a finite number >= 0, got {s}"))
     }
+}
+
+/// `I/N` with 1 <= I <= N.
+fn shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("{s:?} is not I/N"))?;
+    let (i, n): (usize, usize) = (
+        i.trim()
+            .parse()
+            .map_err(|_| format!("{i:?} is not a number"))?,
+        n.trim()
+            .parse()
+            .map_err(|_| format!("{n:?} is not a number"))?,
+    );
+    if i == 0 || n == 0 || i > n {
+        return Err(format!("shard {i}/{n}: I must be between 1 and N"));
+    }
+    Ok((i, n))
 }

@@ -1,7 +1,9 @@
 //! `dhx extract`: one input to a rendered, verified DH table.
 
 use crate::Failure;
-use crate::args::{ConventionArg, ExtractArgs, FormatArg, LengthArg, SourceArgs, XRuleArg};
+use crate::args::{
+    ConventionArg, EngineArgs, ExtractArgs, FormatArg, LengthArg, SourceArgs, XRuleArg,
+};
 use crate::output;
 use anyhow::anyhow;
 use dhx_extract::{Config, Convention, NearParallel, ToleranceConfig, XRule};
@@ -9,7 +11,7 @@ use dhx_formats::{LengthUnit, OutputFormat};
 use dhx_pipeline::{Outcome, PipelineError, SourceOptions};
 
 /// The engine's options from the arguments (clap has checked the numbers).
-pub fn config(a: &ExtractArgs) -> Config {
+pub fn config(a: &EngineArgs) -> Config {
     Config {
         convention: match a.convention {
             ConventionArg::Standard => Convention::Standard,
@@ -51,7 +53,7 @@ pub fn input_failure(e: PipelineError) -> Failure {
 }
 
 pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
-    let cfg = config(a);
+    let cfg = config(&a.engine);
     let (mut outcome, failure): (Outcome, Option<Failure>) =
         match dhx_pipeline::extract_file(&a.input, &source_options(&a.source), &cfg) {
             Ok(o) => (o, None),

@@ -2,10 +2,12 @@
 //!
 //! The binary is glue: it parses arguments, calls the libraries and prints. Exit codes:
 //! 0 success, 1 an unexpected failure (e.g. the output cannot be written), 2 bad arguments,
-//! 3 bad input (the file names the element), 4 the table failed its own verification.
+//! 3 bad input (the file names the element), 4 the table failed its own verification,
+//! 5 a batch in which some robot failed or differs from its expectation.
 
 mod args;
 mod axes_cmd;
+mod batch_cmd;
 mod chains_cmd;
 mod extract_cmd;
 mod output;
@@ -27,6 +29,10 @@ impl Failure {
     /// Verification failed: exit code 4.
     pub fn verification(error: anyhow::Error) -> Self {
         Self { code: 4, error }
+    }
+    /// A batch in which some robot failed or differs: exit code 5.
+    pub fn batch(error: anyhow::Error) -> Self {
+        Self { code: 5, error }
     }
 }
 
@@ -54,5 +60,6 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
         args::Command::Extract(a) => extract_cmd::run(&a),
         args::Command::Chains(a) => chains_cmd::run(&a),
         args::Command::Axes(a) => axes_cmd::run(&a),
+        args::Command::Batch(a) => batch_cmd::run(&a),
     }
 }

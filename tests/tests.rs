@@ -1,6 +1,7 @@
 //! dhx's integration tests: the command as a user runs it, checked by independent routes
 //! (published tables, forward kinematics).
 
+mod batch;
 mod cli;
 mod harness;
 mod published;

@@ -1,0 +1,97 @@
+//! Finding the robots under the paths a user gives.
+
+use std::path::{Path, PathBuf};
+
+/// One robot found: its id (the path relative to the root it was found under, `/`-separated)
+/// and its file.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Found {
+    /// Stable id, used for expected files and reports.
+    pub id: String,
+    /// The file.
+    pub path: PathBuf,
+}
+
+/// Folders never searched: build output, dependencies, version control.
+const SKIP: &[&str] = &[
+    "target",
+    "node_modules",
+    ".git",
+    ".hg",
+    ".svn",
+    "__pycache__",
+];
+
+/// Whether a file is a robot dhx reads: a URDF, a traces CSV (its first data line names
+/// `joint`), or an axes JSON file (a `dhx` document with `axes`). DH tables and other JSON
+/// files are not robots.
+fn is_robot(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "urdf" => true,
+        "csv" => std::fs::read_to_string(path).is_ok_and(|t| {
+            t.lines()
+                .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+                .is_some_and(|h| h.to_ascii_lowercase().contains("joint"))
+        }),
+        "json" => std::fs::read_to_string(path).is_ok_and(|t| {
+            serde_json::from_str::<serde_json::Value>(&t).is_ok_and(|v| {
+                v.get("dhx").is_some() && v.get("axes").is_some_and(|a| a.is_array())
+            })
+        }),
+        _ => false,
+    }
+}
+
+fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    entries.sort();
+    for path in entries {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if path.is_dir() {
+            if !name.starts_with('.') && !SKIP.contains(&name.as_str()) {
+                walk(root, &path, out);
+            }
+        } else if is_robot(&path) {
+            let rel = path.strip_prefix(root).unwrap_or(&path);
+            let id = rel
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/");
+            out.push(Found { id, path });
+        }
+    }
+}
+
+/// Every robot under `paths` (folders searched recursively; files taken as given), sorted by
+/// id, each once. A file given directly has its file name as id.
+pub fn discover(paths: &[PathBuf]) -> Vec<Found> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            walk(p, p, &mut out);
+        } else {
+            let id = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            out.push(Found {
+                id,
+                path: p.clone(),
+            });
+        }
+    }
+    out.sort();
+    out.dedup_by(|a, b| a.path == b.path);
+    out
+}

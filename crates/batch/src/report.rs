@@ -1,0 +1,154 @@
+//! The batch report: JSON for programs, JUnit XML for CI systems to render.
+
+use crate::run::{RobotResult, Status};
+use serde::{Deserialize, Serialize};
+
+/// Counts of a batch.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub struct Summary {
+    /// Robots run.
+    pub total: usize,
+    /// Passed.
+    pub pass: usize,
+    /// Kinematics differ.
+    pub differs: usize,
+    /// Representation differs.
+    pub representation: usize,
+    /// Expected file missing.
+    pub missing: usize,
+    /// Expected file written.
+    pub updated: usize,
+    /// Bad input.
+    pub error: usize,
+    /// Failed verification.
+    pub unverified: usize,
+}
+
+/// The whole report (`--report FILE.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct BatchReport {
+    /// Format version, `"1"`.
+    pub dhx: String,
+    /// Counts.
+    pub summary: Summary,
+    /// Wall time of the batch (s).
+    pub seconds: f64,
+    /// One entry per robot, by id.
+    pub robots: Vec<RobotResult>,
+}
+
+impl BatchReport {
+    /// The report of `robots`, which took `seconds`.
+    pub fn new(robots: Vec<RobotResult>, seconds: f64) -> Self {
+        let mut s = Summary {
+            total: robots.len(),
+            ..Summary::default()
+        };
+        for r in &robots {
+            match r.status {
+                Status::Pass => s.pass += 1,
+                Status::Differs => s.differs += 1,
+                Status::Representation => s.representation += 1,
+                Status::Missing => s.missing += 1,
+                Status::Updated => s.updated += 1,
+                Status::Error => s.error += 1,
+                Status::Unverified => s.unverified += 1,
+            }
+        }
+        Self {
+            dhx: "1".into(),
+            summary: s,
+            seconds,
+            robots,
+        }
+    }
+
+    /// Whether any robot fails the job.
+    pub fn failed(&self) -> bool {
+        self.robots.iter().any(|r| r.status.fails())
+    }
+
+    /// The JSON report.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("plain data serialises");
+        s.push('\n');
+        s
+    }
+
+    /// The JUnit XML report: one test case per robot; differences are failures, bad input
+    /// and failed verification are errors.
+    pub fn to_junit(&self) -> String {
+        use quick_xml::Writer;
+        use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+        let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+        let s = &self.summary;
+        let failures = s.differs + s.representation + s.missing;
+        let errors = s.error + s.unverified;
+        let (tests, fails, errs, time) = (
+            s.total.to_string(),
+            failures.to_string(),
+            errors.to_string(),
+            format!("{:.3}", self.seconds),
+        );
+        let mut ok = w
+            .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+            .is_ok();
+        let mut suites = BytesStart::new("testsuites");
+        suites.push_attribute(("name", "dhx batch"));
+        let mut suite = BytesStart::new("testsuite");
+        suite.push_attribute(("name", "dhx"));
+        for (k, v) in [
+            ("tests", &tests),
+            ("failures", &fails),
+            ("errors", &errs),
+            ("time", &time),
+        ] {
+            suites.push_attribute((k, v.as_str()));
+            suite.push_attribute((k, v.as_str()));
+        }
+        ok &= w.write_event(Event::Start(suites)).is_ok();
+        ok &= w.write_event(Event::Start(suite)).is_ok();
+        for r in &self.robots {
+            let mut case = BytesStart::new("testcase");
+            let t = format!("{:.3}", r.milliseconds / 1e3);
+            case.push_attribute(("classname", "dhx"));
+            case.push_attribute(("name", r.id.as_str()));
+            case.push_attribute(("file", r.source.as_str()));
+            case.push_attribute(("time", t.as_str()));
+            let child = match r.status {
+                Status::Pass | Status::Updated => None,
+                Status::Differs | Status::Representation | Status::Missing => Some("failure"),
+                Status::Error | Status::Unverified => Some("error"),
+            };
+            match child {
+                None => ok &= w.write_event(Event::Empty(case)).is_ok(),
+                Some(tag) => {
+                    ok &= w.write_event(Event::Start(case)).is_ok();
+                    let status = serde_json::to_value(r.status)
+                        .ok()
+                        .and_then(|v| v.as_str().map(String::from))
+                        .unwrap_or_default();
+                    let mut f = BytesStart::new(tag);
+                    f.push_attribute(("type", status.as_str()));
+                    f.push_attribute(("message", r.message.as_str()));
+                    ok &= w.write_event(Event::Start(f)).is_ok();
+                    ok &= w
+                        .write_event(Event::Text(BytesText::new(&r.message)))
+                        .is_ok();
+                    ok &= w.write_event(Event::End(BytesEnd::new(tag))).is_ok();
+                    ok &= w.write_event(Event::End(BytesEnd::new("testcase"))).is_ok();
+                }
+            }
+        }
+        ok &= w
+            .write_event(Event::End(BytesEnd::new("testsuite")))
+            .is_ok();
+        ok &= w
+            .write_event(Event::End(BytesEnd::new("testsuites")))
+            .is_ok();
+        debug_assert!(ok, "writing XML to memory does not fail");
+        let mut s = String::from_utf8(w.into_inner()).expect("the writer writes UTF-8");
+        s.push('\n');
+        s
+    }
+}

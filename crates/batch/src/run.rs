@@ -1,0 +1,266 @@
+//! Running many robots in parallel, each independently: one bad file never stops the rest.
+
+use crate::diff::{Comparison, Tolerances, Verdict, compare};
+use crate::discover::Found;
+use dhx_extract::Config;
+use dhx_formats::{DhDocument, read_dh};
+use dhx_pipeline::{PipelineError, SourceOptions, extract_file};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What `dhx batch` does.
+#[derive(Debug, Clone)]
+pub struct BatchOptions {
+    /// The engine's options, the same for every robot.
+    pub config: Config,
+    /// Folder of expected DH documents (`<id>.dh.json`), if any.
+    pub expect: Option<PathBuf>,
+    /// Write or refresh the expected documents instead of failing on differences.
+    pub update_expect: bool,
+    /// Comparison tolerances.
+    pub tolerances: Tolerances,
+    /// Worker threads (0: one per core).
+    pub jobs: usize,
+}
+
+/// The result of one robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Extracted, verified, and equal to its expectation (or none was asked for).
+    Pass,
+    /// Parameters differ but the kinematics agree: another representation.
+    Representation,
+    /// The kinematics differ from the expectation.
+    Differs,
+    /// `--expect` was given but this robot has no expected file.
+    Missing,
+    /// The expected file was written or refreshed (`--update-expect`).
+    Updated,
+    /// The file could not be extracted (bad input).
+    Error,
+    /// The table did not reproduce its source.
+    Unverified,
+}
+
+impl Status {
+    /// Whether this result fails a CI job.
+    pub fn fails(self) -> bool {
+        !matches!(self, Status::Pass | Status::Updated)
+    }
+}
+
+/// One robot's entry in the report.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RobotResult {
+    /// The robot's id (its path under the searched folder).
+    pub id: String,
+    /// Its file.
+    pub source: String,
+    /// What happened.
+    pub status: Status,
+    /// Why, in words (the error, or what differs).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub message: String,
+    /// The expected file compared with or written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expected: Option<String>,
+    /// The comparison with the expectation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
+    /// The extracted table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<DhDocument>,
+    /// Wall time of this robot (ms).
+    pub milliseconds: f64,
+}
+
+/// The expected file of a robot.
+pub fn expected_path(dir: &Path, id: &str) -> PathBuf {
+    dir.join(format!("{id}.dh.json"))
+}
+
+fn write_expected(path: &Path, doc: &DhDocument) -> Result<(), String> {
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    }
+    let mut text = serde_json::to_string_pretty(doc).map_err(|e| e.to_string())?;
+    text.push('\n');
+    let tmp = path.with_extension("json.dhx-tmp");
+    std::fs::write(&tmp, text)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+fn describe(c: &Comparison) -> String {
+    let list: Vec<String> = c
+        .differences
+        .iter()
+        .take(6)
+        .map(|d| {
+            format!(
+                "{} {}: {} -> {}",
+                d.joint, d.parameter, d.expected, d.actual
+            )
+        })
+        .collect();
+    let more = c.differences.len().saturating_sub(6);
+    let fk = match (c.fk_position, c.fk_rotation) {
+        (Some(p), Some(r)) => {
+            format!("; forward kinematics differ by up to {p:.3e} m, {r:.3e} rad")
+        }
+        _ => String::new(),
+    };
+    let what = match c.verdict {
+        Verdict::Same => "same",
+        Verdict::Representation => "only the representation differs (same kinematics)",
+        Verdict::Kinematics => "the kinematics differ",
+    };
+    format!(
+        "{what}: {}{}{fk}",
+        list.join("; "),
+        if more > 0 {
+            format!("; and {more} more")
+        } else {
+            String::new()
+        }
+    )
+}
+
+fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
+    let start = Instant::now();
+    let source = found.path.display().to_string();
+    let mut result = RobotResult {
+        id: found.id.clone(),
+        source: source.clone(),
+        status: Status::Error,
+        message: String::new(),
+        expected: None,
+        comparison: None,
+        table: None,
+        milliseconds: 0.0,
+    };
+    let expected_file = opts.expect.as_ref().map(|d| expected_path(d, &found.id));
+    let expected: Option<Result<DhDocument, String>> =
+        expected_file.as_ref().filter(|p| p.exists()).map(|p| {
+            std::fs::read_to_string(p)
+                .map_err(|e| e.to_string())
+                .and_then(|t| read_dh(&t).map_err(|e| e.to_string()))
+                .map_err(|e| format!("{}: {e}", p.display()))
+        });
+    result.expected = expected_file.as_ref().map(|p| p.display().to_string());
+    // an expected table of a URDF names its chain: extract the same one
+    let mut options = SourceOptions::default();
+    if let Some(Ok(doc)) = &expected
+        && let Some(chain) = &doc.chain
+    {
+        options.base = Some(chain.base.clone());
+        options.tip = Some(chain.tip.clone());
+    }
+    let outcome = extract_file(&found.path, &options, &opts.config);
+    let doc = match outcome {
+        Ok(o) => o.document,
+        Err(PipelineError::Verification { outcome, .. }) => {
+            result.status = Status::Unverified;
+            result.message = outcome.extraction.verification.summary();
+            result.table = Some(outcome.document);
+            result.milliseconds = start.elapsed().as_secs_f64() * 1e3;
+            return result;
+        }
+        Err(e) => {
+            result.message = e.to_string();
+            if let PipelineError::Urdf {
+                source: dhx_cad::UrdfError::AmbiguousTip { .. },
+                ..
+            } = &e
+                && let Some(dir) = &opts.expect
+            {
+                result.message += &format!(
+                    "; pin the chain by writing its expectation: dhx extract {} --tip LINK -f json -o {}",
+                    found.path.display(),
+                    expected_path(dir, &found.id).display()
+                );
+            }
+            result.milliseconds = start.elapsed().as_secs_f64() * 1e3;
+            return result;
+        }
+    };
+    let (status, message, comparison) = match (&expected_file, expected) {
+        (None, _) => (Status::Pass, String::new(), None),
+        (Some(_), Some(Err(e))) if !opts.update_expect => (
+            Status::Error,
+            format!("the expected file is unreadable: {e}"),
+            None,
+        ),
+        (Some(path), exp) => {
+            let cmp = match &exp {
+                Some(Ok(e)) => Some(compare(e, &doc, &opts.tolerances)),
+                _ => None,
+            };
+            let same = cmp.as_ref().is_some_and(|c| c.verdict == Verdict::Same);
+            if same {
+                (Status::Pass, String::new(), cmp)
+            } else if opts.update_expect {
+                match write_expected(path, &doc) {
+                    Ok(()) => {
+                        let why = match &cmp {
+                            Some(c) => format!("refreshed: {}", describe(c)),
+                            None => "written (it was missing)".to_string(),
+                        };
+                        (Status::Updated, why, cmp)
+                    }
+                    Err(e) => (Status::Error, e, cmp),
+                }
+            } else {
+                match &cmp {
+                    None => (
+                        Status::Missing,
+                        format!(
+                            "no expected table {}: run with --update-expect to write it",
+                            path.display()
+                        ),
+                        None,
+                    ),
+                    Some(c) if c.verdict == Verdict::Representation => {
+                        (Status::Representation, describe(c), cmp.clone())
+                    }
+                    Some(c) => (Status::Differs, describe(c), cmp.clone()),
+                }
+            }
+        }
+    };
+    result.status = status;
+    result.message = message;
+    result.comparison = comparison;
+    result.table = Some(doc);
+    result.milliseconds = start.elapsed().as_secs_f64() * 1e3;
+    result
+}
+
+/// Runs every robot of `robots` (in parallel), calling `progress` as each finishes; results
+/// come back in the order of `robots`.
+///
+/// # Errors
+/// Only if the thread pool cannot be built.
+pub fn run_batch(
+    robots: &[Found],
+    opts: &BatchOptions,
+    progress: &(dyn Fn(&RobotResult) + Sync),
+) -> Result<Vec<RobotResult>, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs)
+        .build()?;
+    Ok(pool.install(|| {
+        robots
+            .par_iter()
+            .map(|r| {
+                let res = one(r, opts);
+                progress(&res);
+                res
+            })
+            .collect()
+    }))
+}

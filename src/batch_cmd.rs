@@ -1,0 +1,121 @@
+//! `dhx batch`: many robots, compared with their expectations, reported for CI.
+
+use crate::Failure;
+use crate::args::BatchArgs;
+use crate::extract_cmd::config;
+use crate::output;
+use anyhow::anyhow;
+use dhx_batch::{BatchOptions, BatchReport, RobotResult, Status, Tolerances};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::time::Instant;
+
+fn status_word(s: Status) -> &'static str {
+    match s {
+        Status::Pass => "pass",
+        Status::Representation => "REPRESENTATION",
+        Status::Differs => "DIFFERS",
+        Status::Missing => "MISSING",
+        Status::Updated => "updated",
+        Status::Error => "ERROR",
+        Status::Unverified => "UNVERIFIED",
+    }
+}
+
+fn line(r: &RobotResult) -> String {
+    let mut s = format!(
+        "{:<14} {} ({:.1} ms)",
+        status_word(r.status),
+        r.id,
+        r.milliseconds
+    );
+    if !r.message.is_empty() {
+        s += &format!("\n               {}", r.message);
+    }
+    s
+}
+
+pub fn run(a: &BatchArgs) -> Result<(), Failure> {
+    let start = Instant::now();
+    let mut robots = dhx_batch::discover(&a.paths);
+    if let Some((i, n)) = a.shard {
+        robots = robots
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % n == i - 1)
+            .map(|(_, r)| r)
+            .collect();
+    }
+    let opts = BatchOptions {
+        config: config(&a.engine),
+        expect: a.expect.clone(),
+        update_expect: a.update_expect,
+        tolerances: Tolerances {
+            length: a.tol_length,
+            angle: a.tol_angle,
+        },
+        jobs: a.jobs,
+    };
+    // A bar on a terminal; plain lines in CI logs.
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(robots.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} robots {elapsed}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let progress = |r: &RobotResult| match &bar {
+        Some(b) => {
+            if r.status.fails() || r.status == Status::Updated {
+                b.println(line(r));
+            }
+            b.inc(1);
+        }
+        None => eprintln!("{}", line(r)),
+    };
+    let results = dhx_batch::run_batch(&robots, &opts, &progress)
+        .map_err(|e| Failure::from(anyhow!("cannot start the worker threads: {e}")))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let report = BatchReport::new(results, start.elapsed().as_secs_f64());
+    if let Some(path) = &a.report {
+        output::write_atomic(path, &report.to_json())?;
+    }
+    if let Some(path) = &a.junit {
+        output::write_atomic(path, &report.to_junit())?;
+    }
+    let s = &report.summary;
+    let summary = format!(
+        "dhx batch: {} robots in {:.3} s: {} pass, {} differ, {} differ in representation only, {} missing an expectation, {} updated, {} errors, {} unverified",
+        s.total,
+        report.seconds,
+        s.pass,
+        s.differs,
+        s.representation,
+        s.missing,
+        s.updated,
+        s.error,
+        s.unverified
+    );
+    output::print(&format!("{summary}\n"))?;
+    if robots.is_empty() {
+        return Err(Failure::input(anyhow!(
+            "no robots found under {} (URDF, traces CSV or axes JSON files)",
+            a.paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    if report.failed() {
+        return Err(Failure::batch(anyhow!(
+            "{} of {} robots failed or differ",
+            s.total - s.pass - s.updated,
+            s.total
+        )));
+    }
+    Ok(())
+}
