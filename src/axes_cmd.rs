@@ -3,19 +3,9 @@
 use crate::args::AxesArgs;
 use crate::extract_cmd::{input_failure, source_options};
 use crate::{Failure, output};
-use dhx_formats::AxisDiagnostics;
 
 pub fn run(a: &AxesArgs) -> Result<(), Failure> {
     let loaded = dhx_pipeline::load(&a.input, &source_options(&a.source)).map_err(input_failure)?;
-    let diagnostics: Vec<AxisDiagnostics> = loaded
-        .measurement
-        .iter()
-        .flatten()
-        .map(|f| AxisDiagnostics {
-            radius: f.radius,
-            fit_rms: Some(f.rms),
-        })
-        .collect();
     for w in &loaded.notes {
         eprintln!("dhx: warning: {w}");
     }
@@ -24,7 +14,7 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
         Some(&loaded.robot),
         Some(&about),
         &loaded.axes,
-        &diagnostics,
+        &loaded.diagnostics,
     );
     match &a.output {
         Some(file) => output::write_atomic(file, &text)?,

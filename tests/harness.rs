@@ -57,3 +57,9 @@ pub fn joint_samples(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
         })
         .collect()
 }
+
+/// A twist compared up to the sense of the axes: `alpha` folded into [0, π/2].
+pub fn fold_twist(a: f64) -> f64 {
+    let a = a.rem_euclid(std::f64::consts::PI);
+    a.min(std::f64::consts::PI - a)
+}

@@ -2,6 +2,7 @@
 //! (published tables, forward kinematics).
 
 mod batch;
+mod cad;
 mod cli;
 mod harness;
 mod published;

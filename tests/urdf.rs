@@ -2,9 +2,8 @@
 //! published geometry, the URDF the tool writes moves as the original, and bad URDFs are
 //! named errors.
 
-use crate::harness::{joint_samples, root, run, temp_file};
+use crate::harness::{fold_twist, joint_samples, root, run, temp_file};
 use dhx_formats::read_dh;
-use std::f64::consts::PI;
 
 /// Every bundled URDF, with the tip to use where the default is ambiguous.
 const ROBOTS: &[(&str, Option<&str>)] = &[
@@ -63,12 +62,6 @@ fn every_bundled_robot_verifies_against_its_urdf_in_both_conventions() {
     }
 }
 
-fn wrap_abs(a: f64) -> f64 {
-    // twists compared up to the sense of the axes: |alpha| folded into [0, pi/2]
-    let a = a.rem_euclid(PI);
-    a.min(PI - a)
-}
-
 /// The published DH tables and dhx's table of a real-style URDF of the same robot share the
 /// link geometry: |a|, the twists up to axis sense, and |d| of every row but the tool row
 /// (whose d depends on where the tool frame is).
@@ -94,7 +87,7 @@ fn published_robots_have_their_published_geometry() {
                     "{name} row {} d",
                     i + 1
                 );
-                let (x, y) = (wrap_abs(f("alpha")), wrap_abs(g.alpha));
+                let (x, y) = (fold_twist(f("alpha")), fold_twist(g.alpha));
                 assert!((x - y).abs() < 1e-9, "{name} row {} alpha", i + 1);
             }
         }

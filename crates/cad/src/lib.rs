@@ -1,6 +1,12 @@
 //! Model sources for dhx: robot descriptions in, ordered joint axes out.
 //!
-//! Today: URDF. [`read_urdf`] parses and validates a URDF (through `urdf-rs`, in one module)
+//! CAD assemblies: [`load_folder`] reads a folder of STL/OBJ parts (ordered by natural sort
+//! or a manifest), [`circle_edges`] finds each part's circular edges (sharp and boundary
+//! edges chained into loops and fitted as circles), and [`axes_from_assembly`] takes each
+//! joint's axis from the coaxial equal-radius circles of two consecutive parts (Inventor's
+//! "Insert"). [`fixture`] generates such assemblies from DH tables for tests.
+//!
+//! URDF: [`read_urdf`] parses and validates a URDF (through `urdf-rs`, in one module)
 //! into a [`UrdfModel`]; [`select_chain`] picks the serial chain from a base link to a tip
 //! link; [`Chain::axes`] gives the joint axes at the home pose in the base link frame for the
 //! DH engine, and [`Chain::fk`] the chain's own forward kinematics to verify the table
@@ -21,14 +27,27 @@
 //! assert_eq!(axes.axes[0].point.unwrap().z, 0.3);
 //! ```
 
+mod assembly;
+mod cad_error;
+mod circle_edges;
 mod dh_urdf;
 mod error;
+pub mod fixture;
+mod load_mesh;
+mod mesh;
+mod pair_coaxial;
 mod urdf_chain;
 mod urdf_io;
 mod urdf_model;
 
+pub use assembly::{Assembly, AssemblyConfig, CadAxes, Manifest, axes_from_assembly, load_folder};
+pub use cad_error::CadError;
+pub use circle_edges::{CircleEdge, EdgeConfig, chain_edges, circle_edges, sharp_edges};
 pub use dh_urdf::dh_to_urdf;
 pub use error::UrdfError;
+pub use load_mesh::load_part;
+pub use mesh::{Mesh, Part};
+pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};
 pub use urdf_io::{read_urdf, write_urdf};
 pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel};

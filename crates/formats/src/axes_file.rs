@@ -45,6 +45,8 @@ pub struct AxisDiagnostics {
     pub radius: Option<f64>,
     /// RMS distance of the fitted points from it (m).
     pub fit_rms: Option<f64>,
+    /// How many coaxial circle pairs support it (CAD).
+    pub evidence: Option<u64>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -205,7 +207,7 @@ pub fn write_axes(
                 kind: Some(a.kind.as_str().into()),
                 point: a.point.map(|p| p.coords.iter().map(|v| v + 0.0).collect()),
                 direction: Some(a.direction.normalize().iter().map(|v| v + 0.0).collect()),
-                evidence: None,
+                evidence: diagnostics.get(i).and_then(|d| d.evidence),
             })
             .collect(),
         tool_point: match axes.tool {

@@ -174,8 +174,15 @@ pub fn circle_through(
     Some((center, n / nn.sqrt(), (center - a).norm()))
 }
 
-/// Two unit vectors completing `n` (unit) to a right-handed basis.
-fn basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+/// Two unit vectors `(e1, e2)` completing the unit vector `n` to a right-handed basis
+/// `(e1, e2, n)`: a frame in the plane normal to `n`, e.g. of a circle.
+///
+/// ```
+/// let n = nalgebra::Vector3::new(0.0, 0.6, 0.8);
+/// let (e1, e2) = dhx_geom::orthonormal_basis(&n);
+/// assert!(e1.dot(&n).abs() < 1e-15 && (e1.cross(&e2) - n).norm() < 1e-15);
+/// ```
+pub fn orthonormal_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let helper = if n.x.abs() < 0.9 {
         Vector3::x()
     } else {
@@ -193,7 +200,7 @@ fn normal_equations(
     n: &Vector3<f64>,
     r: f64,
 ) -> (Matrix6<f64>, Vector6<f64>, f64) {
-    let (e1, e2) = basis(n);
+    let (e1, e2) = orthonormal_basis(n);
     let mut jtj = Matrix6::zeros();
     let mut jtr = Vector6::zeros();
     let mut cost = 0.0;
@@ -262,7 +269,7 @@ pub fn refine_circle(
             lambda *= 10.0;
             continue;
         };
-        let (e1, e2) = basis(&n);
+        let (e1, e2) = orthonormal_basis(&n);
         let c2 = c + Vector3::new(step[0], step[1], step[2]);
         let n2 = (n + e1 * step[3] + e2 * step[4]).normalize();
         let r2 = r + step[5];
@@ -332,7 +339,7 @@ pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
         shape: "circle",
         why: "they are collinear or all equal",
     })?;
-    let (e1, e2) = basis(&plane.normal);
+    let (e1, e2) = orthonormal_basis(&plane.normal);
     // Kåsa: u² + v² + A u + B v + C = 0 in least squares, on coordinates scaled to O(1).
     let scale = points
         .iter()
@@ -414,7 +421,7 @@ mod tests {
         k: usize,
     ) -> Vec<Point3<f64>> {
         let n = n.normalize();
-        let (e1, e2) = basis(&n);
+        let (e1, e2) = orthonormal_basis(&n);
         (0..k)
             .map(|i| {
                 let t = from + span * i as f64 / (k - 1) as f64;

@@ -38,7 +38,7 @@ pub use dual::{Dual, DualVector};
 pub use error::GeomError;
 pub use fit::{
     Circle, FitError, FittedLine, Plane, circle_through, fit_circle, fit_line, fit_plane,
-    refine_circle, register_points,
+    orthonormal_basis, refine_circle, register_points,
 };
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};

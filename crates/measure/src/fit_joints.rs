@@ -4,6 +4,7 @@
 use crate::MeasureError;
 use crate::read_traces::{TraceJoint, TracePoint, Traces};
 use dhx_extract::{JointAxis, JointKind, RobotAxes, Tool};
+use dhx_geom::orthonormal_basis;
 use dhx_geom::{Circle, FittedLine, circle_through, fit_circle, fit_line, refine_circle};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
@@ -190,16 +191,6 @@ fn robust_line(points: &[Point3<f64>]) -> Result<(FittedLine, Vec<bool>), String
     Ok((line, keep))
 }
 
-fn basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let helper = if n.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let e1 = n.cross(&helper).normalize();
-    (e1, n.cross(&e1))
-}
-
 fn is_prismatic(cfg: &MeasureConfig, name: &str, index: usize) -> bool {
     cfg.prismatic.iter().any(|p| {
         p == name || p.parse::<usize>().ok() == Some(index + 1) || *p == format!("J{}", index + 1)
@@ -296,7 +287,7 @@ fn fit_joint(
             )));
         }
         let seq = ordered(&tagged);
-        let (e1, e2) = basis(&circle.normal);
+        let (e1, e2) = orthonormal_basis(&circle.normal);
         let angle = |p: &Point3<f64>| {
             let d = p - circle.center;
             d.dot(&e2).atan2(d.dot(&e1))

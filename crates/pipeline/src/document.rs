@@ -89,7 +89,13 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         file: file.clone(),
         source,
     };
-    let (extraction, failed) = match dhx_extract::extract(&loaded.axes, cfg) {
+    let mut cfg = *cfg;
+    if let Some((angular, linear)) = loaded.precision {
+        cfg.tolerance.angular = cfg.tolerance.angular.max(angular);
+        let scaled = cfg.tolerance.relative * dhx_extract::model_size(&loaded.axes);
+        cfg.tolerance.absolute = Some(cfg.tolerance.absolute.unwrap_or(scaled).max(linear));
+    }
+    let (extraction, failed) = match dhx_extract::extract(&loaded.axes, &cfg) {
         Ok(x) => (x, false),
         Err(ExtractError::VerificationFailed(x)) => (*x, true),
         Err(e) => return Err(engine(e)),

@@ -45,6 +45,14 @@ pub enum PipelineError {
         /// What is wrong.
         source: dhx_cad::UrdfError,
     },
+    /// A bad CAD assembly.
+    #[error("{file}: {source}")]
+    Cad {
+        /// The folder.
+        file: String,
+        /// What is wrong.
+        source: dhx_cad::CadError,
+    },
     /// Bad traces.
     #[error("{file}: {source}")]
     Traces {

@@ -41,6 +41,11 @@ pub struct Loaded {
     pub snap: Option<SnapEntry>,
     /// Traces: the fit of each joint.
     pub measurement: Option<Vec<dhx_measure::JointFit>>,
+    /// Per axis, what the axes file records of its fit (traces and CAD parts).
+    pub diagnostics: Vec<dhx_formats::AxisDiagnostics>,
+    /// The data's own precision `(angular rad, linear m)`, below which differences mean
+    /// nothing: the engine's tolerances are raised to it (CAD meshes: f32 vertices).
+    pub precision: Option<(f64, f64)>,
 }
 
 /// The input kinds dhx reads.
@@ -52,6 +57,8 @@ pub enum InputKind {
     Urdf,
     /// A measured-traces CSV.
     Traces,
+    /// A folder of CAD part files (STL, OBJ), with an optional `assembly.json`.
+    Parts,
 }
 
 /// The kind of `path` from its name, else from how `text` starts.
@@ -89,6 +96,63 @@ fn file_stem(path: &Path) -> String {
     stem.strip_suffix(".axes").unwrap_or(&stem).to_string()
 }
 
+fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, PipelineError> {
+    if o.base.is_some() || o.tip.is_some() || o.snap.is_some() || !o.prismatic.is_empty() {
+        return Err(PipelineError::Options {
+            file,
+            why: "--base, --tip, --snap and --prismatic do not apply to a folder of CAD parts"
+                .into(),
+        });
+    }
+    let cad = |source| PipelineError::Cad {
+        file: file.clone(),
+        source,
+    };
+    let asm = dhx_cad::load_folder(path, o.units).map_err(cad)?;
+    let found =
+        dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).map_err(cad)?;
+    let robot = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "assembly".into());
+    let evidence = found
+        .evidence
+        .iter()
+        .zip(&found.axes.axes)
+        .map(|(e, _)| dhx_formats::AxisDiagnostics {
+            radius: Some(e.radius),
+            fit_rms: Some(e.rms),
+            evidence: Some(e.pairs as u64),
+        })
+        .collect();
+    // f32 vertices and circle fits: 1e-6 rad and 1e-6 of the size, or 3x the worst fit
+    let size = dhx_extract::model_size(&found.axes);
+    let worst = found
+        .evidence
+        .iter()
+        .map(|e| (e.rms, e.radius))
+        .fold((0.0f64, f64::INFINITY), |(r, rad), (er, erad)| {
+            (r.max(er), rad.min(erad))
+        });
+    let linear = (1e-6 * size).max(3.0 * worst.0);
+    let angular = 1e-6f64.max(3.0 * worst.0 / worst.1.max(f64::MIN_POSITIVE));
+    let mut notes = found.warnings;
+    notes.push(format!(
+        "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
+    ));
+    Ok(Loaded {
+        file,
+        robot,
+        axes: found.axes,
+        chain: None,
+        notes,
+        snap: None,
+        measurement: None,
+        diagnostics: evidence,
+        precision: Some((angular, linear)),
+    })
+}
+
 /// Reads `path` into joint axes.
 ///
 /// # Errors
@@ -96,6 +160,9 @@ fn file_stem(path: &Path) -> String {
 /// file is bad (each error names the file and the element).
 pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
     let file = path.display().to_string();
+    if path.is_dir() {
+        return load_parts(path, o, file);
+    }
     let text = read_text(path)?;
     let options = |why: &str| PipelineError::Options {
         file: file.clone(),
@@ -112,6 +179,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
         ));
     }
     match kind {
+        InputKind::Parts => unreachable!("folders are read above"),
         InputKind::Axes => {
             let doc =
                 dhx_formats::read_axes(&text, o.units).map_err(|source| PipelineError::Format {
@@ -126,6 +194,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 notes: Vec::new(),
                 snap: None,
                 measurement: None,
+                diagnostics: Vec::new(),
+                precision: None,
             })
         }
         InputKind::Traces => {
@@ -139,7 +209,18 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 ..dhx_measure::MeasureConfig::default()
             };
             let m = dhx_measure::axes_from_traces(&traces, &cfg).map_err(traces_err)?;
+            let diagnostics = m
+                .fits
+                .iter()
+                .map(|f| dhx_formats::AxisDiagnostics {
+                    radius: f.radius,
+                    fit_rms: Some(f.rms),
+                    evidence: None,
+                })
+                .collect();
             Ok(Loaded {
+                diagnostics,
+                precision: None,
                 robot: file_stem(path),
                 file,
                 axes: m.axes,
@@ -197,6 +278,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 notes,
                 snap,
                 measurement: None,
+                diagnostics: Vec::new(),
+                precision: None,
             })
         }
     }

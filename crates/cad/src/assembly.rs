@@ -1,0 +1,301 @@
+//! Assemblies of parts to ordered joint axes: part folders (natural order or a manifest),
+//! circular edges per part, the Insert axis between each pair of consecutive parts.
+
+use crate::CadError;
+use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
+use crate::load_mesh::load_part;
+use crate::mesh::Part;
+use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
+use dhx_extract::{JointAxis, RobotAxes, Tool};
+use nalgebra::Point3;
+use serde::Deserialize;
+use std::path::Path;
+
+/// Options of the axis search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AssemblyConfig {
+    /// Circle-edge search.
+    pub edges: EdgeConfig,
+    /// Distances below this fraction of the assembly size count as zero (weld, coaxial,
+    /// flush). Default 1e-4: f32 exports of exact geometry agree to ~1e-7 of their size.
+    pub relative: f64,
+    /// Largest angle (rad) between coaxial circles' normals. Default 1e-3.
+    pub angle: f64,
+    /// Largest relative radius difference of a mating pair. Default 0.02.
+    pub radius: f64,
+}
+
+impl Default for AssemblyConfig {
+    fn default() -> Self {
+        Self {
+            edges: EdgeConfig::default(),
+            relative: 1e-4,
+            angle: 1e-3,
+            radius: 0.02,
+        }
+    }
+}
+
+/// What the manifest (`assembly.json` in the folder) may say.
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct Manifest {
+    /// `"m"` or `"mm"` (STL and OBJ carry no unit).
+    #[serde(default)]
+    pub units: Option<String>,
+    /// Part files, base to tip (default: the folder's part files in natural order).
+    #[serde(default)]
+    pub parts: Option<Vec<String>>,
+    /// The tool point in the parts' unit.
+    #[serde(default)]
+    pub tool_point: Option<[f64; 3]>,
+    /// Joint names, base to tip (default `J1`, `J2`, …).
+    #[serde(default)]
+    pub joints: Option<Vec<String>>,
+}
+
+/// An assembly, read.
+#[derive(Debug, Clone)]
+pub struct Assembly {
+    /// Parts, base to tip.
+    pub parts: Vec<Part>,
+    /// The manifest, if the folder has one.
+    pub manifest: Manifest,
+    /// Metres per file unit.
+    pub scale: f64,
+}
+
+/// The joint axes found and their evidence.
+#[derive(Debug, Clone)]
+pub struct CadAxes {
+    /// The axes and the tool point.
+    pub axes: RobotAxes,
+    /// Per joint, the evidence.
+    pub evidence: Vec<JointAxisFit>,
+    /// Per part, the circles found.
+    pub circles: Vec<Vec<CircleEdge>>,
+    /// Ambiguities, unit guesses, the flange taken as tool point.
+    pub warnings: Vec<String>,
+}
+
+/// Splits a name into text and number runs, so `link10` sorts after `link9`.
+fn natural_key(s: &str) -> Vec<(String, u64)> {
+    let mut out = Vec::new();
+    let mut text = String::new();
+    let mut num: Option<u64> = None;
+    for c in s.chars() {
+        match (c.to_digit(10), num) {
+            (Some(d), Some(n)) => num = Some(n.saturating_mul(10).saturating_add(u64::from(d))),
+            (Some(d), None) => {
+                out.push((std::mem::take(&mut text), 0));
+                num = Some(u64::from(d));
+            }
+            (None, Some(n)) => {
+                out.push((String::new(), n));
+                num = None;
+                text.push(c);
+            }
+            (None, None) => text.push(c),
+        }
+    }
+    if let Some(n) = num {
+        out.push((String::new(), n));
+    }
+    out.push((text, 0));
+    out
+}
+
+fn is_part_file(p: &Path) -> bool {
+    matches!(
+        p.extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .as_deref(),
+        Some("stl" | "obj")
+    )
+}
+
+/// Reads a folder of part files, ordered by the manifest or by natural sort of file names.
+/// `units` (metres per unit) overrides the manifest; default metres.
+///
+/// # Errors
+/// An unreadable folder or manifest, a bad part file, fewer than two parts.
+pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError> {
+    let manifest_path = dir.join("assembly.json");
+    let manifest: Manifest = if manifest_path.exists() {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| CadError::Manifest {
+            file: manifest_path.display().to_string(),
+            why: e.to_string(),
+        })?;
+        serde_json::from_str(&text).map_err(|e| CadError::Manifest {
+            file: manifest_path.display().to_string(),
+            why: e.to_string(),
+        })?
+    } else {
+        Manifest::default()
+    };
+    let scale = match (units, manifest.units.as_deref()) {
+        (Some(s), _) => s,
+        (None, None | Some("m")) => 1.0,
+        (None, Some("mm")) => 1e-3,
+        (None, Some(u)) => {
+            return Err(CadError::Manifest {
+                file: manifest_path.display().to_string(),
+                why: format!("unknown units {u:?} (m or mm)"),
+            });
+        }
+    };
+    let files: Vec<std::path::PathBuf> = match &manifest.parts {
+        Some(list) => list.iter().map(|f| dir.join(f)).collect(),
+        None => {
+            let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+                .map_err(|e| CadError::Read {
+                    part: dir.display().to_string(),
+                    why: e.to_string(),
+                })?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| is_part_file(p))
+                .collect();
+            files.sort_by_key(|p| {
+                natural_key(
+                    &p.file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                )
+            });
+            files
+        }
+    };
+    let parts = files
+        .iter()
+        .map(|f| load_part(f, scale))
+        .collect::<Result<Vec<_>, _>>()?;
+    if parts.len() < 2 {
+        return Err(CadError::TooFewParts { found: parts.len() });
+    }
+    Ok(Assembly {
+        parts,
+        manifest,
+        scale,
+    })
+}
+
+/// The joint axes of an assembly: joint i between parts i−1 and i.
+///
+/// Axis sense (a documented rule): from the parent's mating circles towards the child's along
+/// the axis (so positive rotation follows the right-hand rule about the direction pointing
+/// into the child part).
+///
+/// # Errors
+/// [`CadError::NoEvidence`] naming the joint and its parts when two consecutive parts share
+/// no coaxial circles.
+pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxes, CadError> {
+    let size = {
+        let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
+        let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
+        for p in asm.parts.iter().flat_map(|p| p.points()) {
+            lo = lo.inf(&p.coords);
+            hi = hi.sup(&p.coords);
+        }
+        (hi - lo).norm()
+    };
+    let tol = cfg.relative * size;
+    let mut warnings = Vec::new();
+    if size > 20.0 {
+        warnings.push(format!(
+            "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
+        ));
+    }
+    let circles: Vec<Vec<CircleEdge>> = asm
+        .parts
+        .iter()
+        .map(|p| {
+            p.meshes
+                .iter()
+                .flat_map(|m| circle_edges(m, tol * 0.1, &cfg.edges))
+                .collect()
+        })
+        .collect();
+    let co = CoaxialConfig {
+        angle: cfg.angle,
+        distance: tol,
+        radius: cfg.radius,
+    };
+    let names: Vec<String> = (0..asm.parts.len() - 1)
+        .map(|i| {
+            asm.manifest
+                .joints
+                .as_ref()
+                .and_then(|j| j.get(i).cloned())
+                .unwrap_or_else(|| format!("J{}", i + 1))
+        })
+        .collect();
+    let mut axes = Vec::new();
+    let mut evidence = Vec::new();
+    for i in 0..asm.parts.len() - 1 {
+        let (pc, cc) = (&circles[i], &circles[i + 1]);
+        let fit = joint_axis(pc, cc, &co).ok_or_else(|| CadError::NoEvidence {
+            joint: i + 1,
+            parent: asm.parts[i].name.clone(),
+            child: asm.parts[i + 1].name.clone(),
+            parent_circles: pc.len(),
+            child_circles: cc.len(),
+        })?;
+        let along = |ids: &[usize], cs: &[CircleEdge]| {
+            ids.iter()
+                .map(|&k| (cs[k].center - fit.point).dot(&fit.direction))
+                .sum::<f64>()
+                / ids.len() as f64
+        };
+        let step = along(&fit.circles.1, cc) - along(&fit.circles.0, pc);
+        let step = if step.abs() > tol {
+            step
+        } else {
+            (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&fit.direction)
+        };
+        let direction = if step < 0.0 {
+            -fit.direction
+        } else {
+            fit.direction
+        };
+        if fit.runner_up >= 0.8 {
+            warnings.push(format!(
+                "joint {}: another axis between {:?} and {:?} has {:.0}% of the chosen axis' support; check the result or pin the joint",
+                names[i],
+                asm.parts[i].name,
+                asm.parts[i + 1].name,
+                100.0 * fit.runner_up
+            ));
+        }
+        axes.push(JointAxis::revolute(names[i].clone(), fit.point, direction));
+        evidence.push(JointAxisFit { direction, ..fit });
+    }
+    let tool = match asm.manifest.tool_point {
+        Some(p) => Tool::Point(Point3::from(p) * asm.scale),
+        None => {
+            let last = circles.len() - 1;
+            // outermost: farthest along the last axis, into the last part
+            let ev = &evidence[evidence.len() - 1];
+            let along = |c: &CircleEdge| (c.center - ev.point).dot(&ev.direction);
+            let free = circles[last]
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !ev.circles.1.contains(k))
+                .max_by(|a, b| along(a.1).total_cmp(&along(b.1)));
+            match free {
+                Some((_, c)) => {
+                    warnings.push(format!(
+                        "no tool point given: the centre of the last part's outermost free circle along the last axis (radius {:.4} m at {:.4}, {:.4}, {:.4}) is taken as the tool point",
+                        c.radius, c.center.x, c.center.y, c.center.z
+                    ));
+                    Tool::Point(c.center)
+                }
+                None => Tool::None,
+            }
+        }
+    };
+    Ok(CadAxes {
+        axes: RobotAxes { axes, tool },
+        evidence,
+        circles,
+        warnings,
+    })
+}

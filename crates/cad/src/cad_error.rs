@@ -1,0 +1,54 @@
+use thiserror::Error;
+
+/// Why an assembly gave no joint axes. Every variant names the part (or the joint and its
+/// two parts) and what was looked for.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum CadError {
+    /// A part file could not be read.
+    #[error("part {part:?}: {why}")]
+    Read {
+        /// The part.
+        part: String,
+        /// Why.
+        why: String,
+    },
+    /// A part's mesh is unusable.
+    #[error("part {part:?}: {why}")]
+    Mesh {
+        /// The part.
+        part: String,
+        /// Why.
+        why: String,
+    },
+    /// The folder has fewer than two parts.
+    #[error("the assembly has {found} part(s): a joint needs two consecutive parts")]
+    TooFewParts {
+        /// Parts found.
+        found: usize,
+    },
+    /// The manifest is unreadable or wrong.
+    #[error("the manifest {file}: {why}")]
+    Manifest {
+        /// The manifest file.
+        file: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
+    #[error(
+        "joint {joint} between parts {parent:?} and {child:?}: no coaxial circular edges of equal radius were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"
+    )]
+    NoEvidence {
+        /// The joint (1-based).
+        joint: usize,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+        /// Circles found on the parent.
+        parent_circles: usize,
+        /// Circles found on the child.
+        child_circles: usize,
+    },
+}

@@ -1,0 +1,182 @@
+//! Circular edges of a mesh: sharp and boundary edges chained into loops and arcs, each
+//! fitted as a circle.
+
+use crate::mesh::Mesh;
+use dhx_geom::fit_circle;
+use nalgebra::{Point3, Vector3};
+use std::collections::HashMap;
+
+/// Options of the circle-edge search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeConfig {
+    /// Edges whose faces turn more than this (rad) are sharp. Default 60°: above the 45° a
+    /// facet of an 8-segment cylinder turns, below the 90° of a cylinder meeting a plane.
+    pub sharp: f64,
+    /// Loops need at least this many points (a square or hexagon is not a circle). Default 8.
+    pub min_points: usize,
+    /// Open arcs must span at least this angle (rad) to fix a centre. Default 90°.
+    pub min_arc: f64,
+    /// Largest RMS distance from the circle, relative to the radius. Default 1e-3.
+    pub max_rms: f64,
+}
+
+impl Default for EdgeConfig {
+    fn default() -> Self {
+        Self {
+            sharp: 60f64.to_radians(),
+            min_points: 8,
+            min_arc: 90f64.to_radians(),
+            max_rms: 1e-3,
+        }
+    }
+}
+
+/// A circular edge found on a part.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CircleEdge {
+    /// Centre (m).
+    pub center: Point3<f64>,
+    /// Unit normal (sense arbitrary).
+    pub normal: Vector3<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// RMS distance of its points from the circle (m).
+    pub rms: f64,
+    /// How many edge points it was fitted to.
+    pub points: usize,
+    /// The angle it covers (2π for a closed loop).
+    pub coverage: f64,
+}
+
+fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
+    let [a, b, c] = t.map(|i| m.positions[i as usize]);
+    (b - a).cross(&(c - a))
+}
+
+/// The sharp and boundary edges of a (welded) mesh.
+pub fn sharp_edges(m: &Mesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
+    let mut faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (f, t) in m.triangles.iter().enumerate() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            faces.entry([a.min(b), a.max(b)]).or_default().push(f);
+        }
+    }
+    let cos_sharp = cfg.sharp.cos();
+    let mut out: Vec<[u32; 2]> = faces
+        .into_iter()
+        .filter(|(_, fs)| match fs.as_slice() {
+            [f, g] => {
+                let (n1, n2) = (
+                    face_normal(m, &m.triangles[*f]),
+                    face_normal(m, &m.triangles[*g]),
+                );
+                let (l1, l2) = (n1.norm(), n2.norm());
+                l1 == 0.0 || l2 == 0.0 || n1.dot(&n2) / (l1 * l2) < cos_sharp
+            }
+            _ => true, // boundary or non-manifold
+        })
+        .map(|(e, _)| e)
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+/// Chains edges into vertex sequences through vertices of degree 2: closed loops (first
+/// vertex repeated at the end) and open chains.
+pub fn chain_edges(edges: &[[u32; 2]]) -> Vec<Vec<u32>> {
+    let mut adj: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &[a, b] in edges {
+        adj.entry(a).or_default().push(b);
+        adj.entry(b).or_default().push(a);
+    }
+    let mut used: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
+    let mut chains = Vec::new();
+    let key = |a: u32, b: u32| [a.min(b), a.max(b)];
+    let mut starts: Vec<u32> = adj.keys().copied().collect();
+    starts.sort_unstable();
+    // open chains first: from every vertex that is not of degree 2
+    let walk = |start: u32, next: u32, used: &mut std::collections::HashSet<[u32; 2]>| {
+        let mut chain = vec![start, next];
+        used.insert(key(start, next));
+        let (mut prev, mut at) = (start, next);
+        while at != start && adj[&at].len() == 2 {
+            let n = if adj[&at][0] == prev {
+                adj[&at][1]
+            } else {
+                adj[&at][0]
+            };
+            if !used.insert(key(at, n)) {
+                break;
+            }
+            chain.push(n);
+            (prev, at) = (at, n);
+        }
+        chain
+    };
+    for &s in &starts {
+        if adj[&s].len() != 2 {
+            for &n in &adj[&s] {
+                if !used.contains(&key(s, n)) {
+                    chains.push(walk(s, n, &mut used));
+                }
+            }
+        }
+    }
+    for &s in &starts {
+        let n = adj[&s][0];
+        if adj[&s].len() == 2 && !used.contains(&key(s, n)) {
+            chains.push(walk(s, n, &mut used));
+        }
+    }
+    chains
+}
+
+/// The circular edges of a mesh (welded first with `weld` m).
+pub fn circle_edges(m: &Mesh, weld: f64, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    let m = m.welded(weld);
+    let mut out = Vec::new();
+    for chain in chain_edges(&sharp_edges(&m, cfg)) {
+        let closed = chain.len() > 2 && chain.first() == chain.last();
+        let ids = if closed {
+            &chain[..chain.len() - 1]
+        } else {
+            &chain[..]
+        };
+        let needed = if closed {
+            cfg.min_points
+        } else {
+            (cfg.min_points / 2).max(3)
+        };
+        if ids.len() < needed {
+            continue;
+        }
+        let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
+        let Ok(c) = fit_circle(&pts) else { continue };
+        if c.rms.is_nan() || c.rms > cfg.max_rms * c.radius {
+            continue;
+        }
+        let coverage = if closed {
+            2.0 * std::f64::consts::PI
+        } else {
+            // angle swept from the first to the last point, around the fitted centre
+            let mut sweep = 0.0;
+            for w in pts.windows(2) {
+                let (u, v) = (w[0] - c.center, w[1] - c.center);
+                sweep += u.cross(&v).dot(&c.normal).atan2(u.dot(&v));
+            }
+            sweep.abs()
+        };
+        if !closed && coverage < cfg.min_arc {
+            continue;
+        }
+        out.push(CircleEdge {
+            center: c.center,
+            normal: c.normal,
+            radius: c.radius,
+            rms: c.rms,
+            points: ids.len(),
+            coverage,
+        });
+    }
+    out
+}

@@ -1,0 +1,192 @@
+//! A fixture generator: plausible robot parts from a DH table, for tests and examples.
+//!
+//! Every joint is an Insert: a cylinder on the parent part ending where an equal cylinder on
+//! the child part begins, both coaxial with the joint axis. Parts also carry distractors that
+//! must not win: a link bar between their joints (straight sharp edges), bolt pins on a ring
+//! around each joint (small coaxial pairs on other axes), and the last part a flange at the
+//! tool point.
+
+use crate::mesh::{Mesh, Part};
+use dhx_extract::DhTable;
+use dhx_geom::orthonormal_basis;
+use nalgebra::{Point3, Vector3};
+
+/// What to generate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixtureSpec {
+    /// Segments per circle (8 to 256).
+    pub segments: usize,
+    /// Radius of joint i's cylinders: `radius + 0.005 i` (m).
+    pub radius: f64,
+    /// Length of each joint cylinder (m).
+    pub length: f64,
+    /// Add bolt pins around every joint.
+    pub bolts: bool,
+}
+
+impl Default for FixtureSpec {
+    fn default() -> Self {
+        Self {
+            segments: 32,
+            radius: 0.04,
+            length: 0.03,
+            bolts: true,
+        }
+    }
+}
+
+/// A closed cylinder: axis from `a` to `b`, radius `r`, `k` segments, capped by fans.
+pub fn cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, k: usize) -> Mesh {
+    let n = (b - a).normalize();
+    let (e1, e2) = orthonormal_basis(&n);
+    let mut positions = Vec::with_capacity(2 * k + 2);
+    for end in [a, b] {
+        for i in 0..k {
+            let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
+            positions.push(end + (e1 * t.cos() + e2 * t.sin()) * r);
+        }
+    }
+    positions.push(a);
+    positions.push(b);
+    let (ca, cb) = ((2 * k) as u32, (2 * k + 1) as u32);
+    let mut triangles = Vec::with_capacity(4 * k);
+    for i in 0..k as u32 {
+        let j = (i + 1) % k as u32;
+        let (a0, a1, b0, b1) = (i, j, i + k as u32, j + k as u32);
+        triangles.push([a0, a1, b1]);
+        triangles.push([a0, b1, b0]);
+        triangles.push([ca, a1, a0]);
+        triangles.push([cb, b0, b1]);
+    }
+    Mesh {
+        positions,
+        triangles,
+    }
+}
+
+/// A box around the segment from `a` to `b`, half-width `w`.
+fn bar(a: Point3<f64>, b: Point3<f64>, w: f64) -> Mesh {
+    let d = b - a;
+    if d.norm() < 1e-9 {
+        return Mesh::default();
+    }
+    let (e1, e2) = orthonormal_basis(&d.normalize());
+    let mut positions = Vec::new();
+    for end in [a, b] {
+        for (s, t) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            positions.push(end + (e1 * s + e2 * t) * w);
+        }
+    }
+    let q = |a: u32, b: u32, c: u32, d: u32| [[a, b, c], [a, c, d]];
+    let triangles = [
+        q(0, 3, 2, 1),
+        q(4, 5, 6, 7),
+        q(0, 1, 5, 4),
+        q(1, 2, 6, 5),
+        q(2, 3, 7, 6),
+        q(3, 0, 4, 7),
+    ]
+    .concat();
+    Mesh {
+        positions,
+        triangles,
+    }
+}
+
+/// The parts (base, link 1, …, link n) of `table`'s robot at its home pose; the tool frame's
+/// origin carries a flange. Part i is the child of joint i and the parent of joint i+1.
+pub fn robot_parts(table: &DhTable, spec: &FixtureSpec) -> Vec<Part> {
+    let n = table.rows.len();
+    let home = vec![0.0; n];
+    let frames = table.joint_frames(&home);
+    let mut parts: Vec<Part> = (0..=n)
+        .map(|i| Part {
+            name: if i == 0 {
+                "00_base".into()
+            } else {
+                format!("{i:02}_link{i}")
+            },
+            meshes: Vec::new(),
+        })
+        .collect();
+    let k = spec.segments;
+    let tip = table.fk(&home);
+    let t = Point3::from(tip.translation.vector);
+    for (i, f) in frames.iter().enumerate() {
+        let c = Point3::from(f.translation.vector);
+        let mut z = f.rotation * Vector3::z();
+        // the last joint's child side faces the tool, as a real wrist's flange does
+        if i == n - 1 && (t - c).dot(&z) < 0.0 {
+            z = -z;
+        }
+        let r = spec.radius + 0.005 * i as f64;
+        let h = spec.length;
+        parts[i].meshes.push(cylinder(c - z * h, c, r, k));
+        parts[i + 1].meshes.push(cylinder(c, c + z * h, r, k));
+        if spec.bolts {
+            let (e1, e2) = orthonormal_basis(&z);
+            for b in 0..3 {
+                let t = 2.0 * std::f64::consts::PI * b as f64 / 3.0 + 0.3;
+                let p = c + (e1 * t.cos() + e2 * t.sin()) * (r * 1.6);
+                parts[i]
+                    .meshes
+                    .push(cylinder(p - z * (0.4 * h), p, 0.2 * r, k.min(16)));
+                parts[i + 1]
+                    .meshes
+                    .push(cylinder(p, p + z * (0.4 * h), 0.2 * r, k.min(16)));
+            }
+        }
+    }
+    // link bars between a part's two joints
+    for i in 1..n {
+        let a = Point3::from(frames[i - 1].translation.vector);
+        let b = Point3::from(frames[i].translation.vector);
+        parts[i].meshes.push(bar(a, b, 0.4 * spec.radius));
+    }
+    // the flange at the tool point, coaxial with the last axis, facing away from the joint
+    let c = Point3::from(frames[n - 1].translation.vector);
+    let mut z = frames[n - 1].rotation * Vector3::z();
+    if (t - c).dot(&z) < 0.0 {
+        z = -z;
+    }
+    parts[n]
+        .meshes
+        .push(cylinder(t - z * 0.01, t, spec.radius * 1.5, k));
+    parts
+}
+
+/// The part as binary STL bytes (f32 coordinates, as real exporters write), lengths
+/// multiplied by `scale` (1000 for millimetres).
+pub fn to_stl(part: &Part, scale: f64) -> Vec<u8> {
+    let tris: Vec<stl_io::Triangle> = part
+        .meshes
+        .iter()
+        .flat_map(|m| {
+            m.triangles.iter().map(move |t| {
+                let v = t.map(|i| {
+                    let p = m.positions[i as usize] * scale;
+                    stl_io::Vector::new([p.x as f32, p.y as f32, p.z as f32])
+                });
+                let nrm = (Vector3::new(
+                    f64::from(v[1].0[0] - v[0].0[0]),
+                    f64::from(v[1].0[1] - v[0].0[1]),
+                    f64::from(v[1].0[2] - v[0].0[2]),
+                ))
+                .cross(&Vector3::new(
+                    f64::from(v[2].0[0] - v[0].0[0]),
+                    f64::from(v[2].0[1] - v[0].0[1]),
+                    f64::from(v[2].0[2] - v[0].0[2]),
+                ))
+                .try_normalize(0.0)
+                .unwrap_or_else(Vector3::z);
+                stl_io::Triangle {
+                    normal: stl_io::Vector::new([nrm.x as f32, nrm.y as f32, nrm.z as f32]),
+                    vertices: v,
+                }
+            })
+        })
+        .collect();
+    let mut out = Vec::new();
+    stl_io::write_stl(&mut out, tris.iter()).expect("writing to memory does not fail");
+    out
+}

@@ -1,0 +1,109 @@
+//! Reading part files: STL (stl_io) and OBJ (tobj). Lengths are scaled to metres here.
+
+use crate::CadError;
+use crate::mesh::{Mesh, Part};
+use nalgebra::Point3;
+use std::path::Path;
+
+/// Reads one part file (`.stl`, `.obj`), scaling lengths by `scale` (metres per unit).
+///
+/// # Errors
+/// [`CadError::Read`] for unreadable, corrupt or truncated files, [`CadError::Mesh`] for NaN
+/// vertices or a file without triangles, each naming the part.
+pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let read_err = |why: String| CadError::Read {
+        part: name.clone(),
+        why,
+    };
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let meshes = match ext.as_str() {
+        "stl" => {
+            let mut file = std::fs::File::open(path).map_err(|e| read_err(e.to_string()))?;
+            let m = stl_io::read_stl(&mut file)
+                .map_err(|e| read_err(format!("not a valid STL file: {e}")))?;
+            vec![Mesh {
+                positions: m
+                    .vertices
+                    .iter()
+                    .map(|v| {
+                        Point3::new(f64::from(v.0[0]), f64::from(v.0[1]), f64::from(v.0[2])) * scale
+                    })
+                    .collect(),
+                triangles: m
+                    .faces
+                    .iter()
+                    .map(|f| f.vertices.map(|i| i as u32))
+                    .collect(),
+            }]
+        }
+        "obj" => {
+            let opts = tobj::LoadOptions {
+                triangulate: true,
+                single_index: false,
+                ignore_points: true,
+                ignore_lines: true,
+            };
+            let (models, _) = tobj::load_obj(path, &opts)
+                .map_err(|e| read_err(format!("not a valid OBJ file: {e}")))?;
+            models
+                .iter()
+                .map(|m| Mesh {
+                    positions: m
+                        .mesh
+                        .positions
+                        .chunks_exact(3)
+                        .map(|c| {
+                            Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2])) * scale
+                        })
+                        .collect(),
+                    triangles: m
+                        .mesh
+                        .indices
+                        .chunks_exact(3)
+                        .map(|c| [c[0], c[1], c[2]])
+                        .collect(),
+                })
+                .collect()
+        }
+        other => {
+            return Err(read_err(format!(
+                "cannot read .{other} parts (STL and OBJ are read; glTF is coming)"
+            )));
+        }
+    };
+    for m in &meshes {
+        if m.positions
+            .iter()
+            .any(|p| !p.coords.iter().all(|v| v.is_finite()))
+        {
+            return Err(CadError::Mesh {
+                part: name,
+                why: "a vertex is NaN or infinite".into(),
+            });
+        }
+        if m.triangles
+            .iter()
+            .flatten()
+            .any(|&i| i as usize >= m.positions.len())
+        {
+            return Err(CadError::Mesh {
+                part: name,
+                why: "a triangle refers to a vertex that does not exist".into(),
+            });
+        }
+    }
+    if meshes.iter().all(|m| m.triangles.is_empty()) {
+        return Err(CadError::Mesh {
+            part: name,
+            why: "the file has no triangles".into(),
+        });
+    }
+    Ok(Part { name, meshes })
+}

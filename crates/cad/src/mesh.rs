@@ -1,0 +1,106 @@
+//! Triangle meshes of parts, in metres, world coordinates (f64; files' f32 promoted at load).
+
+use nalgebra::{Point3, Vector3};
+use std::collections::HashMap;
+
+/// One triangle mesh (a shell, a primitive, a whole file).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions (m).
+    pub positions: Vec<Point3<f64>>,
+    /// Triangles as indices into `positions`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// A part of an assembly: a name and its meshes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// The part's name (its file stem, or its node's name).
+    pub name: String,
+    /// Its meshes (several shells or primitives are common).
+    pub meshes: Vec<Mesh>,
+}
+
+impl Part {
+    /// All vertex positions of the part.
+    pub fn points(&self) -> impl Iterator<Item = &Point3<f64>> {
+        self.meshes.iter().flat_map(|m| m.positions.iter())
+    }
+
+    /// The diagonal of the part's bounding box (m).
+    pub fn size(&self) -> f64 {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for p in self.points() {
+            lo = lo.inf(&p.coords);
+            hi = hi.sup(&p.coords);
+        }
+        if lo.x.is_finite() {
+            (hi - lo).norm()
+        } else {
+            0.0
+        }
+    }
+
+    /// The centroid of the part's vertices.
+    pub fn centroid(&self) -> Point3<f64> {
+        let (sum, n) = self.points().fold((Vector3::zeros(), 0usize), |(s, n), p| {
+            (s + p.coords, n + 1)
+        });
+        Point3::from(sum / n.max(1) as f64)
+    }
+}
+
+impl Mesh {
+    /// Merges vertices closer than `tol` (exporters split vertices at sharp edges and seams,
+    /// and STL stores every triangle's corners apart), and drops triangles that collapse.
+    /// Grid hashing with cell `tol`: each vertex is compared with the 27 cells around it.
+    pub fn welded(&self, tol: f64) -> Mesh {
+        let cell = tol.max(f64::MIN_POSITIVE);
+        let key = |p: &Point3<f64>| {
+            [
+                (p.x / cell).floor() as i64,
+                (p.y / cell).floor() as i64,
+                (p.z / cell).floor() as i64,
+            ]
+        };
+        let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+        let mut positions: Vec<Point3<f64>> = Vec::new();
+        let mut remap = Vec::with_capacity(self.positions.len());
+        for p in &self.positions {
+            let k = key(p);
+            let mut found = None;
+            'search: for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        if let Some(list) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
+                            for &i in list {
+                                if (positions[i as usize] - p).norm() <= tol {
+                                    found = Some(i);
+                                    break 'search;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            let idx = found.unwrap_or_else(|| {
+                let i = positions.len() as u32;
+                positions.push(*p);
+                grid.entry(k).or_default().push(i);
+                i
+            });
+            remap.push(idx);
+        }
+        let triangles = self
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| remap[i as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .collect();
+        Mesh {
+            positions,
+            triangles,
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! Joint axes from "Insert" evidence: circles on two consecutive parts that share an axis.
+
+use crate::circle_edges::CircleEdge;
+use nalgebra::{Point3, Vector3};
+
+/// Tolerances of the coaxial matching (scaled to the assembly by the caller).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoaxialConfig {
+    /// Largest angle (rad) between the normals of coaxial circles.
+    pub angle: f64,
+    /// Largest distance (m) of a circle's centre from the other's axis, and the largest gap
+    /// along the axis that still counts as flush.
+    pub distance: f64,
+    /// Largest relative radius difference of an "equal radius" pair (a shaft/bore clearance).
+    pub radius: f64,
+}
+
+/// The axis of one joint and its evidence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointAxisFit {
+    /// A point of the axis (m).
+    pub point: Point3<f64>,
+    /// Unit direction.
+    pub direction: Vector3<f64>,
+    /// Coaxial equal-radius circle pairs supporting it.
+    pub pairs: usize,
+    /// Of which flush (touching along the axis).
+    pub flush: usize,
+    /// The radius of its largest supporting circle (m).
+    pub radius: f64,
+    /// RMS fit residual of its circles (m).
+    pub rms: f64,
+    /// Support (pairs weighted by radius, flush pairs double) of the runner-up axis, as a
+    /// fraction of this one's (0 when there is none).
+    pub runner_up: f64,
+    /// Indices of the parent's and the child's circles used.
+    pub circles: (Vec<usize>, Vec<usize>),
+}
+
+fn coaxial(a: &CircleEdge, b: &CircleEdge, cfg: &CoaxialConfig) -> bool {
+    let angle = a
+        .normal
+        .cross(&b.normal)
+        .norm()
+        .atan2(a.normal.dot(&b.normal).abs());
+    if angle > cfg.angle {
+        return false;
+    }
+    let off = |p: &CircleEdge, q: &CircleEdge| (q.center - p.center).cross(&p.normal).norm();
+    off(a, b) <= cfg.distance && off(b, a) <= cfg.distance
+}
+
+struct Cluster {
+    pairs: Vec<(usize, usize, bool)>,
+    support: f64,
+}
+
+/// Finds the joint axis between a parent's and a child's circles: every coaxial pair of equal
+/// radius, one circle on each part, grouped by axis; the axis with the most support wins
+/// (pairs weighted by radius, flush pairs double, so a bearing beats the bolts around it).
+/// Returns `None` when no pair is coaxial.
+pub fn joint_axis(
+    parent: &[CircleEdge],
+    child: &[CircleEdge],
+    cfg: &CoaxialConfig,
+) -> Option<JointAxisFit> {
+    let mut clusters: Vec<Cluster> = Vec::new();
+    for (i, a) in parent.iter().enumerate() {
+        for (j, b) in child.iter().enumerate() {
+            let r = a.radius.max(b.radius);
+            if (a.radius - b.radius).abs() > cfg.radius * r + cfg.distance || !coaxial(a, b, cfg) {
+                continue;
+            }
+            let flush = (b.center - a.center).dot(&a.normal).abs() <= cfg.distance;
+            let weight = r * if flush { 2.0 } else { 1.0 };
+            let home = clusters.iter_mut().find(|c| {
+                let (pi, _, _) = c.pairs[0];
+                coaxial(&parent[pi], a, cfg)
+            });
+            match home {
+                Some(c) => {
+                    c.pairs.push((i, j, flush));
+                    c.support += weight;
+                }
+                None => clusters.push(Cluster {
+                    pairs: vec![(i, j, flush)],
+                    support: weight,
+                }),
+            }
+        }
+    }
+    clusters.sort_by(|a, b| b.support.total_cmp(&a.support));
+    let best = clusters.first()?;
+    let runner_up = clusters.get(1).map_or(0.0, |c| c.support / best.support);
+    // least-squares axis of every circle in the cluster: normals averaged (aligned to the
+    // first), the point the centroid of the centres (they all lie on the axis)
+    let mut used_parent: Vec<usize> = best.pairs.iter().map(|p| p.0).collect();
+    let mut used_child: Vec<usize> = best.pairs.iter().map(|p| p.1).collect();
+    used_parent.sort_unstable();
+    used_parent.dedup();
+    used_child.sort_unstable();
+    used_child.dedup();
+    let circles: Vec<&CircleEdge> = used_parent
+        .iter()
+        .map(|&i| &parent[i])
+        .chain(used_child.iter().map(|&j| &child[j]))
+        .collect();
+    let n0 = circles[0].normal;
+    let dir = circles
+        .iter()
+        .fold(Vector3::zeros(), |s, c| {
+            s + c.normal * c.normal.dot(&n0).signum() * c.radius
+        })
+        .normalize();
+    let center = circles
+        .iter()
+        .fold(Vector3::zeros(), |s, c| s + c.center.coords)
+        / circles.len() as f64;
+    let rms = (circles.iter().map(|c| c.rms * c.rms).sum::<f64>() / circles.len() as f64).sqrt();
+    Some(JointAxisFit {
+        point: Point3::from(center),
+        direction: dir,
+        pairs: best.pairs.len(),
+        flush: best.pairs.iter().filter(|p| p.2).count(),
+        radius: circles.iter().map(|c| c.radius).fold(0.0, f64::max),
+        rms,
+        runner_up,
+        circles: (used_parent, used_child),
+    })
+}

@@ -1,0 +1,144 @@
+//! CAD assemblies generated from DH tables give their joint axes back.
+
+use dhx_cad::fixture::{FixtureSpec, robot_parts, to_stl};
+use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly, load_folder};
+use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
+use dhx_geom::Line;
+use nalgebra::{Point3, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+fn table(rows: &[(f64, f64, f64)]) -> DhTable {
+    DhTable {
+        convention: Convention::Standard,
+        base: Pose::translation(0.1, -0.2, 0.0) * Pose::rotation(Vector3::new(0.0, 0.0, 0.4)),
+        tool: Pose::translation(0.0, 0.0, 0.08),
+        rows: rows
+            .iter()
+            .enumerate()
+            .map(|(i, &(d, a, al))| {
+                DhRow::new(format!("J{}", i + 1), JointKind::Revolute, 0.0, d, a, al)
+            })
+            .collect(),
+    }
+}
+
+fn puma() -> DhTable {
+    table(&[
+        (0.67183, 0.0, FRAC_PI_2),
+        (0.0, 0.4318, 0.0),
+        (0.15005, 0.0203, -FRAC_PI_2),
+        (0.4318, 0.0, FRAC_PI_2),
+        (0.0, 0.0, -FRAC_PI_2),
+        (0.0, 0.0, 0.0),
+    ])
+}
+
+fn kr5() -> DhTable {
+    table(&[
+        (0.4, 0.18, -FRAC_PI_2),
+        (0.0, 0.6, 0.0),
+        (0.0, 0.12, FRAC_PI_2),
+        (-0.62, 0.0, -FRAC_PI_2),
+        (0.0, 0.0, FRAC_PI_2),
+        (-0.115, 0.0, 0.0),
+    ])
+}
+
+fn write(truth: &DhTable, spec: &FixtureSpec, scale: f64) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for part in robot_parts(truth, spec) {
+        std::fs::write(
+            dir.path().join(format!("{}.stl", part.name)),
+            to_stl(&part, scale),
+        )
+        .unwrap();
+    }
+    dir
+}
+
+fn check(truth: &DhTable, spec: &FixtureSpec, scale: f64) {
+    let dir = write(truth, spec, scale);
+    let asm = load_folder(dir.path(), Some(1.0 / scale)).unwrap();
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    let frames = truth.joint_frames(&vec![0.0; truth.rows.len()]);
+    let size = 1.5;
+    for (i, (axis, f)) in found.axes.axes.iter().zip(&frames).enumerate() {
+        let e = f.rotation * Vector3::z();
+        let line = Line::through(Point3::from(f.translation.vector), e).unwrap();
+        let d = axis.direction.normalize();
+        let angle = d.cross(&e).norm().atan2(d.dot(&e).abs());
+        let off = line.distance_to_point(&axis.point.unwrap());
+        assert!(
+            angle < 1e-6,
+            "{} segments, joint {}: direction off by {angle:e}",
+            spec.segments,
+            i + 1
+        );
+        assert!(
+            off < 1e-6 * size,
+            "{} segments, joint {}: position off by {off:e}",
+            spec.segments,
+            i + 1
+        );
+        assert!(found.evidence[i].pairs >= 1 && found.evidence[i].flush >= 1);
+    }
+    // the tool point is the flange centre
+    if let dhx_extract::Tool::Point(p) = found.axes.tool {
+        let want = truth.fk(&vec![0.0; truth.rows.len()]).translation.vector;
+        assert!((p.coords - want).norm() < 1e-6, "tool point {p}");
+    } else {
+        panic!("no tool point");
+    }
+}
+
+#[test]
+fn exact_tessellations_give_the_axes_to_1e_6() {
+    for truth in [puma(), kr5()] {
+        for segments in [8, 12, 33, 64, 256] {
+            check(
+                &truth,
+                &FixtureSpec {
+                    segments,
+                    ..FixtureSpec::default()
+                },
+                1.0,
+            );
+        }
+    }
+}
+
+#[test]
+fn millimetre_parts_read_with_their_unit() {
+    check(&puma(), &FixtureSpec::default(), 1000.0);
+}
+
+#[test]
+fn parts_without_shared_circles_are_a_named_error() {
+    let truth = puma();
+    let dir = write(&truth, &FixtureSpec::default(), 1.0);
+    // replace link 3 by a lone box: joints 3 and 4 lose their evidence
+    let lone = dhx_cad::Part {
+        name: "03_link3".into(),
+        meshes: vec![dhx_cad::fixture::cylinder(
+            Point3::new(5.0, 5.0, 5.0),
+            Point3::new(5.0, 5.0, 5.1),
+            0.3,
+            16,
+        )],
+    };
+    std::fs::write(dir.path().join("03_link3.stl"), to_stl(&lone, 1.0)).unwrap();
+    let asm = load_folder(dir.path(), None).unwrap();
+    let e = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap_err();
+    assert!(matches!(e, CadError::NoEvidence { joint: 3, .. }), "{e}");
+    assert!(
+        e.to_string().contains("\"02_link2\" and \"03_link3\""),
+        "{e}"
+    );
+    std::fs::write(
+        dir.path().join("04_link4.stl"),
+        b"solid broken\nfacet normal 0 0",
+    )
+    .unwrap();
+    let e = load_folder(dir.path(), None).unwrap_err().to_string();
+    assert!(e.contains("04_link4"), "{e}");
+}

@@ -1,0 +1,71 @@
+//! CAD part folders through the command: the bundled PUMA 560 and KR5 assemblies (generated
+//! from their published tables by `crates/cad/examples/make_assemblies.rs`) give those tables.
+
+use crate::harness::{fold_twist, root, run};
+use dhx_formats::{read_axes, read_dh};
+
+#[test]
+fn bundled_assemblies_give_their_published_geometry() {
+    let text = std::fs::read_to_string(root().join("assets/published-dh.json")).unwrap();
+    let published: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for name in ["puma560", "kuka_kr5_arc"] {
+        let r = run(&[
+            "extract",
+            &format!("assets/assemblies/{name}"),
+            "-f",
+            "json",
+        ]);
+        assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+        let doc = read_dh(&r.stdout).unwrap();
+        assert!(doc.verification.as_ref().unwrap().passed);
+        let want = published["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == name)
+            .unwrap();
+        let rows = want["joints"].as_array().unwrap();
+        for (i, (w, g)) in rows.iter().zip(&doc.joints).enumerate() {
+            let f = |k: &str| w[k].as_f64().unwrap();
+            // up to the documented axis-sense rule (parent to child), lengths by magnitude
+            assert!(
+                (f("a").abs() - g.a.abs()).abs() < 1e-6,
+                "{name} row {} a",
+                i + 1
+            );
+            assert!(
+                (fold_twist(f("alpha")) - fold_twist(g.alpha)).abs() < 1e-6,
+                "{name} row {} alpha",
+                i + 1
+            );
+            if i + 1 < rows.len() {
+                assert!(
+                    (f("d").abs() - g.d.abs()).abs() < 1e-6,
+                    "{name} row {} d",
+                    i + 1
+                );
+            }
+        }
+        assert!(
+            doc.warnings
+                .iter()
+                .any(|w| w.contains("outermost free circle"))
+        );
+    }
+}
+
+#[test]
+fn dhx_axes_reports_the_evidence_of_each_joint() {
+    let r = run(&["axes", "assets/assemblies/puma560"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(read_axes(&r.stdout, None).unwrap().axes.axes.len(), 6);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    for a in v["axes"].as_array().unwrap() {
+        assert!(a["evidence"].as_u64().unwrap() >= 1, "{a}");
+        assert!(a["fit_rms"].as_f64().unwrap() < 1e-6);
+    }
+    let empty = tempfile::tempdir().unwrap();
+    let r = run(&["extract", empty.path().to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("0 part(s)"), "{}", r.stderr);
+}
