@@ -165,8 +165,9 @@ pub struct EngineArgs {
     /// An absolute linear tolerance in metres (replaces --rel-tol).
     #[arg(long, value_name = "M", value_parser = non_negative)]
     pub linear_tol: Option<f64>,
-    /// Pairs within this angle (deg) of parallel, but not parallel, are "nearly parallel".
-    #[arg(long, value_name = "DEG", default_value_t = 1.0, value_parser = non_negative)]
+    /// Pairs within this angle (deg, below 60) of parallel, but not parallel, are "nearly
+    /// parallel".
+    #[arg(long, value_name = "DEG", default_value_t = 1.0, value_parser = near_parallel)]
     pub near_parallel: f64,
     /// Use Hayati's beta for nearly parallel pairs (standard convention).
     #[arg(long)]
@@ -211,6 +212,18 @@ pub struct BatchArgs {
     pub shard: Option<(usize, usize)>,
     #[command(flatten)]
     pub engine: EngineArgs,
+}
+
+/// The near-parallel threshold: degrees in [0, 60).
+fn near_parallel(s: &str) -> Result<f64, String> {
+    let v = non_negative(s)?;
+    if v < 60.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "must be below 60 degrees (pairs that far from parallel are not nearly parallel), got {s}"
+        ))
+    }
 }
 
 /// A tolerance: a finite number, zero or more.

@@ -38,6 +38,25 @@ fn line(r: &RobotResult) -> String {
 pub fn run(a: &BatchArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let mut robots = dhx_batch::discover(&a.paths);
+    if robots.is_empty() {
+        return Err(Failure::input(anyhow!(
+            "no robots found under {} (URDF, traces CSV or axes JSON files)",
+            a.paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    if let Some(w) = robots.windows(2).find(|w| w[0].id == w[1].id) {
+        return Err(Failure::input(anyhow!(
+            "{} and {} would share the id {:?} (and one expected file): search them in separate calls",
+            w[0].path.display(),
+            w[1].path.display(),
+            w[0].id
+        )));
+    }
+    // an empty shard (more shards than robots) passes: it has nothing to check
     if let Some((i, n)) = a.shard {
         robots = robots
             .into_iter()
@@ -100,16 +119,6 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
         s.unverified
     );
     output::print(&format!("{summary}\n"))?;
-    if robots.is_empty() {
-        return Err(Failure::input(anyhow!(
-            "no robots found under {} (URDF, traces CSV or axes JSON files)",
-            a.paths
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
-    }
     if report.failed() {
         return Err(Failure::batch(anyhow!(
             "{} of {} robots failed or differ",

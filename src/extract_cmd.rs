@@ -97,7 +97,10 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
             Ok(text)
         }
     };
-    let text = rendered.map_err(|e| Failure::input(anyhow!("{}: {e}", dh.source)))?;
+    let text = rendered.map_err(|e| match e {
+        dhx_formats::FormatError::Unsupported(_) => Failure::usage(anyhow!("{}: {e}", dh.source)),
+        e => Failure::input(anyhow!("{}: {e}", dh.source)),
+    })?;
     if !matches!(a.format, FormatArg::Table | FormatArg::Markdown) {
         for w in &dh.warnings {
             eprintln!("dhx: warning: {w}");

@@ -30,6 +30,10 @@ impl Failure {
     pub fn verification(error: anyhow::Error) -> Self {
         Self { code: 4, error }
     }
+    /// Options that cannot go together: exit code 2, as clap's own usage errors.
+    pub fn usage(error: anyhow::Error) -> Self {
+        Self { code: 2, error }
+    }
     /// A batch in which some robot failed or differs: exit code 5.
     pub fn batch(error: anyhow::Error) -> Self {
         Self { code: 5, error }
@@ -48,7 +52,8 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
             if !output::is_broken_pipe(&f.error) {
-                eprintln!("dhx: error: {:#}", f.error);
+                // library errors already say their causes; printing the chain too would repeat them
+                eprintln!("dhx: error: {}", f.error);
             }
             ExitCode::from(f.code)
         }

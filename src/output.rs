@@ -1,6 +1,6 @@
 //! Writing results: standard output (a closed pipe is not an error) or a file, atomically.
 
-use anyhow::Context;
+use anyhow::{Context, anyhow};
 use std::io::Write;
 use std::path::Path;
 
@@ -21,7 +21,7 @@ pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result.with_context(|| format!("cannot write {}", path.display()))
+    result.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
 }
 
 /// Prints to standard output.

@@ -141,4 +141,28 @@ fn batch_finds_changes_explains_them_and_reports() {
     let n2 = serde_json::from_str::<Value>(&std::fs::read_to_string(&report).unwrap()).unwrap()["summary"]["total"].as_u64().unwrap();
     assert_eq!((s1.code, s2.code, n1 + n2), (0, 0, 3));
     assert_eq!(run(&["batch", r, "--shard", "3/2"]).code, 2);
+    // more shards than robots: the empty shards pass
+    assert_eq!(run(&["batch", r, "--shard", "5/5"]).code, 0);
+
+    // a joint that turns the other way is a kinematic difference, even if every number is equal
+    let exp = expect.join("puma560.urdf.dh.json");
+    let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(&exp).unwrap()).unwrap();
+    doc["joints"][2]["sign"] = (-1).into();
+    std::fs::write(&exp, serde_json::to_string(&doc).unwrap()).unwrap();
+    run(&[
+        "batch",
+        r,
+        "--expect",
+        e,
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let puma = v["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["id"] == "puma560.urdf")
+        .unwrap();
+    assert_eq!(puma["status"], "differs", "{puma}");
 }

@@ -123,31 +123,46 @@ fn bad_input_names_the_file_and_the_element() {
 }
 
 #[test]
-fn ill_conditioned_axes_warn_and_fail_strict_verification_with_exit_4() {
-    // 2.2e-9 rad from parallel: plain DH puts the common normal ~1.6e8 m away. Within the
-    // default tolerances the table still reproduces the axes (to ~1e-9 m), with a warning;
-    // under tolerances of zero it cannot, and that is exit code 4 with the table shown.
+fn ill_conditioned_axes_warn_and_hayati_rows_stay_small() {
+    // 2.2e-9 rad from parallel: plain DH puts the common normal ~1.6e8 m away. The table
+    // still reproduces the axes to f64 rounding at that reach (the verification limit grows
+    // with the reach), with a warning; Hayati's row keeps every number small.
     let text = r#"{"dhx": "1", "axes": [
         {"name": "J1", "point": [0, 0, 0], "direction": [0, 0, 1]},
         {"name": "J2", "point": [0.4, 0, 0], "direction": [2e-9, 1e-9, 1]}],
         "tool_point": [0.7, 0, 0]}"#;
     let (_dir, path) = temp_file("near.json", text);
     let p = path.to_str().unwrap();
-    let r = run(&["extract", p]);
+    let r = run(&["extract", p, "-f", "json"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains("from parallel"), "{}", r.stdout);
-    let strict = ["extract", p, "--angular-tol", "0", "--linear-tol", "0"];
-    let r = run(&strict);
-    assert_eq!(r.code, 4, "{}\n{}", r.stdout, r.stderr);
-    assert!(r.stderr.contains("--hayati"), "{}", r.stderr);
-    assert!(r.stdout.contains("FAILED"), "the table is still shown");
-    // Hayati rows are well-conditioned: they verify even under zero tolerances.
-    let h = run(&[&strict[..], &["--hayati", "-f", "json"]].concat());
+    let plain = read_dh(&r.stdout).unwrap();
+    assert!(plain.warnings.iter().any(|w| w.contains("from parallel")));
+    assert!(plain.joints[0].d.abs() > 1e7);
+    let h = run(&[
+        "extract",
+        p,
+        "--hayati",
+        "--angular-tol",
+        "0",
+        "--linear-tol",
+        "0",
+        "-f",
+        "json",
+    ]);
     assert_eq!(h.code, 0, "{}", h.stderr);
-    assert!(read_dh(&h.stdout).unwrap().joints[0].beta.is_some());
-    // and a generous angular tolerance treats the pair as parallel
+    let doc = read_dh(&h.stdout).unwrap();
+    assert!(doc.joints[0].beta.is_some());
+    assert!(
+        doc.joints
+            .iter()
+            .all(|j| j.d.abs() < 1.0 && j.a.abs() < 1.0)
+    );
+    // a generous angular tolerance treats the pair as parallel
     let par = run(&["extract", p, "--angular-tol", "1e-8", "-f", "json"]);
     assert_eq!(read_dh(&par.stdout).unwrap().joints[0].relation, "parallel");
+    // and Hayati rows cannot be written as toolbox links: a usage error
+    assert_eq!(run(&["extract", p, "--hayati", "-f", "python"]).code, 2);
+    assert_eq!(run(&["extract", p, "--near-parallel", "90"]).code, 2);
 }
 
 #[test]

@@ -138,9 +138,22 @@ pub fn compare(expected: &DhDocument, actual: &DhDocument, tol: &Tolerances) -> 
             } else {
                 (y - x).abs()
             };
-            if off > if angle { tol.angle } else { tol.length } {
+            let limit = if angle { tol.angle } else { tol.length };
+            // NaN is never within tolerance
+            if off.is_nan() || off > limit {
                 push(&a.name, p, x.into(), y.into());
             }
+        }
+        if e.sign != a.sign {
+            push(&a.name, "sign", e.sign.into(), a.sign.into());
+        }
+        if e.limits != a.limits {
+            push(
+                &a.name,
+                "limits",
+                serde_json::to_value(e.limits).unwrap_or_default(),
+                serde_json::to_value(a.limits).unwrap_or_default(),
+            );
         }
     }
     for (name, e, a) in [
@@ -148,10 +161,10 @@ pub fn compare(expected: &DhDocument, actual: &DhDocument, tol: &Tolerances) -> 
         ("tool", &expected.tool, &actual.tool),
     ] {
         let (dt, dr) = pose_diff(e, a);
-        if dt > tol.length {
+        if dt.is_nan() || dt > tol.length {
             push(name, "position", dt.into(), 0.0.into());
         }
-        if dr > tol.angle {
+        if dr.is_nan() || dr > tol.angle {
             push(name, "rotation", dr.into(), 0.0.into());
         }
     }
@@ -179,7 +192,8 @@ pub fn compare(expected: &DhDocument, actual: &DhDocument, tol: &Tolerances) -> 
     let ranges: Vec<JointRange> = ta.rows.iter().map(|r| (r.kind, r.limits)).collect();
     let scale = 1.0;
     let fk = compare_fk(&ranges, &|q| te.fk(q), &|q| ta.fk(q), FK_SAMPLES, scale);
-    let verdict = if fk.position <= tol.length && fk.rotation <= tol.angle {
+    let only_limits = diffs.iter().all(|d| d.parameter == "limits");
+    let verdict = if only_limits || (fk.position <= tol.length && fk.rotation <= tol.angle) {
         Verdict::Representation
     } else {
         Verdict::Kinematics

@@ -81,7 +81,7 @@ pub(crate) fn place(
         let off_parallel = pair.sin().atan2(pair.cos().abs());
         let nearly = matches!(pair.relation(), Relation::Skew | Relation::Intersecting)
             && off_parallel < cfg.tolerance.near_parallel;
-        if nearly && cfg.near_parallel == NearParallel::Hayati {
+        if nearly && cfg.near_parallel == NearParallel::Hayati && pair.cos().abs() > 0.5 {
             let (frame, h) = hayati(&prev, &next, cfg, tol);
             out.choices.push(Choice::Hayati {
                 row: i,
@@ -91,7 +91,15 @@ pub(crate) fn place(
             out.frames.push(frame);
             out.hayati.push(Some(h));
         } else {
-            let (frame, foot) = next_frame(&prev, &line_i, &next, &pair, robot, i, cfg);
+            let (frame, foot) = next_frame(
+                &prev,
+                &line_i,
+                &next,
+                &pair,
+                axes[i + 1].point,
+                cfg,
+                tol.linear,
+            );
             out.choices.push(Choice::Pair {
                 row: i,
                 relation: pair.relation(),
@@ -134,7 +142,10 @@ pub(crate) fn place(
         }
         out.relations.push(RowRelation::Axes(pair.relation()));
         out.lines.push(next);
-        line_i = next;
+        // the next pair starts from axis i+1 as the frame holds it: where a pair was rounded
+        // to parallel, that is the rounded line, so later frames stay consistent with Z
+        let placed = out.frames[i + 1];
+        line_i = Line::through(placed.o, placed.z).unwrap_or(next);
     }
     let last = out.frames[n - 1];
     let (frame, foot) = tool_frame(&last, &line_i, robot, cfg, tol, &mut out);
@@ -198,9 +209,9 @@ fn next_frame(
     line_i: &Line,
     next: &Line,
     pair: &LinePair,
-    robot: &RobotAxes,
-    i: usize,
+    given: Option<Point3<f64>>,
     cfg: &Config,
+    tol_linear: f64,
 ) -> (Frame, Point3<f64>) {
     let e = next.direction();
     match pair.relation() {
@@ -221,12 +232,18 @@ fn next_frame(
             let q = pair.normal_through(&prev.o);
             let v = q - prev.o;
             let v = v - prev.z * v.dot(&prev.z);
-            let x = orient(v.normalize(), prev, cfg);
+            // a pair parallel within a loose angular tolerance may still pass through O_i:
+            // then it is collinear there, and X is kept
+            let x = if v.norm() <= tol_linear {
+                prev.x
+            } else {
+                orient(v.normalize(), prev, cfg)
+            };
             let z = prev.z * e.dot(&prev.z).signum();
             (Frame { o: q, x, z }, prev.o)
         }
         Relation::Collinear => {
-            let at = robot.axes[i + 1].point.unwrap_or(prev.o);
+            let at = given.unwrap_or(prev.o);
             let o = line_i.project(&at);
             let z = prev.z * e.dot(&prev.z).signum();
             (Frame { o, x: prev.x, z }, o)

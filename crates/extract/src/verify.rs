@@ -59,23 +59,24 @@ impl Verification {
     /// Largest position error of any kind (m).
     pub fn max_position(&self) -> f64 {
         let source = self.source.map_or(0.0, |s| s.position);
-        self.axis_offset
-            .max(self.tool_position)
-            .max(self.fk_position)
-            .max(source)
+        worst(
+            worst(self.axis_offset, self.tool_position),
+            worst(self.fk_position, source),
+        )
     }
 
     /// Largest rotation error of any kind (rad).
     pub fn max_rotation(&self) -> f64 {
         let source = self.source.map_or(0.0, |s| s.rotation);
-        self.axis_angle
-            .max(self.tool_angle)
-            .max(self.fk_angle)
-            .max(source)
+        worst(
+            worst(self.axis_angle, self.tool_angle),
+            worst(self.fk_angle, source),
+        )
     }
 
     /// Whether every residual is within its limit.
     pub fn passed(&self) -> bool {
+        // `<=` is false for NaN: a table with NaN in it never passes
         self.max_position() <= self.length_tolerance && self.max_rotation() <= self.angle_tolerance
     }
 
@@ -92,6 +93,15 @@ impl Verification {
     }
 }
 
+/// The larger of two errors, NaN if either is: a NaN residual must fail, never vanish.
+pub(crate) fn worst(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
 /// Seed of the verification samples: fixed, so reports are reproducible.
 const SEED: u64 = 0x0d4c_5eed;
 
@@ -99,7 +109,9 @@ const SEED: u64 = 0x0d4c_5eed;
 pub type JointRange = (JointKind, Option<(f64, f64)>);
 
 /// Fills `q` with a random joint position: within the joint's limits where it has finite
-/// ones, else a full turn (revolute) or ±half the model size (prismatic).
+/// ones, else a full turn (revolute) or ±half the model size (prismatic). Revolute samples
+/// are reduced to (−π, π] (the kinematics repeat every turn, and limits of ±1e9 rad would
+/// only measure rounding); prismatic ranges are clipped to ±10 model sizes.
 pub(crate) fn sample_joints(
     rng: &mut SplitMix64,
     joints: &[JointRange],
@@ -108,8 +120,23 @@ pub(crate) fn sample_joints(
 ) {
     for (qi, (kind, limits)) in q.iter_mut().zip(joints) {
         *qi = match (limits, kind) {
-            (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() && lo < hi => {
-                rng.uniform(*lo, *hi)
+            (Some((lo, hi)), JointKind::Revolute)
+                if lo.is_finite() && hi.is_finite() && lo < hi =>
+            {
+                let q = rng.uniform(*lo, *hi);
+                let pi = std::f64::consts::PI;
+                if q.abs() > pi {
+                    (q + pi).rem_euclid(2.0 * pi) - pi
+                } else {
+                    q
+                }
+            }
+            (Some((lo, hi)), JointKind::Prismatic)
+                if lo.is_finite()
+                    && hi.is_finite()
+                    && lo.max(-10.0 * scale) < hi.min(10.0 * scale) =>
+            {
+                rng.uniform(lo.max(-10.0 * scale), hi.min(10.0 * scale))
             }
             (_, JointKind::Revolute) => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
             (_, JointKind::Prismatic) => rng.uniform(-0.5 * scale, 0.5 * scale),
@@ -144,8 +171,14 @@ pub fn compare_fk(
             sample_joints(&mut rng, joints, scale, &mut q);
         }
         let (x, y) = (a(&q), b(&q));
-        position = position.max((x.translation.vector - y.translation.vector).norm());
-        rotation = rotation.max(rotation_angle(&(x.rotation.inverse() * y.rotation)));
+        position = worst(
+            position,
+            (x.translation.vector - y.translation.vector).norm(),
+        );
+        rotation = worst(
+            rotation,
+            rotation_angle(&(x.rotation.inverse() * y.rotation)),
+        );
     }
     SourceCheck {
         position,
@@ -174,8 +207,11 @@ pub(crate) fn verify(
     for (f, line) in table.joint_frames(&home).iter().zip(lines) {
         let z = f.rotation * Vector3::z();
         let e = line.direction();
-        axis_angle = axis_angle.max(z.cross(&e).norm().atan2(z.dot(&e)));
-        axis_offset = axis_offset.max(line.distance_to_point(&Point3::from(f.translation.vector)));
+        axis_angle = worst(axis_angle, z.cross(&e).norm().atan2(z.dot(&e)));
+        axis_offset = worst(
+            axis_offset,
+            line.distance_to_point(&Point3::from(f.translation.vector)),
+        );
     }
     let tip0 = table.fk(&home);
     let (tool_position, tool_angle, tip_home) = match robot.tool {
@@ -206,9 +242,22 @@ pub(crate) fn verify(
         sample_joints(&mut rng, &joint_ranges, scale, &mut q);
         let dh = table.fk(&q);
         let poe = poe_fk(&joints, &q, &tip_home);
-        fk_position = fk_position.max((dh.translation.vector - poe.translation.vector).norm());
-        fk_angle = fk_angle.max(rotation_angle(&(dh.rotation.inverse() * poe.rotation)));
+        fk_position = worst(
+            fk_position,
+            (dh.translation.vector - poe.translation.vector).norm(),
+        );
+        fk_angle = worst(
+            fk_angle,
+            rotation_angle(&(dh.rotation.inverse() * poe.rotation)),
+        );
     }
+    // rounding grows with how far the frames reach (nearly parallel pairs put frames far
+    // away): the floor scales with the largest frame distance, not only the model size
+    let reach = table
+        .joint_frames(&home)
+        .iter()
+        .map(|f| f.translation.vector.norm())
+        .fold(scale, f64::max);
     let rows = (n + 1) as f64;
     Verification {
         axis_angle,
@@ -220,6 +269,6 @@ pub(crate) fn verify(
         samples,
         source: None,
         angle_tolerance: rows * (tol.angular + 1e-12),
-        length_tolerance: rows * (tol.linear + tol.angular * scale + 1e-12 * scale),
+        length_tolerance: rows * (tol.linear + tol.angular * reach + 1e-12 * reach),
     }
 }

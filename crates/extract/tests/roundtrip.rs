@@ -343,3 +343,39 @@ fn bad_input_is_an_error_not_a_panic() {
         Err(ExtractError::NoAxes)
     ));
 }
+
+/// A table checked against kinematics that are not its own fails, with the table attached.
+#[test]
+fn a_wrong_source_fails_verification() {
+    let orig = std_table(vec![row(0.0, 0.3, 0.2, FRAC_PI_2), row(0.0, 0.0, 0.1, 0.0)]);
+    let x = extract(&orig.axes(), &Config::default()).unwrap();
+    // the source's second link 1 mm longer
+    let wrong = |q: &[f64]| {
+        let mut t = orig.clone();
+        t.rows[1].a += 1e-3;
+        t.fk(q)
+    };
+    match x.clone().check_source(&wrong, 20) {
+        Err(ExtractError::VerificationFailed(bad)) => {
+            let s = bad.verification.source.unwrap();
+            assert!(s.position > 5e-4 && s.position < 2e-3, "{}", s.position);
+        }
+        other => panic!(
+            "expected a verification failure, got {:?}",
+            other.map(|_| ())
+        ),
+    }
+    assert!(x.check_source(&|q| orig.fk(q), 20).is_ok());
+}
+
+/// A NaN anywhere in a residual fails verification instead of vanishing in a maximum.
+#[test]
+fn nan_residuals_fail() {
+    let orig = std_table(vec![row(0.0, 0.3, 0.2, FRAC_PI_2)]);
+    let x = extract(&orig.axes(), &Config::default()).unwrap();
+    let nan = |_: &[f64]| Pose::translation(f64::NAN, 0.0, 0.0);
+    assert!(matches!(
+        x.check_source(&nan, 3),
+        Err(ExtractError::VerificationFailed(_))
+    ));
+}

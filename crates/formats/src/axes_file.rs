@@ -144,7 +144,7 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
         };
         let d = vec3(direction, &at("direction"))?;
         let dir = Vector3::from(d);
-        if dir.norm() < 1e-12 {
+        if dir.amax() < 1e-12 {
             return Err(FormatError::invalid(
                 at("direction"),
                 format!("axis {name:?}: the direction has zero length"),

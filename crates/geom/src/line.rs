@@ -40,11 +40,18 @@ impl Line {
         {
             return Err(GeomError::NotFinite);
         }
+        // scale by the largest component first: |v| of [1e200, 0, 0] overflows, of
+        // [1e-170, 0, 0] underflows, though both are directions
+        let big = direction.amax();
+        if big == 0.0 {
+            return Err(GeomError::ZeroDirection { norm: 0.0 });
+        }
+        let unit = direction / big;
+        let dir = unit / unit.norm();
         let norm = direction.norm();
-        if norm < MIN_DIRECTION_NORM {
+        if norm < MIN_DIRECTION_NORM && big < MIN_DIRECTION_NORM {
             return Err(GeomError::ZeroDirection { norm });
         }
-        let dir = direction / norm;
         Ok(Self {
             dir,
             moment: point.coords.cross(&dir),

@@ -108,9 +108,15 @@ fn robust_circle(
             let rho = (v - normal * h).norm();
             *d = h * h + (rho - radius) * (rho - radius);
         }
-        let mut sorted = d2.clone();
+        // the median of the other points: the three that define the circle are exact zeros
+        let mut sorted: Vec<f64> = d2
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != a && *k != b && *k != c)
+            .map(|(_, d)| *d)
+            .collect();
         sorted.sort_by(f64::total_cmp);
-        let med = sorted[m / 2];
+        let med = sorted[sorted.len() / 2];
         if best.is_none_or(|b| med < b.0) {
             best = Some((med, center, normal, radius));
         }
@@ -119,7 +125,8 @@ fn robust_circle(
         return Ok((fit(points)?, vec![true; m]));
     };
     let floor = 1e-12 * (1.0 + center.coords.norm() + radius);
-    let sigma = (med / MEDIAN_CHI2_2).sqrt();
+    // Rousseeuw and Leroy's small-sample correction of the median scale
+    let sigma = (1.0 + 5.0 / (m as f64 - 3.0)) * (med / MEDIAN_CHI2_2).sqrt();
     let seed = Circle {
         center,
         normal,
@@ -229,6 +236,15 @@ fn fit_joint(
         )));
     }
     let pts: Vec<Point3<f64>> = joint.points.iter().map(|p| p.point).collect();
+    // repeated positions (a tracker logging while the joint holds still) would make any
+    // circle through them look perfect to the robust step: it sees each position once
+    let scale = pts.iter().map(|p| p.coords.norm()).fold(1.0, f64::max);
+    let mut distinct: Vec<Point3<f64>> = Vec::with_capacity(pts.len());
+    for p in &pts {
+        if !distinct.iter().any(|q| (q - p).norm() <= 1e-12 * scale) {
+            distinct.push(*p);
+        }
+    }
     let has_q = joint.points.iter().all(|p| p.q.is_some());
     let (axis, fit) = if prismatic {
         let (line, keep) = robust_line(&pts).map_err(err)?;
@@ -273,7 +289,15 @@ fn fit_joint(
             },
         )
     } else {
-        let (circle, keep) = robust_circle(&pts, rng).map_err(err)?;
+        let (circle, _) = robust_circle(&distinct, rng).map_err(err)?;
+        // every row is kept or rejected by its distance from that circle
+        let n = distinct.len() as f64;
+        let sigma = circle.rms * (2.0 * n / (2.0 * n - 6.0).max(1.0)).sqrt() / 2f64.sqrt();
+        let floor = 1e-12 * (1.0 + circle.center.coords.norm() + circle.radius);
+        let keep: Vec<bool> = pts
+            .iter()
+            .map(|p| circle.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
+            .collect();
         let tagged: Vec<(TracePoint, bool)> = joint
             .points
             .iter()
@@ -390,6 +414,26 @@ pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured
         let (axis, fit) = fit_joint(joint, i, cfg, &mut rng, &mut warnings)?;
         axes.push(axis);
         fits.push(fit);
+    }
+    // Each joint's rows at q = 0 must be one position (the home pose): several distinct ones
+    // mean a q column that does not move with the joint.
+    for (joint, fit) in traces.joints.iter().zip(&fits) {
+        let home: Vec<Point3<f64>> = joint
+            .points
+            .iter()
+            .filter(|p| p.q.is_some_and(|q| q.abs() <= 1e-12))
+            .map(|p| p.point)
+            .collect();
+        let spread = home
+            .iter()
+            .flat_map(|a| home.iter().map(move |b| (a - b).norm()))
+            .fold(0.0, f64::max);
+        if spread > 10.0 * fit.rms + 1e-9 {
+            warnings.push(format!(
+                "joint {}: its rows at q = 0 lie up to {spread:.3e} m apart: they should all be the home position; check the q column",
+                joint.name
+            ));
+        }
     }
     // The target at the home pose: rows with q = 0 (every joint starts from home), averaged;
     // without q, the first row of the first joint.
