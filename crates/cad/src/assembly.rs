@@ -8,6 +8,7 @@ use crate::mesh::Part;
 use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use nalgebra::Point3;
+use rayon::prelude::*;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -165,7 +166,7 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError>
         }
     };
     let parts = files
-        .iter()
+        .par_iter()
         .map(|f| load_part(f, scale))
         .collect::<Result<Vec<_>, _>>()?;
     if parts.len() < 2 {
@@ -204,13 +205,14 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
             "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
         ));
     }
+    // parts (and their meshes) are independent: in parallel
     let circles: Vec<Vec<CircleEdge>> = asm
         .parts
-        .iter()
+        .par_iter()
         .map(|p| {
             p.meshes
-                .iter()
-                .flat_map(|m| circle_edges(m, tol * 0.1, &cfg.edges))
+                .par_iter()
+                .flat_map_iter(|m| circle_edges(m, tol * 0.1, &cfg.edges))
                 .collect()
         })
         .collect();

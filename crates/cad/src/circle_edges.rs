@@ -55,29 +55,37 @@ fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
 
 /// The sharp and boundary edges of a (welded) mesh.
 pub fn sharp_edges(m: &Mesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
-    let mut faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    // every (edge, face) incidence, sorted by edge: the faces of one edge become neighbours
+    let mut inc: Vec<(u64, u32)> = Vec::with_capacity(3 * m.triangles.len());
     for (f, t) in m.triangles.iter().enumerate() {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            faces.entry([a.min(b), a.max(b)]).or_default().push(f);
+            inc.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), f as u32));
         }
     }
+    inc.sort_unstable();
     let cos_sharp = cfg.sharp.cos();
-    let mut out: Vec<[u32; 2]> = faces
-        .into_iter()
-        .filter(|(_, fs)| match fs.as_slice() {
-            [f, g] => {
-                let (n1, n2) = (
-                    face_normal(m, &m.triangles[*f]),
-                    face_normal(m, &m.triangles[*g]),
-                );
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < inc.len() {
+        let mut j = i + 1;
+        while j < inc.len() && inc[j].0 == inc[i].0 {
+            j += 1;
+        }
+        let sharp = match &inc[i..j] {
+            [(_, f), (_, g)] => {
+                let n1 = face_normal(m, &m.triangles[*f as usize]);
+                let n2 = face_normal(m, &m.triangles[*g as usize]);
                 let (l1, l2) = (n1.norm(), n2.norm());
                 l1 == 0.0 || l2 == 0.0 || n1.dot(&n2) / (l1 * l2) < cos_sharp
             }
             _ => true, // boundary or non-manifold
-        })
-        .map(|(e, _)| e)
-        .collect();
-    out.sort_unstable();
+        };
+        if sharp {
+            let e = inc[i].0;
+            out.push([(e >> 32) as u32, e as u32]);
+        }
+        i = j;
+    }
     out
 }
 

@@ -54,9 +54,10 @@ impl Part {
 impl Mesh {
     /// Merges vertices closer than `tol` (exporters split vertices at sharp edges and seams,
     /// and STL stores every triangle's corners apart), and drops triangles that collapse.
-    /// Grid hashing with cell `tol`: each vertex is compared with the 27 cells around it.
+    /// Grid hashing with cells of 4 `tol`: a vertex is compared with the vertices of its own
+    /// cell and of the neighbours it lies within `tol` of (3.4 cells on average, not 27).
     pub fn welded(&self, tol: f64) -> Mesh {
-        let cell = tol.max(f64::MIN_POSITIVE);
+        let cell = (4.0 * tol).max(f64::MIN_POSITIVE);
         let key = |p: &Point3<f64>| {
             [
                 (p.x / cell).floor() as i64,
@@ -69,10 +70,20 @@ impl Mesh {
         let mut remap = Vec::with_capacity(self.positions.len());
         for p in &self.positions {
             let k = key(p);
+            let near = |v: f64, k: i64| -> (i64, i64) {
+                let f = v / cell - k as f64;
+                (
+                    if f * cell < tol { -1 } else { 0 },
+                    if (1.0 - f) * cell < tol { 1 } else { 0 },
+                )
+            };
+            let (x0, x1) = near(p.x, k[0]);
+            let (y0, y1) = near(p.y, k[1]);
+            let (z0, z1) = near(p.z, k[2]);
             let mut found = None;
-            'search: for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
+            'search: for dx in x0..=x1 {
+                for dy in y0..=y1 {
+                    for dz in z0..=z1 {
                         if let Some(list) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
                             for &i in list {
                                 if (positions[i as usize] - p).norm() <= tol {
