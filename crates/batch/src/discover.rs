@@ -31,7 +31,7 @@ fn is_robot(path: &Path) -> bool {
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
     match ext.as_str() {
-        "urdf" => true,
+        "urdf" | "glb" | "gltf" => true,
         "csv" => std::fs::read_to_string(path).is_ok_and(|t| {
             t.lines()
                 .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
@@ -46,6 +46,35 @@ fn is_robot(path: &Path) -> bool {
     }
 }
 
+/// Whether a folder is one CAD robot: it has an `assembly.json`, or STL/OBJ part files (which
+/// cannot be robots on their own).
+fn is_part_folder(dir: &Path) -> bool {
+    if dir.join("assembly.json").is_file() {
+        return true;
+    }
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries
+            .filter_map(|e| e.ok())
+            .filter(|e| {
+                let ext = e
+                    .path()
+                    .extension()
+                    .map(|x| x.to_string_lossy().to_ascii_lowercase());
+                matches!(ext.as_deref(), Some("stl" | "obj"))
+            })
+            .count()
+            >= 2
+    })
+}
+
+fn id_of(root: &Path, path: &Path) -> String {
+    let rel = path.strip_prefix(root).unwrap_or(path);
+    rel.components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
 fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
@@ -58,27 +87,32 @@ fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         if path.is_dir() {
-            if !name.starts_with('.') && !SKIP.contains(&name.as_str()) {
+            if name.starts_with('.') || SKIP.contains(&name.as_str()) {
+                continue;
+            }
+            if is_part_folder(&path) {
+                out.push(Found {
+                    id: id_of(root, &path),
+                    path,
+                });
+            } else {
                 walk(root, &path, out);
             }
         } else if is_robot(&path) {
-            let rel = path.strip_prefix(root).unwrap_or(&path);
-            let id = rel
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-                .join("/");
-            out.push(Found { id, path });
+            out.push(Found {
+                id: id_of(root, &path),
+                path,
+            });
         }
     }
 }
 
-/// Every robot under `paths` (folders searched recursively; files taken as given), sorted by
-/// id, each once. A file given directly has its file name as id.
+/// Every robot under `paths` (folders searched recursively; files and part folders taken as
+/// given), sorted by id, each once. A path given directly has its file name as id.
 pub fn discover(paths: &[PathBuf]) -> Vec<Found> {
     let mut out = Vec::new();
     for p in paths {
-        if p.is_dir() {
+        if p.is_dir() && !is_part_folder(p) {
             walk(p, p, &mut out);
         } else {
             let id = p

@@ -1,4 +1,5 @@
-//! Writes `assets/assemblies/{puma560,kuka_kr5_arc}/NN_*.stl`: CAD-like part files of the two
+//! Writes `assets/assemblies/{puma560,kuka_kr5_arc}/NN_*.stl` (and `….glb`, the same robot as
+//! one glTF assembly with nested node transforms): CAD-like part files of the two
 //! robots the paper validates, generated from their published DH tables
 //! (`assets/published-dh.json`) by `dhx_cad::fixture` (32-segment circles, bolt pins, link
 //! bars, a flange at the tool point; binary STL with f32 coordinates, metres).
@@ -7,7 +8,7 @@
 //! cargo run -p dhx-cad --example make_assemblies
 //! ```
 
-use dhx_cad::fixture::{FixtureSpec, robot_parts, to_stl};
+use dhx_cad::fixture::{FixtureSpec, robot_parts, to_glb, to_stl};
 use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -44,10 +45,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let dir = format!("{root}/assets/assemblies/{name}");
         std::fs::create_dir_all(&dir)?;
-        for part in robot_parts(&table, &FixtureSpec::default()) {
-            std::fs::write(format!("{dir}/{}.stl", part.name), to_stl(&part, 1.0))?;
+        let parts = robot_parts(&table, &FixtureSpec::default());
+        for part in &parts {
+            std::fs::write(format!("{dir}/{}.stl", part.name), to_stl(part, 1.0))?;
         }
-        println!("wrote {dir}");
+        // and the same robot as one GLB file, a node per part, with nested transforms
+        std::fs::write(format!("{dir}.glb"), to_glb(&parts, true))?;
+        println!("wrote {dir} and {dir}.glb");
     }
     Ok(())
 }

@@ -110,7 +110,7 @@ fn is_part_file(p: &Path) -> bool {
         p.extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .as_deref(),
-        Some("stl" | "obj")
+        Some("stl" | "obj" | "glb" | "gltf")
     )
 }
 
@@ -175,6 +175,31 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError>
     Ok(Assembly {
         parts,
         manifest,
+        scale,
+    })
+}
+
+/// Reads a single-file glTF/GLB assembly: one part per root node (or per child of a single
+/// grouping root), in node order. glTF lengths are metres; `units` overrides.
+///
+/// # Errors
+/// A bad file, or fewer than two parts.
+pub fn load_gltf_assembly(path: &Path, units: Option<f64>) -> Result<Assembly, CadError> {
+    let scale = units.unwrap_or(1.0);
+    let mut parts = crate::load_gltf::load_gltf(path, true)?;
+    for p in &mut parts {
+        for m in &mut p.meshes {
+            for v in &mut m.positions {
+                *v *= scale;
+            }
+        }
+    }
+    if parts.len() < 2 {
+        return Err(CadError::TooFewParts { found: parts.len() });
+    }
+    Ok(Assembly {
+        parts,
+        manifest: Manifest::default(),
         scale,
     })
 }

@@ -190,3 +190,108 @@ pub fn to_stl(part: &Part, scale: f64) -> Vec<u8> {
     stl_io::write_stl(&mut out, tris.iter()).expect("writing to memory does not fail");
     out
 }
+
+/// The parts as one GLB assembly: a node per part (named after it) under a grouping root,
+/// each part's shells as separate primitives, f32 positions and u32 indices. With `nested`,
+/// the root and every part node carry a rigid transform (the vertices are stored in the
+/// node's own frame), as real exporters nest them.
+pub fn to_glb(parts: &[Part], nested: bool) -> Vec<u8> {
+    use nalgebra::{Isometry3, UnitQuaternion};
+    let iso = |k: usize| {
+        if nested {
+            Isometry3::from_parts(
+                nalgebra::Translation3::new(0.1 * k as f64, -0.05 * k as f64, 0.02),
+                UnitQuaternion::from_scaled_axis(Vector3::new(
+                    0.3,
+                    -0.2 * k as f64,
+                    0.1 + 0.05 * k as f64,
+                )),
+            )
+        } else {
+            Isometry3::identity()
+        }
+    };
+    let root = iso(7);
+    let mut bin: Vec<u8> = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut meshes = Vec::new();
+    let mut nodes = Vec::new();
+    for (k, part) in parts.iter().enumerate() {
+        let node_iso = iso(k);
+        let to_local = (root * node_iso).inverse();
+        let mut prims = Vec::new();
+        for m in &part.meshes {
+            if m.triangles.is_empty() {
+                continue;
+            }
+            let local: Vec<[f32; 3]> = m
+                .positions
+                .iter()
+                .map(|p| {
+                    let q = to_local * p;
+                    [q.x as f32, q.y as f32, q.z as f32]
+                })
+                .collect();
+            let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+            for p in &local {
+                for i in 0..3 {
+                    lo[i] = lo[i].min(p[i]);
+                    hi[i] = hi[i].max(p[i]);
+                }
+            }
+            let start = bin.len();
+            for p in &local {
+                for c in p {
+                    bin.extend_from_slice(&c.to_le_bytes());
+                }
+            }
+            views.push(serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start, "target": 34962}));
+            accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5126, "count": local.len(), "type": "VEC3", "min": lo, "max": hi}));
+            let pos = accessors.len() - 1;
+            let start = bin.len();
+            for t in &m.triangles {
+                for i in t {
+                    bin.extend_from_slice(&i.to_le_bytes());
+                }
+            }
+            views.push(serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start, "target": 34963}));
+            accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5125, "count": 3 * m.triangles.len(), "type": "SCALAR"}));
+            prims.push(serde_json::json!({"attributes": {"POSITION": pos}, "indices": accessors.len() - 1, "mode": 4}));
+        }
+        meshes.push(serde_json::json!({"name": part.name, "primitives": prims}));
+        let q = node_iso.rotation.quaternion();
+        let t = node_iso.translation.vector;
+        nodes.push(
+            serde_json::json!({"name": part.name, "mesh": meshes.len() - 1,
+            "translation": [t.x, t.y, t.z], "rotation": [q.i, q.j, q.k, q.w]}),
+        );
+    }
+    let q = root.rotation.quaternion();
+    let t = root.translation.vector;
+    nodes.push(
+        serde_json::json!({"name": "robot", "children": (0..parts.len()).collect::<Vec<_>>(),
+        "translation": [t.x, t.y, t.z], "rotation": [q.i, q.j, q.k, q.w]}),
+    );
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0", "generator": "dhx fixture"},
+        "scene": 0,
+        "scenes": [{"nodes": [parts.len()]}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": bin.len()}],
+    });
+    let json = serde_json::to_vec(&doc).expect("plain data serialises");
+    let glb = gltf::binary::Glb {
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: 0,
+        },
+        json: std::borrow::Cow::Owned(json),
+        bin: Some(std::borrow::Cow::Owned(bin)),
+    };
+    glb.to_vec().expect("writing to memory does not fail")
+}

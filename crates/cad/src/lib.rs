@@ -33,6 +33,7 @@ mod circle_edges;
 mod dh_urdf;
 mod error;
 pub mod fixture;
+mod load_gltf;
 mod load_mesh;
 mod mesh;
 mod pair_coaxial;
@@ -40,11 +41,15 @@ mod urdf_chain;
 mod urdf_io;
 mod urdf_model;
 
-pub use assembly::{Assembly, AssemblyConfig, CadAxes, Manifest, axes_from_assembly, load_folder};
+pub use assembly::{
+    Assembly, AssemblyConfig, CadAxes, Manifest, axes_from_assembly, load_folder,
+    load_gltf_assembly,
+};
 pub use cad_error::CadError;
 pub use circle_edges::{CircleEdge, EdgeConfig, chain_edges, circle_edges, sharp_edges};
 pub use dh_urdf::dh_to_urdf;
 pub use error::UrdfError;
+pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};

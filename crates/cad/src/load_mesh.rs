@@ -72,9 +72,17 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
                 })
                 .collect()
         }
+        "glb" | "gltf" => crate::load_gltf::load_gltf(path, false)?
+            .into_iter()
+            .flat_map(|p| p.meshes)
+            .map(|m| Mesh {
+                positions: m.positions.iter().map(|p| p * scale).collect(),
+                triangles: m.triangles,
+            })
+            .collect(),
         other => {
             return Err(read_err(format!(
-                "cannot read .{other} parts (STL and OBJ are read; glTF is coming)"
+                "cannot read .{other} parts (STL, OBJ, glTF and GLB are read)"
             )));
         }
     };

@@ -1,7 +1,7 @@
 //! CAD assemblies generated from DH tables give their joint axes back.
 
-use dhx_cad::fixture::{FixtureSpec, robot_parts, to_stl};
-use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly, load_folder};
+use dhx_cad::fixture::{FixtureSpec, robot_parts, to_glb, to_stl};
+use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly, load_folder, load_gltf_assembly};
 use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
 use dhx_geom::Line;
 use nalgebra::{Point3, Vector3};
@@ -59,7 +59,11 @@ fn write(truth: &DhTable, spec: &FixtureSpec, scale: f64) -> tempfile::TempDir {
 fn check(truth: &DhTable, spec: &FixtureSpec, scale: f64) {
     let dir = write(truth, spec, scale);
     let asm = load_folder(dir.path(), Some(1.0 / scale)).unwrap();
-    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    check_assembly(truth, spec, &asm);
+}
+
+fn check_assembly(truth: &DhTable, spec: &FixtureSpec, asm: &dhx_cad::Assembly) {
+    let found = axes_from_assembly(asm, &AssemblyConfig::default()).unwrap();
     let frames = truth.joint_frames(&vec![0.0; truth.rows.len()]);
     let size = 1.5;
     for (i, (axis, f)) in found.axes.axes.iter().zip(&frames).enumerate() {
@@ -141,4 +145,43 @@ fn parts_without_shared_circles_are_a_named_error() {
     .unwrap();
     let e = load_folder(dir.path(), None).unwrap_err().to_string();
     assert!(e.contains("04_link4"), "{e}");
+}
+
+/// One GLB file holding the assembly: a node per part under a grouping root, nested
+/// transforms, each part split into several primitives, f32 positions.
+#[test]
+fn single_file_glb_assemblies_with_nested_transforms() {
+    for truth in [puma(), kr5()] {
+        for nested in [false, true] {
+            let spec = FixtureSpec {
+                segments: 24,
+                ..FixtureSpec::default()
+            };
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("robot.glb");
+            std::fs::write(&path, to_glb(&robot_parts(&truth, &spec), nested)).unwrap();
+            let asm = load_gltf_assembly(&path, None).unwrap();
+            assert_eq!(asm.parts.len(), 7);
+            assert_eq!(asm.parts[0].name, "00_base");
+            check_assembly(&truth, &spec, &asm);
+        }
+    }
+    // a GLB per part in a folder works too
+    let truth = puma();
+    let spec = FixtureSpec::default();
+    let dir = tempfile::tempdir().unwrap();
+    for part in robot_parts(&truth, &spec) {
+        std::fs::write(
+            dir.path().join(format!("{}.glb", part.name)),
+            to_glb(std::slice::from_ref(&part), true),
+        )
+        .unwrap();
+    }
+    check_assembly(&truth, &spec, &load_folder(dir.path(), None).unwrap());
+    // truncated files are named errors
+    let bad = dir.path().join("03_link3.glb");
+    let bytes = std::fs::read(&bad).unwrap();
+    std::fs::write(&bad, &bytes[..bytes.len() / 2]).unwrap();
+    let e = load_folder(dir.path(), None).unwrap_err().to_string();
+    assert!(e.contains("03_link3"), "{e}");
 }

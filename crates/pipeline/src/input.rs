@@ -57,8 +57,10 @@ pub enum InputKind {
     Urdf,
     /// A measured-traces CSV.
     Traces,
-    /// A folder of CAD part files (STL, OBJ), with an optional `assembly.json`.
+    /// A folder of CAD part files (STL, OBJ, glTF), with an optional `assembly.json`.
     Parts,
+    /// One glTF/GLB file holding a whole assembly, a node per part.
+    Gltf,
 }
 
 /// The kind of `path` from its name, else from how `text` starts.
@@ -71,6 +73,7 @@ pub fn input_kind(path: &Path, text: &str) -> Option<InputKind> {
         "json" => Some(InputKind::Axes),
         "urdf" | "xacro" | "xml" => Some(InputKind::Urdf),
         "csv" => Some(InputKind::Traces),
+        "glb" | "gltf" => Some(InputKind::Gltf),
         _ if text.trim_start().starts_with('<') => Some(InputKind::Urdf),
         _ if text.trim_start().starts_with('{') => Some(InputKind::Axes),
         _ => None,
@@ -108,13 +111,20 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
         file: file.clone(),
         source,
     };
-    let asm = dhx_cad::load_folder(path, o.units).map_err(cad)?;
+    let asm = if path.is_dir() {
+        dhx_cad::load_folder(path, o.units)
+    } else {
+        dhx_cad::load_gltf_assembly(path, o.units)
+    }
+    .map_err(cad)?;
     let found =
         dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).map_err(cad)?;
-    let robot = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "assembly".into());
+    let robot = if path.is_dir() {
+        path.file_name().map(|n| n.to_string_lossy().into_owned())
+    } else {
+        path.file_stem().map(|n| n.to_string_lossy().into_owned())
+    }
+    .unwrap_or_else(|| "assembly".into());
     let evidence = found
         .evidence
         .iter()
@@ -163,6 +173,9 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
     if path.is_dir() {
         return load_parts(path, o, file);
     }
+    if input_kind(path, "") == Some(InputKind::Gltf) {
+        return load_parts(path, o, file);
+    }
     let text = read_text(path)?;
     let options = |why: &str| PipelineError::Options {
         file: file.clone(),
@@ -179,7 +192,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
         ));
     }
     match kind {
-        InputKind::Parts => unreachable!("folders are read above"),
+        InputKind::Parts | InputKind::Gltf => unreachable!("assemblies are read above"),
         InputKind::Axes => {
             let doc =
                 dhx_formats::read_axes(&text, o.units).map_err(|source| PipelineError::Format {

@@ -1,0 +1,147 @@
+//! Reading glTF/GLB (the `gltf` crate): a part file, or a whole assembly with one node per
+//! part. Node transforms (matrix or TRS, nested) place the meshes; glTF is metres.
+
+use crate::CadError;
+use crate::mesh::{Mesh, Part};
+use nalgebra::{Matrix4, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use std::path::Path;
+
+/// A node's local transform in f64 (the file's f32 promoted before composing).
+fn local(node: &gltf::Node) -> Matrix4<f64> {
+    match node.transform() {
+        gltf::scene::Transform::Matrix { matrix } => {
+            Matrix4::from_fn(|r, c| f64::from(matrix[c][r]))
+        }
+        gltf::scene::Transform::Decomposed {
+            translation: t,
+            rotation: q,
+            scale: s,
+        } => {
+            let rot = UnitQuaternion::from_quaternion(Quaternion::new(
+                f64::from(q[3]),
+                f64::from(q[0]),
+                f64::from(q[1]),
+                f64::from(q[2]),
+            ));
+            Translation3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2])).to_homogeneous()
+                * rot.to_homogeneous()
+                * Matrix4::new_nonuniform_scaling(&Vector3::new(
+                    f64::from(s[0]),
+                    f64::from(s[1]),
+                    f64::from(s[2]),
+                ))
+        }
+    }
+}
+
+/// Appends the triangle meshes of `node` and its subtree, in world coordinates.
+fn collect(
+    node: &gltf::Node,
+    parent: &Matrix4<f64>,
+    buffers: &[gltf::buffer::Data],
+    out: &mut Vec<Mesh>,
+) {
+    let world = parent * local(node);
+    if let Some(mesh) = node.mesh() {
+        for prim in mesh.primitives() {
+            if prim.mode() != gltf::mesh::Mode::Triangles {
+                continue;
+            }
+            let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let Some(pos) = reader.read_positions() else {
+                continue;
+            };
+            let positions: Vec<Point3<f64>> = pos
+                .map(|p| {
+                    let v = world
+                        * nalgebra::Vector4::new(
+                            f64::from(p[0]),
+                            f64::from(p[1]),
+                            f64::from(p[2]),
+                            1.0,
+                        );
+                    Point3::new(v.x, v.y, v.z)
+                })
+                .collect();
+            let indices: Vec<u32> = match reader.read_indices() {
+                Some(ix) => ix.into_u32().collect(),
+                None => (0..positions.len() as u32).collect(),
+            };
+            out.push(Mesh {
+                positions,
+                triangles: indices
+                    .chunks_exact(3)
+                    .map(|c| [c[0], c[1], c[2]])
+                    .collect(),
+            });
+        }
+    }
+    for child in node.children() {
+        collect(&child, &world, buffers, out);
+    }
+}
+
+/// Reads a glTF/GLB file. `as_parts`: one part per root node of the scene (or per child of
+/// a single root that has no mesh of its own), named after the node; otherwise the whole
+/// file is one part named after the file.
+///
+/// # Errors
+/// [`CadError::Read`] for corrupt files, missing buffers, or extensions the file requires
+/// that dhx cannot honour; each names the file.
+pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let err = |why: String| CadError::Read {
+        part: name.clone(),
+        why,
+    };
+    let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
+    let gltf =
+        gltf::Gltf::from_slice(&bytes).map_err(|e| err(format!("not a valid glTF file: {e}")))?;
+    let required: Vec<&str> = gltf.document.extensions_required().collect();
+    if !required.is_empty() {
+        return Err(err(format!(
+            "the file requires extensions dhx cannot read: {}",
+            required.join(", ")
+        )));
+    }
+    let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
+        .map_err(|e| err(format!("its buffers cannot be read: {e}")))?;
+    let scene = gltf
+        .document
+        .default_scene()
+        .or_else(|| gltf.document.scenes().next())
+        .ok_or_else(|| err("the file has no scene".into()))?;
+    let roots: Vec<gltf::Node> = scene.nodes().collect();
+    let identity = Matrix4::identity();
+    if !as_parts {
+        let mut meshes = Vec::new();
+        for n in &roots {
+            collect(n, &identity, &buffers, &mut meshes);
+        }
+        return Ok(vec![Part { name, meshes }]);
+    }
+    // a single root without a mesh of its own groups the parts: descend into it
+    let (parts_nodes, base): (Vec<gltf::Node>, Matrix4<f64>) = match roots.as_slice() {
+        [one] if one.mesh().is_none() && one.children().len() >= 2 => {
+            (one.children().collect(), local(one))
+        }
+        _ => (roots.clone(), identity),
+    };
+    Ok(parts_nodes
+        .iter()
+        .map(|n| {
+            let mut meshes = Vec::new();
+            collect(n, &base, &buffers, &mut meshes);
+            Part {
+                name: n
+                    .name()
+                    .map(str::to_string)
+                    .unwrap_or_else(|| format!("node{}", n.index())),
+                meshes,
+            }
+        })
+        .collect())
+}
