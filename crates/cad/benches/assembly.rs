@@ -6,32 +6,11 @@
 //! ```
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhx_cad::fixture::{FixtureSpec, robot_parts, to_stl};
+use dhx_cad::fixture::{FixtureSpec, puma560, robot_parts, to_stl};
 use dhx_cad::{AssemblyConfig, axes_from_assembly, load_folder};
-use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
-use std::f64::consts::FRAC_PI_2;
 
 fn bench(c: &mut Criterion) {
-    let rows = [
-        (0.67183, 0.0, FRAC_PI_2),
-        (0.0, 0.4318, 0.0),
-        (0.15005, 0.0203, -FRAC_PI_2),
-        (0.4318, 0.0, FRAC_PI_2),
-        (0.0, 0.0, -FRAC_PI_2),
-        (0.0, 0.0, 0.0),
-    ];
-    let table = DhTable {
-        convention: Convention::Standard,
-        base: Pose::identity(),
-        tool: Pose::translation(0.0, 0.0, 0.05),
-        rows: rows
-            .iter()
-            .enumerate()
-            .map(|(i, &(d, a, al))| {
-                DhRow::new(format!("J{}", i + 1), JointKind::Revolute, 0.0, d, a, al)
-            })
-            .collect(),
-    };
+    let table = puma560(0.05);
     let spec = FixtureSpec {
         segments: 16_000,
         ..FixtureSpec::default()

@@ -11,6 +11,24 @@ use dhx_extract::DhTable;
 use dhx_geom::orthonormal_basis;
 use nalgebra::{Point3, Vector3};
 
+/// The PUMA 560's published standard DH table (`assets/published-dh.json`: Corke, after
+/// Armstrong, Khatib and Burdick 1986) with a flange `tool` metres beyond the wrist centre.
+pub fn puma560(tool: f64) -> DhTable {
+    use dhx_extract::JointKind::Revolute as R;
+    use std::f64::consts::FRAC_PI_2;
+    DhTable {
+        tool: dhx_extract::Pose::translation(0.0, 0.0, tool),
+        ..DhTable::standard(&[
+            (R, 0.0, 0.67183, 0.0, FRAC_PI_2),
+            (R, 0.0, 0.0, 0.4318, 0.0),
+            (R, 0.0, 0.15005, 0.0203, -FRAC_PI_2),
+            (R, 0.0, 0.4318, 0.0, FRAC_PI_2),
+            (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+            (R, 0.0, 0.0, 0.0, 0.0),
+        ])
+    }
+}
+
 /// What to generate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixtureSpec {

@@ -1,47 +1,37 @@
 //! CAD assemblies generated from DH tables give their joint axes back.
 
-use dhx_cad::fixture::{FixtureSpec, robot_parts, to_glb, to_stl};
+use dhx_cad::fixture::{FixtureSpec, puma560, robot_parts, to_glb, to_stl};
 use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly, load_folder, load_gltf_assembly};
-use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
+use dhx_extract::{DhTable, JointKind, Pose};
 use dhx_geom::Line;
 use nalgebra::{Point3, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
-fn table(rows: &[(f64, f64, f64)]) -> DhTable {
+/// A base away from the world origin, turned, so frame 1 is not the world frame.
+fn placed(t: DhTable) -> DhTable {
     DhTable {
-        convention: Convention::Standard,
         base: Pose::translation(0.1, -0.2, 0.0) * Pose::rotation(Vector3::new(0.0, 0.0, 0.4)),
-        tool: Pose::translation(0.0, 0.0, 0.08),
-        rows: rows
-            .iter()
-            .enumerate()
-            .map(|(i, &(d, a, al))| {
-                DhRow::new(format!("J{}", i + 1), JointKind::Revolute, 0.0, d, a, al)
-            })
-            .collect(),
+        ..t
     }
 }
 
 fn puma() -> DhTable {
-    table(&[
-        (0.67183, 0.0, FRAC_PI_2),
-        (0.0, 0.4318, 0.0),
-        (0.15005, 0.0203, -FRAC_PI_2),
-        (0.4318, 0.0, FRAC_PI_2),
-        (0.0, 0.0, -FRAC_PI_2),
-        (0.0, 0.0, 0.0),
-    ])
+    placed(puma560(0.08))
 }
 
 fn kr5() -> DhTable {
-    table(&[
-        (0.4, 0.18, -FRAC_PI_2),
-        (0.0, 0.6, 0.0),
-        (0.0, 0.12, FRAC_PI_2),
-        (-0.62, 0.0, -FRAC_PI_2),
-        (0.0, 0.0, FRAC_PI_2),
-        (-0.115, 0.0, 0.0),
-    ])
+    use JointKind::Revolute as R;
+    placed(DhTable {
+        tool: Pose::translation(0.0, 0.0, 0.08),
+        ..DhTable::standard(&[
+            (R, 0.0, 0.4, 0.18, -FRAC_PI_2),
+            (R, 0.0, 0.0, 0.6, 0.0),
+            (R, 0.0, 0.0, 0.12, FRAC_PI_2),
+            (R, 0.0, -0.62, 0.0, -FRAC_PI_2),
+            (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+            (R, 0.0, -0.115, 0.0, 0.0),
+        ])
+    })
 }
 
 fn write(truth: &DhTable, spec: &FixtureSpec, scale: f64) -> tempfile::TempDir {

@@ -5,23 +5,18 @@
 //! ```
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhx_extract::{Config, Convention, DhRow, DhTable, JointKind, Pose, RobotAxes, extract};
+use dhx_extract::{Config, Convention, DhTable, JointKind, Pose, RobotAxes, extract};
 use std::f64::consts::FRAC_PI_2;
 use std::hint::black_box;
 
 fn table(rows: &[(f64, f64, f64)]) -> RobotAxes {
-    let rows = rows
+    let rows: Vec<_> = rows
         .iter()
-        .enumerate()
-        .map(|(i, &(d, a, alpha))| {
-            DhRow::new(format!("J{}", i + 1), JointKind::Revolute, 0.0, d, a, alpha)
-        })
+        .map(|&(d, a, al)| (JointKind::Revolute, 0.0, d, a, al))
         .collect();
     DhTable {
-        convention: Convention::Standard,
-        base: Pose::identity(),
         tool: Pose::translation(0.0, 0.0, 0.1),
-        rows,
+        ..DhTable::standard(&rows)
     }
     .axes()
 }

@@ -143,6 +143,29 @@ pub struct DhTable {
 }
 
 impl DhTable {
+    /// A standard table of joints named `J1`, `J2`, … from `(kind, θ, d, a, α)` rows, with
+    /// identity base and tool (set them with struct update syntax).
+    ///
+    /// ```
+    /// use dhx_extract::{DhTable, JointKind::Revolute};
+    /// let planar = DhTable::standard(&[(Revolute, 0.0, 0.0, 0.5, 0.0), (Revolute, 0.0, 0.0, 0.3, 0.0)]);
+    /// assert!((planar.fk(&[0.0, 0.0]).translation.x - 0.8).abs() < 1e-15);
+    /// ```
+    pub fn standard(rows: &[(JointKind, f64, f64, f64, f64)]) -> Self {
+        Self {
+            convention: Convention::Standard,
+            base: Pose::identity(),
+            tool: Pose::identity(),
+            rows: rows
+                .iter()
+                .enumerate()
+                .map(|(i, &(kind, theta, d, a, alpha))| {
+                    DhRow::new(format!("J{}", i + 1), kind, theta, d, a, alpha)
+                })
+                .collect(),
+        }
+    }
+
     /// The tip pose at joint positions `q` (one per row).
     ///
     /// # Panics

@@ -3,7 +3,7 @@
 //! The truth is the simulating table's own forward kinematics; the reference for noisy data
 //! is a full geometric least-squares fit of the same points started at the true circle.
 
-use dhx_extract::{Config, Convention, DhRow, DhTable, JointKind, Pose, extract};
+use dhx_extract::{Config, DhTable, JointKind, Pose, extract};
 use dhx_geom::{Line, refine_circle};
 use dhx_measure::{MeasureConfig, Simulation, axes_from_traces, read_traces, simulate, to_csv};
 use nalgebra::{Point3, Vector3};
@@ -11,14 +11,8 @@ use std::f64::consts::FRAC_PI_2;
 
 fn table(rows: &[(JointKind, f64, f64, f64, f64)]) -> DhTable {
     DhTable {
-        convention: Convention::Standard,
         base: Pose::translation(0.8, -0.3, 0.1) * Pose::rotation(Vector3::new(0.1, -0.05, 0.3)),
-        tool: Pose::identity(),
-        rows: rows
-            .iter()
-            .enumerate()
-            .map(|(i, &(k, t, d, a, al))| DhRow::new(format!("J{}", i + 1), k, t, d, a, al))
-            .collect(),
+        ..DhTable::standard(rows)
     }
 }
 
