@@ -9,9 +9,15 @@ use std::collections::HashMap;
 /// Options of the circle-edge search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EdgeConfig {
-    /// Edges whose faces turn more than this (rad) are sharp. Default 60°: above the 45° a
-    /// facet of an 8-segment cylinder turns, below the 90° of a cylinder meeting a plane.
+    /// Edges whose faces turn more than this (rad) are sharp. Default 40°: below the 45° of a
+    /// chamfer (and the 90° of a cylinder meeting a plane), above the 30° between the facets
+    /// of a 12-segment cylinder. Coarser cylinders' facet edges come out sharp too, but they
+    /// are straight chains along the axis, never circles.
     pub sharp: f64,
+    /// A chain goes on only along edges that turn less than this (rad) from its direction.
+    /// Default 50°: an 8-segment circle turns 45° per edge; a hexagon's 60° and a square's 90°
+    /// corners end chains.
+    pub max_turn: f64,
     /// Loops need at least this many points (a square or hexagon is not a circle). Default 8.
     pub min_points: usize,
     /// Open arcs must span at least this angle (rad) to fix a centre. Default 90°.
@@ -23,7 +29,8 @@ pub struct EdgeConfig {
 impl Default for EdgeConfig {
     fn default() -> Self {
         Self {
-            sharp: 60f64.to_radians(),
+            sharp: 40f64.to_radians(),
+            max_turn: 50f64.to_radians(),
             min_points: 8,
             min_arc: 90f64.to_radians(),
             max_rms: 1e-3,
@@ -89,52 +96,67 @@ pub fn sharp_edges(m: &Mesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
     out
 }
 
-/// Chains edges into vertex sequences through vertices of degree 2: closed loops (first
-/// vertex repeated at the end) and open chains.
-pub fn chain_edges(edges: &[[u32; 2]]) -> Vec<Vec<u32>> {
+/// Chains edges into smooth vertex sequences: from each vertex the chain goes on along the
+/// edge that turns least from its direction, if it turns less than `max_turn` (rad). So a
+/// circle's rim stays one chain where facet edges meet it (they turn 90°), and corners of
+/// squares and hexagons end chains. Closed loops repeat their first vertex at the end.
+pub fn chain_edges(m: &Mesh, edges: &[[u32; 2]], max_turn: f64) -> Vec<Vec<u32>> {
     let mut adj: HashMap<u32, Vec<u32>> = HashMap::new();
     for &[a, b] in edges {
         adj.entry(a).or_default().push(b);
         adj.entry(b).or_default().push(a);
     }
-    let mut used: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
-    let mut chains = Vec::new();
     let key = |a: u32, b: u32| [a.min(b), a.max(b)];
-    let mut starts: Vec<u32> = adj.keys().copied().collect();
-    starts.sort_unstable();
-    // open chains first: from every vertex that is not of degree 2
-    let walk = |start: u32, next: u32, used: &mut std::collections::HashSet<[u32; 2]>| {
-        let mut chain = vec![start, next];
-        used.insert(key(start, next));
-        let (mut prev, mut at) = (start, next);
-        while at != start && adj[&at].len() == 2 {
-            let n = if adj[&at][0] == prev {
-                adj[&at][1]
-            } else {
-                adj[&at][0]
-            };
-            if !used.insert(key(at, n)) {
-                break;
-            }
-            chain.push(n);
-            (prev, at) = (at, n);
-        }
-        chain
-    };
-    for &s in &starts {
-        if adj[&s].len() != 2 {
-            for &n in &adj[&s] {
-                if !used.contains(&key(s, n)) {
-                    chains.push(walk(s, n, &mut used));
+    let mut used: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
+    let pos = |i: u32| m.positions[i as usize];
+    let cos_max = max_turn.cos();
+    // one direction of a walk: from (prev, at) on, as long as a smooth unused edge follows
+    let extend =
+        |mut prev: u32, mut at: u32, stop: u32, used: &mut std::collections::HashSet<[u32; 2]>| {
+            let mut out = Vec::new();
+            loop {
+                let d = (pos(at) - pos(prev)).normalize();
+                let next = adj[&at]
+                    .iter()
+                    .copied()
+                    .filter(|&n| n != prev && (!used.contains(&key(at, n)) || n == stop))
+                    .map(|n| (n, (pos(n) - pos(at)).normalize().dot(&d)))
+                    .filter(|&(_, c)| c >= cos_max)
+                    .max_by(|x, y| x.1.total_cmp(&y.1));
+                let Some((n, _)) = next else { break };
+                if !used.insert(key(at, n)) {
+                    // only the closing edge back to the start may be taken twice
+                    if n == stop {
+                        out.push(n);
+                    }
+                    break;
                 }
+                out.push(n);
+                if n == stop {
+                    break;
+                }
+                (prev, at) = (at, n);
             }
+            out
+        };
+    let mut sorted: Vec<[u32; 2]> = edges.to_vec();
+    sorted.sort_unstable();
+    let mut chains = Vec::new();
+    for [a, b] in sorted {
+        if !used.insert(key(a, b)) {
+            continue;
         }
-    }
-    for &s in &starts {
-        let n = adj[&s][0];
-        if adj[&s].len() == 2 && !used.contains(&key(s, n)) {
-            chains.push(walk(s, n, &mut used));
+        let forward = extend(a, b, a, &mut used);
+        let mut chain = vec![a, b];
+        chain.extend(forward);
+        if chain.last() != Some(&a) {
+            // open so far: grow it backwards from a too
+            let mut back = extend(b, a, u32::MAX, &mut used);
+            back.reverse();
+            back.extend(chain);
+            chain = back;
         }
+        chains.push(chain);
     }
     chains
 }
@@ -143,7 +165,7 @@ pub fn chain_edges(edges: &[[u32; 2]]) -> Vec<Vec<u32>> {
 pub fn circle_edges(m: &Mesh, weld: f64, cfg: &EdgeConfig) -> Vec<CircleEdge> {
     let m = m.welded(weld);
     let mut out = Vec::new();
-    for chain in chain_edges(&sharp_edges(&m, cfg)) {
+    for chain in chain_edges(&m, &sharp_edges(&m, cfg), cfg.max_turn) {
         let closed = chain.len() > 2 && chain.first() == chain.last();
         let ids = if closed {
             &chain[..chain.len() - 1]

@@ -10,6 +10,8 @@ use crate::mesh::{Mesh, Part};
 use dhx_extract::DhTable;
 use dhx_geom::orthonormal_basis;
 use nalgebra::{Point3, Vector3};
+use rand::SeedableRng;
+use rand_distr::Distribution;
 
 /// The PUMA 560's published standard DH table (`assets/published-dh.json`: Corke, after
 /// Armstrong, Khatib and Burdick 1986) with a flange `tool` metres beyond the wrist centre.
@@ -40,6 +42,16 @@ pub struct FixtureSpec {
     pub length: f64,
     /// Add bolt pins around every joint.
     pub bolts: bool,
+    /// Chamfer the joint cylinders' ends (45°, a tenth of the radius): each end then has two
+    /// rims where the faces turn 45°.
+    pub chamfer: bool,
+    /// Add distractors on other axes: a boss across each link bar and a hexagonal nut (a
+    /// hexagon is not a circle) beside each joint.
+    pub distractors: bool,
+    /// Standard deviation (m) of Gaussian noise added to every vertex (0: exact).
+    pub noise: f64,
+    /// Seed of the noise.
+    pub seed: u64,
 }
 
 impl Default for FixtureSpec {
@@ -49,6 +61,10 @@ impl Default for FixtureSpec {
             radius: 0.04,
             length: 0.03,
             bolts: true,
+            chamfer: false,
+            distractors: false,
+            noise: 0.0,
+            seed: 1,
         }
     }
 }
@@ -75,6 +91,48 @@ pub fn cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, k: usize) -> Mesh {
         triangles.push([a0, b1, b0]);
         triangles.push([ca, a1, a0]);
         triangles.push([cb, b0, b1]);
+    }
+    Mesh {
+        positions,
+        triangles,
+    }
+}
+
+/// A closed cylinder from `a` to `b` of radius `r` whose ends are chamfered by `c` (45°):
+/// rings of radius r − c at the ends and r a distance c inside them.
+pub fn chamfered_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, c: f64, k: usize) -> Mesh {
+    let n = (b - a).normalize();
+    let (e1, e2) = orthonormal_basis(&n);
+    let rings = [(a, r - c), (a + n * c, r), (b - n * c, r), (b, r - c)];
+    let mut positions = Vec::with_capacity(4 * k + 2);
+    for (center, radius) in rings {
+        for i in 0..k {
+            let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
+            positions.push(center + (e1 * t.cos() + e2 * t.sin()) * radius);
+        }
+    }
+    positions.push(a);
+    positions.push(b);
+    let (ca, cb) = ((4 * k) as u32, (4 * k + 1) as u32);
+    let ku = k as u32;
+    let mut triangles = Vec::with_capacity(8 * k);
+    for ring in 0..3u32 {
+        for i in 0..ku {
+            let j = (i + 1) % ku;
+            let (a0, a1, b0, b1) = (
+                ring * ku + i,
+                ring * ku + j,
+                (ring + 1) * ku + i,
+                (ring + 1) * ku + j,
+            );
+            triangles.push([a0, a1, b1]);
+            triangles.push([a0, b1, b0]);
+        }
+    }
+    for i in 0..ku {
+        let j = (i + 1) % ku;
+        triangles.push([ca, j, i]);
+        triangles.push([cb, 3 * ku + i, 3 * ku + j]);
     }
     Mesh {
         positions,
@@ -139,8 +197,25 @@ pub fn robot_parts(table: &DhTable, spec: &FixtureSpec) -> Vec<Part> {
         }
         let r = spec.radius + 0.005 * i as f64;
         let h = spec.length;
-        parts[i].meshes.push(cylinder(c - z * h, c, r, k));
-        parts[i + 1].meshes.push(cylinder(c, c + z * h, r, k));
+        if spec.chamfer {
+            parts[i]
+                .meshes
+                .push(chamfered_cylinder(c - z * h, c, r, 0.1 * r, k));
+            parts[i + 1]
+                .meshes
+                .push(chamfered_cylinder(c, c + z * h, r, 0.1 * r, k));
+        } else {
+            parts[i].meshes.push(cylinder(c - z * h, c, r, k));
+            parts[i + 1].meshes.push(cylinder(c, c + z * h, r, k));
+        }
+        if spec.distractors {
+            // a hexagonal nut beside the joint on the parent, on an axis of its own
+            let (e1, _) = orthonormal_basis(&z);
+            let p = c + e1 * (2.4 * r) - z * h;
+            parts[i]
+                .meshes
+                .push(cylinder(p, p + z * (0.5 * h), 0.5 * r, 6));
+        }
         if spec.bolts {
             let (e1, e2) = orthonormal_basis(&z);
             for b in 0..3 {
@@ -160,6 +235,30 @@ pub fn robot_parts(table: &DhTable, spec: &FixtureSpec) -> Vec<Part> {
         let a = Point3::from(frames[i - 1].translation.vector);
         let b = Point3::from(frames[i].translation.vector);
         parts[i].meshes.push(bar(a, b, 0.4 * spec.radius));
+        if spec.distractors && (b - a).norm() > 1e-6 {
+            // a boss across the bar's middle, on another axis
+            let mid = a + (b - a) * 0.5;
+            let (e1, _) = orthonormal_basis(&(b - a).normalize());
+            parts[i].meshes.push(cylinder(
+                mid - e1 * (0.5 * spec.radius),
+                mid + e1 * (0.5 * spec.radius),
+                0.7 * spec.radius,
+                k,
+            ));
+        }
+    }
+    if spec.noise > 0.0 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed);
+        let normal = rand_distr::Normal::new(0.0, spec.noise).expect("a finite noise");
+        for m in parts.iter_mut().flat_map(|p| p.meshes.iter_mut()) {
+            for v in &mut m.positions {
+                *v += Vector3::new(
+                    normal.sample(&mut rng),
+                    normal.sample(&mut rng),
+                    normal.sample(&mut rng),
+                );
+            }
+        }
     }
     // the flange at the tool point, coaxial with the last axis, facing away from the joint
     let c = Point3::from(frames[n - 1].translation.vector);
