@@ -22,7 +22,8 @@ pub struct EdgeConfig {
     pub min_points: usize,
     /// Open arcs must span at least this angle (rad) to fix a centre. Default 90°.
     pub min_arc: f64,
-    /// Largest RMS distance from the circle, relative to the radius. Default 1e-3.
+    /// Largest RMS distance from the circle, relative to the radius. Default 1e-2: noisy and
+    /// coarse meshes still give circles; polygons are told apart by their corners.
     pub max_rms: f64,
 }
 
@@ -33,13 +34,13 @@ impl Default for EdgeConfig {
             max_turn: 50f64.to_radians(),
             min_points: 8,
             min_arc: 90f64.to_radians(),
-            max_rms: 1e-3,
+            max_rms: 1e-2,
         }
     }
 }
 
 /// A circular edge found on a part.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CircleEdge {
     /// Centre (m).
     pub center: Point3<f64>,
@@ -53,6 +54,8 @@ pub struct CircleEdge {
     pub points: usize,
     /// The angle it covers (2π for a closed loop).
     pub coverage: f64,
+    /// The edge's points (m), for fits that combine several circles.
+    pub edge_points: Vec<Point3<f64>>,
 }
 
 fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
@@ -206,6 +209,7 @@ pub fn circle_edges(m: &Mesh, weld: f64, cfg: &EdgeConfig) -> Vec<CircleEdge> {
             rms: c.rms,
             points: ids.len(),
             coverage,
+            edge_points: pts,
         });
     }
     out

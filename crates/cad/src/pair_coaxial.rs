@@ -1,6 +1,7 @@
 //! Joint axes from "Insert" evidence: circles on two consecutive parts that share an axis.
 
 use crate::circle_edges::CircleEdge;
+use dhx_geom::fit_coaxial_circles;
 use nalgebra::{Point3, Vector3};
 
 /// Tolerances of the coaxial matching (scaled to the assembly by the caller).
@@ -116,10 +117,19 @@ pub fn joint_axis(
         .iter()
         .fold(Vector3::zeros(), |s, c| s + c.center.coords)
         / circles.len() as f64;
-    let rms = (circles.iter().map(|c| c.rms * c.rms).sum::<f64>() / circles.len() as f64).sqrt();
+    // then one geometric least-squares fit of the axis to every edge point of those circles
+    let points: Vec<Vec<Point3<f64>>> = circles.iter().map(|c| c.edge_points.clone()).collect();
+    let (point, direction, rms) = match fit_coaxial_circles(&points, Point3::from(center), dir) {
+        Ok(f) if f.direction.dot(&dir) > 0.0 && f.rms.is_finite() => (f.point, f.direction, f.rms),
+        _ => {
+            let rms =
+                (circles.iter().map(|c| c.rms * c.rms).sum::<f64>() / circles.len() as f64).sqrt();
+            (Point3::from(center), dir, rms)
+        }
+    };
     Some(JointAxisFit {
-        point: Point3::from(center),
-        direction: dir,
+        point,
+        direction,
         pairs: best.pairs.len(),
         flush: best.pairs.iter().filter(|p| p.2).count(),
         radius: circles.iter().map(|c| c.radius).fold(0.0, f64::max),

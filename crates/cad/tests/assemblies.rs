@@ -192,3 +192,72 @@ fn single_file_glb_assemblies_with_nested_transforms() {
     let e = load_folder(dir.path(), None).unwrap_err().to_string();
     assert!(e.contains("03_link3"), "{e}");
 }
+
+/// With vertex noise, the joint axes are as good as a full geometric least-squares fit of
+/// the same edge points started at the truth (within 2x; figures in docs/PERFORMANCE.md).
+#[test]
+fn noisy_meshes_are_as_good_as_a_full_geometric_fit() {
+    let truth = puma();
+    let frames = truth.joint_frames(&[0.0; 6]);
+    for sigma in [10e-6, 30e-6] {
+        let (mut ours, mut reference) = (0.0, 0.0);
+        let (mut ours_pos, mut reference_pos) = (0.0, 0.0);
+        for seed in 0..10 {
+            let spec = FixtureSpec {
+                segments: 32,
+                noise: sigma,
+                seed,
+                ..FixtureSpec::default()
+            };
+            let dir = write(&truth, &spec, 1.0);
+            let asm = load_folder(dir.path(), None).unwrap();
+            let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+            for (i, f) in frames.iter().enumerate() {
+                let e = f.rotation * Vector3::z();
+                let line = Line::through(Point3::from(f.translation.vector), e).unwrap();
+                let err = |p: Point3<f64>, d: Vector3<f64>| {
+                    let d = d.normalize();
+                    (
+                        d.cross(&e).norm().atan2(d.dot(&e).abs()),
+                        line.distance_to_point(&p),
+                    )
+                };
+                let ev = &found.evidence[i];
+                let (a, p) = err(ev.point, ev.direction);
+                ours += a * a;
+                ours_pos += p * p;
+                // the same edge points, fitted from the true axis
+                let pts: Vec<Vec<Point3<f64>>> = ev
+                    .circles
+                    .0
+                    .iter()
+                    .map(|&k| found.circles[i][k].edge_points.clone())
+                    .chain(
+                        ev.circles
+                            .1
+                            .iter()
+                            .map(|&k| found.circles[i + 1][k].edge_points.clone()),
+                    )
+                    .collect();
+                let best =
+                    dhx_geom::fit_coaxial_circles(&pts, Point3::from(f.translation.vector), e)
+                        .unwrap();
+                let (ra, rp) = err(best.point, best.direction);
+                reference += ra * ra;
+                reference_pos += rp * rp;
+            }
+        }
+        let (ratio, ratio_pos) = ((ours / reference).sqrt(), (ours_pos / reference_pos).sqrt());
+        eprintln!(
+            "vertex noise {sigma:e} m, 32 segments, 10 trials x 6 joints: RMS axis error {:.3e} rad / {:.3e} m, full geometric fit {:.3e} rad / {:.3e} m, ratio {ratio:.3} / {ratio_pos:.3}",
+            (ours / 60.0).sqrt(),
+            (ours_pos / 60.0).sqrt(),
+            (reference / 60.0).sqrt(),
+            (reference_pos / 60.0).sqrt()
+        );
+        assert!(
+            ratio <= 2.0 && ratio_pos <= 2.0,
+            "sigma {sigma}: {ratio} / {ratio_pos}"
+        );
+    }
+}

@@ -370,6 +370,145 @@ pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
     refine_circle(points, center, plane.normal, r2.sqrt() * scale)
 }
 
+/// A common axis fitted to several coaxial circles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoaxialFit {
+    /// A point of the axis.
+    pub point: Point3<f64>,
+    /// Unit direction (the sense of the starting direction).
+    pub direction: Vector3<f64>,
+    /// Per circle, its position along the axis from `point`, and its radius.
+    pub circles: Vec<(f64, f64)>,
+    /// RMS 3D distance of all points from their circles.
+    pub rms: f64,
+}
+
+/// The full geometric least-squares fit of one axis to the points of several circles that
+/// share it (a shaft's rims, a bearing's edges): one direction and position for all, an axial
+/// position and radius per circle, minimising every point's 3D distance from its circle
+/// (Levenberg–Marquardt from `point`, `direction`). More points on more circles pin the axis
+/// better than any one circle.
+///
+/// # Errors
+/// No circle with at least 3 points.
+pub fn fit_coaxial_circles(
+    circles: &[Vec<Point3<f64>>],
+    point: Point3<f64>,
+    direction: Vector3<f64>,
+) -> Result<CoaxialFit, FitError> {
+    use nalgebra::{DMatrix, DVector};
+    let circles: Vec<&Vec<Point3<f64>>> = circles.iter().filter(|c| c.len() >= 3).collect();
+    let k = circles.len();
+    if k == 0 {
+        return Err(FitError::TooFewPoints {
+            shape: "circle",
+            needed: 3,
+            found: 0,
+        });
+    }
+    let m = 4 + 2 * k;
+    let mut p = point;
+    let mut n = direction.normalize();
+    // per circle: axial offset and radius from the start
+    let mut zr: Vec<(f64, f64)> = circles
+        .iter()
+        .map(|pts| {
+            let (mut z, mut r) = (0.0, 0.0);
+            for x in pts.iter() {
+                let d = x - p;
+                let t = d.dot(&n);
+                z += t;
+                r += (d - n * t).norm();
+            }
+            (z / pts.len() as f64, r / pts.len() as f64)
+        })
+        .collect();
+    let cost_of = |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)]| -> f64 {
+        circles
+            .iter()
+            .zip(zr)
+            .flat_map(|(pts, &(z, r))| {
+                pts.iter().map(move |x| {
+                    let d = x - p;
+                    let t = d.dot(n);
+                    let rho = (d - n * t).norm();
+                    (t - z).powi(2) + (rho - r).powi(2)
+                })
+            })
+            .sum()
+    };
+    let mut cost = cost_of(&p, &n, &zr);
+    let mut lambda = 1e-3;
+    for _ in 0..100 {
+        let (e1, e2) = orthonormal_basis(&n);
+        let mut jtj = DMatrix::<f64>::zeros(m, m);
+        let mut jtr = DVector::<f64>::zeros(m);
+        for (ci, (pts, &(z, r))) in circles.iter().zip(&zr).enumerate() {
+            for x in pts.iter() {
+                let d = x - p;
+                let t = d.dot(&n);
+                let w = d - n * t;
+                let rho = w.norm();
+                let wh = if rho > 0.0 { w / rho } else { e1 };
+                let mut jh = DVector::<f64>::zeros(m);
+                let mut jr = DVector::<f64>::zeros(m);
+                // point moves across the axis (a e1 + b e2), tilt of n along e1, e2
+                jh[0] = -n.dot(&e1);
+                jh[1] = -n.dot(&e2);
+                jh[2] = d.dot(&e1);
+                jh[3] = d.dot(&e2);
+                jh[4 + 2 * ci] = -1.0;
+                jr[0] = -wh.dot(&e1);
+                jr[1] = -wh.dot(&e2);
+                jr[2] = -t * wh.dot(&e1);
+                jr[3] = -t * wh.dot(&e2);
+                jr[5 + 2 * ci] = -1.0;
+                let (rh, rr) = (t - z, rho - r);
+                jtj += &jh * jh.transpose() + &jr * jr.transpose();
+                jtr += &jh * rh + &jr * rr;
+            }
+        }
+        let mut improved = false;
+        for _ in 0..20 {
+            let mut a = jtj.clone();
+            for i in 0..m {
+                a[(i, i)] += lambda * jtj[(i, i)].max(1e-30);
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-&jtr))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let p2 = p + e1 * step[0] + e2 * step[1];
+            let n2 = (n + e1 * step[2] + e2 * step[3]).normalize();
+            // axial offsets are measured from the moved point along the new axis
+            let zr2: Vec<(f64, f64)> = zr
+                .iter()
+                .enumerate()
+                .map(|(i, &(z, r))| (z + step[4 + 2 * i], r + step[5 + 2 * i]))
+                .collect();
+            let c2 = cost_of(&p2, &n2, &zr2);
+            if c2 <= cost {
+                let small = step.norm() <= 1e-14 * (1.0 + p.coords.norm());
+                (p, n, zr, cost) = (p2, n2, zr2, c2);
+                lambda = (lambda / 3.0).max(1e-12);
+                improved = !small;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let count: usize = circles.iter().map(|c| c.len()).sum();
+    Ok(CoaxialFit {
+        point: p,
+        direction: n,
+        circles: zr,
+        rms: (cost / count as f64).sqrt(),
+    })
+}
+
 /// The rigid motion `(R, t)` that best maps `from` onto `to` (least squares of
 /// `|R a + t − b|`, Kabsch's method), or `None` for fewer than 3 pairs or unequal lengths.
 /// Point sets that are collinear leave the rotation about their line free; it is then the
