@@ -49,9 +49,34 @@ pub struct Manifest {
     /// The tool point in the parts' unit.
     #[serde(default)]
     pub tool_point: Option<[f64; 3]>,
-    /// Joint names, base to tip (default `J1`, `J2`, …).
+    /// Joints, base to tip: a name, or a table with `name`, `type` (`revolute` or
+    /// `prismatic`), and `point` / `direction` (in the parts' unit): required for a prismatic
+    /// joint (a slide shows no circles), a hint that pins an ambiguous revolute one.
     #[serde(default)]
-    pub joints: Option<Vec<String>>,
+    pub joints: Option<Vec<ManifestJoint>>,
+}
+
+/// One joint of the manifest.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum ManifestJoint {
+    /// Just its name.
+    Name(String),
+    /// Its name, type and (for prismatic joints, or as a hint) its axis.
+    Spec {
+        /// The name.
+        #[serde(default)]
+        name: Option<String>,
+        /// `revolute` (default) or `prismatic`.
+        #[serde(default, rename = "type")]
+        kind: Option<String>,
+        /// A point of the axis.
+        #[serde(default)]
+        point: Option<[f64; 3]>,
+        /// The axis direction.
+        #[serde(default)]
+        direction: Option<[f64; 3]>,
+    },
 }
 
 /// An assembly, read.
@@ -120,16 +145,23 @@ fn is_part_file(p: &Path) -> bool {
 /// # Errors
 /// An unreadable folder or manifest, a bad part file, fewer than two parts.
 pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError> {
-    let manifest_path = dir.join("assembly.json");
+    let toml_path = dir.join("assembly.toml");
+    let manifest_path = if toml_path.exists() {
+        toml_path
+    } else {
+        dir.join("assembly.json")
+    };
     let manifest: Manifest = if manifest_path.exists() {
-        let text = std::fs::read_to_string(&manifest_path).map_err(|e| CadError::Manifest {
+        let bad = |why: String| CadError::Manifest {
             file: manifest_path.display().to_string(),
-            why: e.to_string(),
-        })?;
-        serde_json::from_str(&text).map_err(|e| CadError::Manifest {
-            file: manifest_path.display().to_string(),
-            why: e.to_string(),
-        })?
+            why,
+        };
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| bad(e.to_string()))?;
+        if manifest_path.extension().is_some_and(|e| e == "toml") {
+            toml::from_str(&text).map_err(|e| bad(e.to_string()))?
+        } else {
+            serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?
+        }
     } else {
         Manifest::default()
     };
@@ -246,26 +278,87 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
         distance: tol,
         radius: cfg.radius,
     };
-    let names: Vec<String> = (0..asm.parts.len() - 1)
-        .map(|i| {
-            asm.manifest
-                .joints
-                .as_ref()
-                .and_then(|j| j.get(i).cloned())
-                .unwrap_or_else(|| format!("J{}", i + 1))
-        })
-        .collect();
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
     for i in 0..asm.parts.len() - 1 {
+        let spec = asm.manifest.joints.as_ref().and_then(|j| j.get(i));
+        let (name, kind, hint_point, hint_dir) = match spec {
+            Some(ManifestJoint::Name(n)) => (n.clone(), None, None, None),
+            Some(ManifestJoint::Spec {
+                name,
+                kind,
+                point,
+                direction,
+            }) => (
+                name.clone().unwrap_or_else(|| format!("J{}", i + 1)),
+                kind.clone(),
+                point.map(|p| Point3::from(p) * asm.scale),
+                direction.map(nalgebra::Vector3::from),
+            ),
+            None => (format!("J{}", i + 1), None, None, None),
+        };
+        let manifest_err = |why: String| CadError::Manifest {
+            file: "assembly manifest".into(),
+            why: format!("joint {} ({name}): {why}", i + 1),
+        };
+        let no_evidence = |point: Point3<f64>, direction: nalgebra::Vector3<f64>| JointAxisFit {
+            point,
+            direction,
+            pairs: 0,
+            flush: 0,
+            radius: 0.0,
+            rms: 0.0,
+            runner_up: 0.0,
+            circles: (Vec::new(), Vec::new()),
+        };
+        match kind.as_deref() {
+            Some("prismatic") => {
+                // a slide shows no circles: the manifest gives its direction
+                let d = hint_dir
+                    .ok_or_else(|| manifest_err("a prismatic joint needs a direction".into()))?;
+                if d.norm().is_nan() || d.norm() <= 0.0 {
+                    return Err(manifest_err("its direction has zero length".into()));
+                }
+                let d = d.normalize();
+                axes.push(JointAxis::prismatic(name.clone(), hint_point, d));
+                evidence.push(no_evidence(
+                    hint_point.unwrap_or_else(|| asm.parts[i + 1].centroid()),
+                    d,
+                ));
+                continue;
+            }
+            None | Some("revolute") => {}
+            Some(other) => {
+                return Err(manifest_err(format!(
+                    "unknown type {other:?} (revolute or prismatic)"
+                )));
+            }
+        }
+        let hint = hint_point.zip(hint_dir);
         let (pc, cc) = (&circles[i], &circles[i + 1]);
-        let fit = joint_axis(pc, cc, &co).ok_or_else(|| CadError::NoEvidence {
-            joint: i + 1,
-            parent: asm.parts[i].name.clone(),
-            child: asm.parts[i + 1].name.clone(),
-            parent_circles: pc.len(),
-            child_circles: cc.len(),
-        })?;
+        let fit = match (joint_axis(pc, cc, &co, hint), hint) {
+            (Some(f), _) => f,
+            (None, Some((p, d))) => {
+                warnings.push(format!(
+                    "joint {name}: no coaxial circles between {:?} and {:?}; the manifest's axis is used as given",
+                    asm.parts[i].name,
+                    asm.parts[i + 1].name
+                ));
+                let d = d.normalize();
+                axes.push(JointAxis::revolute(name.clone(), p, d));
+                evidence.push(no_evidence(p, d));
+                continue;
+            }
+            (None, None) => {
+                return Err(CadError::NoEvidence {
+                    joint: i + 1,
+                    parent: asm.parts[i].name.clone(),
+                    child: asm.parts[i + 1].name.clone(),
+                    parent_circles: pc.len(),
+                    child_circles: cc.len(),
+                });
+            }
+        };
         let along = |ids: &[usize], cs: &[CircleEdge]| {
             ids.iter()
                 .map(|&k| (cs[k].center - fit.point).dot(&fit.direction))
@@ -278,21 +371,25 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
         } else {
             (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&fit.direction)
         };
+        // the manifest's direction, when given, fixes the sense
+        let step = match hint_dir {
+            Some(d) => d.dot(&fit.direction),
+            None => step,
+        };
         let direction = if step < 0.0 {
             -fit.direction
         } else {
             fit.direction
         };
-        if fit.runner_up >= 0.8 {
+        if fit.runner_up >= 0.8 && hint.is_none() {
             warnings.push(format!(
-                "joint {}: another axis between {:?} and {:?} has {:.0}% of the chosen axis' support; check the result or pin the joint",
-                names[i],
+                "joint {name}: another axis between {:?} and {:?} has {:.0}% of the chosen axis' support; check the result or pin the joint with an axis in the manifest",
                 asm.parts[i].name,
                 asm.parts[i + 1].name,
                 100.0 * fit.runner_up
             ));
         }
-        axes.push(JointAxis::revolute(names[i].clone(), fit.point, direction));
+        axes.push(JointAxis::revolute(name.clone(), fit.point, direction));
         evidence.push(JointAxisFit { direction, ..fit });
     }
     let tool = match asm.manifest.tool_point {

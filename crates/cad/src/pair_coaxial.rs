@@ -64,6 +64,7 @@ pub fn joint_axis(
     parent: &[CircleEdge],
     child: &[CircleEdge],
     cfg: &CoaxialConfig,
+    hint: Option<(Point3<f64>, Vector3<f64>)>,
 ) -> Option<JointAxisFit> {
     let mut clusters: Vec<Cluster> = Vec::new();
     for (i, a) in parent.iter().enumerate() {
@@ -91,8 +92,20 @@ pub fn joint_axis(
         }
     }
     clusters.sort_by(|a, b| b.support.total_cmp(&a.support));
+    let runner_up = clusters
+        .get(1)
+        .map_or(0.0, |c| c.support / clusters[0].support);
+    // a hint (the manifest's axis) picks the cluster nearest it instead of the best supported
+    if let Some((hp, hd)) = hint {
+        let hd = hd.normalize();
+        let far = |c: &Cluster| {
+            let e = &parent[c.pairs[0].0];
+            let angle = e.normal.cross(&hd).norm();
+            angle + (e.center - hp).cross(&hd).norm() / (e.radius.max(cfg.distance))
+        };
+        clusters.sort_by(|a, b| far(a).total_cmp(&far(b)));
+    }
     let best = clusters.first()?;
-    let runner_up = clusters.get(1).map_or(0.0, |c| c.support / best.support);
     // least-squares axis of every circle in the cluster: normals averaged (aligned to the
     // first), the point the centroid of the centres (they all lie on the axis)
     let mut used_parent: Vec<usize> = best.pairs.iter().map(|p| p.0).collect();

@@ -261,3 +261,80 @@ fn noisy_meshes_are_as_good_as_a_full_geometric_fit() {
         );
     }
 }
+
+/// A manifest (`assembly.toml`) names the joints, gives a prismatic joint its direction (a
+/// slide shows no circles), and can pin a revolute joint to one of several candidate axes.
+#[test]
+fn the_manifest_names_joints_gives_prismatic_axes_and_pins_ambiguous_ones() {
+    use JointKind::{Prismatic as P, Revolute as R};
+    let truth = placed(DhTable {
+        tool: Pose::translation(0.0, 0.0, 0.1),
+        ..DhTable::standard(&[
+            (R, 0.0, 0.412, 0.0, -FRAC_PI_2),
+            (R, 0.0, 0.154, 0.0, FRAC_PI_2),
+            (P, 0.0, 0.5, 0.0, 0.0),
+            (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+            (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+            (R, 0.0, 0.263, 0.0, 0.0),
+        ])
+    });
+    let spec = FixtureSpec::default();
+    let dir = write(&truth, &spec, 1.0);
+    let frames = truth.joint_frames(&[0.0; 6]);
+    let slide = frames[2].rotation * Vector3::z();
+    // joint 5's hint points at one of its bolt pins: the pin's axis must be taken
+    let f4 = &frames[4];
+    let z4 = f4.rotation * Vector3::z();
+    let (e1, e2) = dhx_geom::orthonormal_basis(&z4);
+    let r4 = spec.radius + 0.005 * 4.0;
+    let t = 0.3f64;
+    let pin = Point3::from(f4.translation.vector) + (e1 * t.cos() + e2 * t.sin()) * (r4 * 1.6);
+    let toml = format!(
+        "joints = [\"waist\", \"shoulder\", {{ name = \"slide\", type = \"prismatic\", direction = [{}, {}, {}] }}, \"wrist1\", {{ name = \"wrist2\", point = [{}, {}, {}], direction = [{}, {}, {}] }}, \"flange\"]\n",
+        slide.x, slide.y, slide.z, pin.x, pin.y, pin.z, z4.x, z4.y, z4.z
+    );
+    std::fs::write(dir.path().join("assembly.toml"), toml).unwrap();
+    let asm = load_folder(dir.path(), None).unwrap();
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    let names: Vec<&str> = found.axes.axes.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["waist", "shoulder", "slide", "wrist1", "wrist2", "flange"]
+    );
+    assert_eq!(found.axes.axes[2].kind, JointKind::Prismatic);
+    assert!((found.axes.axes[2].direction - slide).norm() < 1e-12);
+    let pinned = &found.axes.axes[4];
+    let pin_line = Line::through(pin, z4).unwrap();
+    assert!(
+        pin_line.distance_to_point(&pinned.point.unwrap()) < 1e-6,
+        "the hint chose the pin"
+    );
+    // and without the hint the joint itself wins
+    std::fs::write(
+        dir.path().join("assembly.toml"),
+        "joints = [\"a\", \"b\", { type = \"prismatic\", direction = [0, 0, 1] }]\n",
+    )
+    .unwrap();
+    let found = axes_from_assembly(
+        &load_folder(dir.path(), None).unwrap(),
+        &AssemblyConfig::default(),
+    )
+    .unwrap();
+    let joint5 = Line::through(Point3::from(f4.translation.vector), z4).unwrap();
+    assert!(joint5.distance_to_point(&found.axes.axes[4].point.unwrap()) < 1e-6);
+    // a prismatic joint without a direction is a named manifest error
+    std::fs::write(
+        dir.path().join("assembly.toml"),
+        "joints = [\"a\", \"b\", { type = \"prismatic\" }]\n",
+    )
+    .unwrap();
+    let e = axes_from_assembly(
+        &load_folder(dir.path(), None).unwrap(),
+        &AssemblyConfig::default(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("joint 3") && e.to_string().contains("direction"),
+        "{e}"
+    );
+}
