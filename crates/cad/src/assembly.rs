@@ -309,6 +309,7 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
             radius: 0.0,
             rms: 0.0,
             runner_up: 0.0,
+            runner_up_axis: None,
             circles: (Vec::new(), Vec::new()),
         };
         match kind.as_deref() {
@@ -382,10 +383,25 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
             fit.direction
         };
         if fit.runner_up >= 0.8 && hint.is_none() {
+            let other = fit
+                .runner_up_axis
+                .map(|(p, d)| {
+                    format!(
+                        " (through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4})",
+                        p.x, p.y, p.z, d.x, d.y, d.z
+                    )
+                })
+                .unwrap_or_default();
             warnings.push(format!(
-                "joint {name}: another axis between {:?} and {:?} has {:.0}% of the chosen axis' support; check the result or pin the joint with an axis in the manifest",
+                "joint {name}: between {:?} and {:?} the axis through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} was taken, but another axis{other} has {:.0}% of its support; check the result or pin the joint with an axis in the manifest",
                 asm.parts[i].name,
                 asm.parts[i + 1].name,
+                fit.point.x,
+                fit.point.y,
+                fit.point.z,
+                direction.x,
+                direction.y,
+                direction.z,
                 100.0 * fit.runner_up
             ));
         }

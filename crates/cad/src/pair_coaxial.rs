@@ -34,6 +34,8 @@ pub struct JointAxisFit {
     /// Support (pairs weighted by radius, flush pairs double) of the runner-up axis, as a
     /// fraction of this one's (0 when there is none).
     pub runner_up: f64,
+    /// The runner-up axis (a centre and normal of one of its circles), if there is one.
+    pub runner_up_axis: Option<(Point3<f64>, Vector3<f64>)>,
     /// Indices of the parent's and the child's circles used.
     pub circles: (Vec<usize>, Vec<usize>),
 }
@@ -95,6 +97,9 @@ pub fn joint_axis(
     let runner_up = clusters
         .get(1)
         .map_or(0.0, |c| c.support / clusters[0].support);
+    let runner_up_axis = clusters
+        .get(1)
+        .map(|c| (parent[c.pairs[0].0].center, parent[c.pairs[0].0].normal));
     // a hint (the manifest's axis) picks the cluster nearest it instead of the best supported
     if let Some((hp, hd)) = hint {
         let hd = hd.normalize();
@@ -148,6 +153,7 @@ pub fn joint_axis(
         radius: circles.iter().map(|c| c.radius).fold(0.0, f64::max),
         rms,
         runner_up,
+        runner_up_axis,
         circles: (used_parent, used_child),
     })
 }

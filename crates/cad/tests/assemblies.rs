@@ -185,6 +185,16 @@ fn single_file_glb_assemblies_with_nested_transforms() {
         .unwrap();
     }
     check_assembly(&truth, &spec, &load_folder(dir.path(), None).unwrap());
+    // a .gltf whose buffer file is missing is a named error
+    let lonely = dir.path().join("lonely.gltf");
+    std::fs::write(
+        &lonely,
+        r#"{"asset": {"version": "2.0"}, "buffers": [{"uri": "gone.bin", "byteLength": 12}]}"#,
+    )
+    .unwrap();
+    let e = dhx_cad::load_gltf(&lonely, false).unwrap_err().to_string();
+    assert!(e.contains("lonely") && e.contains("buffers"), "{e}");
+    std::fs::remove_file(&lonely).unwrap();
     // truncated files are named errors
     let bad = dir.path().join("03_link3.glb");
     let bytes = std::fs::read(&bad).unwrap();
