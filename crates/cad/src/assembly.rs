@@ -262,6 +262,27 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
             "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
         ));
     }
+    for p in &asm.parts {
+        let degenerate: usize = p
+            .meshes
+            .iter()
+            .map(|m| {
+                m.triangles
+                    .iter()
+                    .filter(|t| {
+                        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                        (b - a).cross(&(c - a)).norm() <= f64::EPSILON * tol * tol
+                    })
+                    .count()
+            })
+            .sum();
+        if degenerate > 0 {
+            warnings.push(format!(
+                "part {:?}: {degenerate} degenerate (zero-area) triangles were ignored",
+                p.name
+            ));
+        }
+    }
     // parts (and their meshes) are independent: in parallel
     let circles: Vec<Vec<CircleEdge>> = asm
         .parts

@@ -48,6 +48,9 @@ pub struct FixtureSpec {
     /// Add distractors on other axes: a boss across each link bar and a hexagonal nut (a
     /// hexagon is not a circle) beside each joint.
     pub distractors: bool,
+    /// Fillet the joint cylinders' far ends (away from the mating faces): the faces turn in
+    /// steps of 30°, so those ends have no sharp rim left.
+    pub fillet: bool,
     /// Standard deviation (m) of Gaussian noise added to every vertex (0: exact).
     pub noise: f64,
     /// Seed of the noise.
@@ -63,6 +66,7 @@ impl Default for FixtureSpec {
             bolts: true,
             chamfer: false,
             distractors: false,
+            fillet: false,
             noise: 0.0,
             seed: 1,
         }
@@ -140,6 +144,53 @@ pub fn chamfered_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, c: f64, k: usi
     }
 }
 
+/// A closed cylinder from `a` to `b` of radius `r` whose end at `a` is filleted with radius
+/// `f` in three 30° steps (a smooth edge: no face turn reaches 40°); the end at `b` is sharp.
+pub fn filleted_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, f: f64, k: usize) -> Mesh {
+    let n = (b - a).normalize();
+    let (e1, e2) = orthonormal_basis(&n);
+    // rings from the cap's edge at a, round the fillet to the side, then the sharp rim at b
+    let mut rings: Vec<(Point3<f64>, f64)> = (0..=3)
+        .rev()
+        .map(|s| {
+            let phi = std::f64::consts::FRAC_PI_2 * f64::from(s) / 3.0;
+            (a + n * (f - f * phi.sin()), r - f + f * phi.cos())
+        })
+        .collect();
+    rings.push((b, r));
+    let ku = k as u32;
+    let mut positions = Vec::new();
+    for (center, radius) in &rings {
+        for i in 0..k {
+            let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
+            positions.push(center + (e1 * t.cos() + e2 * t.sin()) * *radius);
+        }
+    }
+    positions.push(a);
+    positions.push(b);
+    let nr = rings.len() as u32;
+    let (ca, cb) = (nr * ku, nr * ku + 1);
+    let mut triangles = Vec::new();
+    for ring in 0..nr - 1 {
+        for i in 0..ku {
+            let j = (i + 1) % ku;
+            let (a0, a1) = (ring * ku + i, ring * ku + j);
+            let (b0, b1) = ((ring + 1) * ku + i, (ring + 1) * ku + j);
+            triangles.push([a0, a1, b1]);
+            triangles.push([a0, b1, b0]);
+        }
+    }
+    for i in 0..ku {
+        let j = (i + 1) % ku;
+        triangles.push([ca, j, i]);
+        triangles.push([cb, (nr - 1) * ku + i, (nr - 1) * ku + j]);
+    }
+    Mesh {
+        positions,
+        triangles,
+    }
+}
+
 /// A box around the segment from `a` to `b`, half-width `w`.
 fn bar(a: Point3<f64>, b: Point3<f64>, w: f64) -> Mesh {
     let d = b - a;
@@ -197,7 +248,15 @@ pub fn robot_parts(table: &DhTable, spec: &FixtureSpec) -> Vec<Part> {
         }
         let r = spec.radius + 0.005 * i as f64;
         let h = spec.length;
-        if spec.chamfer {
+        if spec.fillet {
+            // far ends filleted, mating faces sharp
+            parts[i]
+                .meshes
+                .push(filleted_cylinder(c - z * h, c, r, 0.2 * r, k));
+            parts[i + 1]
+                .meshes
+                .push(filleted_cylinder(c + z * h, c, r, 0.2 * r, k));
+        } else if spec.chamfer {
             parts[i]
                 .meshes
                 .push(chamfered_cylinder(c - z * h, c, r, 0.1 * r, k));

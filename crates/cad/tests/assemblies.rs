@@ -101,19 +101,23 @@ fn exact_tessellations_give_the_axes_to_1e_6() {
     }
 }
 
-/// Chamfered joints (rims where faces turn 45°), hexagonal nuts (not circles) and bosses on
-/// other axes: the joints are still found, at every tessellation.
+/// Chamfered joints (rims where faces turn 45°), filleted ones (no rim at the far ends),
+/// hexagonal nuts (not circles) and bosses on other axes: the joints are still found, at
+/// every tessellation.
 #[test]
-fn chamfers_and_distractors_do_not_win() {
+fn chamfers_fillets_and_distractors_do_not_win() {
     for truth in [puma(), kr5()] {
         for segments in [8, 12, 33, 256] {
-            let spec = FixtureSpec {
-                segments,
-                chamfer: true,
-                distractors: true,
-                ..FixtureSpec::default()
-            };
-            check(&truth, &spec, 1.0);
+            for (chamfer, fillet) in [(true, false), (false, true)] {
+                let spec = FixtureSpec {
+                    segments,
+                    chamfer,
+                    fillet,
+                    distractors: true,
+                    ..FixtureSpec::default()
+                };
+                check(&truth, &spec, 1.0);
+            }
         }
     }
 }
