@@ -54,6 +54,10 @@ CHAINS = [
     ("solo_description/robots/solo12.urdf", None, "FL_FOOT"),
     ("anymal_c_simple_description/urdf/anymal.urdf", None, "LF_FOOT"),
     ("go2_description/urdf/go2.urdf", None, "FL_foot"),
+    # URDFs whose visual geometry urdf-rs cannot read (a <texture/> without a file)
+    ("icub_description/robots/icub.urdf", None, "r_hand"),
+    ("icub_description/robots/icub_reduced.urdf", None, "l_hand"),
+    ("romeo_description/urdf/romeo_laas_small.urdf", None, "r_gripper"),
     # dhx's own bundled robots, checked by the same independent implementations
     ("repo:assets/robots/puma560.urdf", None, None),
     ("repo:assets/robots/kuka_kr5_arc.urdf", None, None),

@@ -19,15 +19,20 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
         return Err(xacro());
     }
     let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
-    let robot = urdf_rs::read_from_string(text).map_err(|e| {
-        if text.contains("<xacro:") || unexpanded(text) {
-            xacro()
-        } else {
-            UrdfError::Parse {
-                message: e.to_string(),
+    let robot = match urdf_rs::read_from_string(text) {
+        Ok(r) => r,
+        // geometry the kinematics do not need (a <texture/> without a file, an odd mesh
+        // element) should not cost the robot: retry without visuals and collisions
+        Err(first) => match without_geometry(text).map(|t| urdf_rs::read_from_string(&t)) {
+            Some(Ok(r)) => r,
+            _ if text.contains("<xacro:") || unexpanded(text) => return Err(xacro()),
+            _ => {
+                return Err(UrdfError::Parse {
+                    message: first.to_string(),
+                });
             }
-        }
-    })?;
+        },
+    };
     let names = robot.links.iter().map(|l| &l.name).chain(
         robot
             .joints
@@ -143,6 +148,34 @@ pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
     urdf_rs::write_to_string(&robot).map_err(|e| UrdfError::Write {
         message: e.to_string(),
     })
+}
+
+/// `text` without its `<visual>`, `<collision>` and robot-level `<material>` elements (found
+/// by an XML parser, cut out by byte range), or `None` if it is not well-formed XML.
+fn without_geometry(text: &str) -> Option<String> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    let mut cuts: Vec<std::ops::Range<usize>> = doc
+        .descendants()
+        .filter(|n| {
+            n.is_element()
+                && (matches!(n.tag_name().name(), "visual" | "collision")
+                    || (n.tag_name().name() == "material"
+                        && n.parent().is_some_and(|p| p.tag_name().name() == "robot")))
+        })
+        .map(|n| n.range())
+        .collect();
+    cuts.sort_by_key(|r| r.start);
+    let mut out = String::with_capacity(text.len());
+    let mut at = 0;
+    for r in cuts {
+        if r.start < at {
+            continue;
+        }
+        out.push_str(&text[at..r.start]);
+        at = r.end;
+    }
+    out.push_str(&text[at..]);
+    Some(out)
 }
 
 /// The 1-based line of each `<tag name="…">` element in `text`.
