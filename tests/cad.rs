@@ -69,3 +69,53 @@ fn dhx_axes_reports_the_evidence_of_each_joint() {
     assert_eq!(r.code, 3);
     assert!(r.stderr.contains("0 part(s)"), "{}", r.stderr);
 }
+
+/// Regressions from a review that tried to break the CAD path.
+#[test]
+fn manifest_joints_cycles_and_typos() {
+    let dir = tempfile::tempdir().unwrap();
+    let parts = dir.path().join("puma");
+    std::fs::create_dir_all(&parts).unwrap();
+    for e in std::fs::read_dir(root().join("assets/assemblies/puma560")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), parts.join(e.file_name())).unwrap();
+    }
+    // a manifest-given joint has no circles: it must not blow up the tolerances
+    std::fs::write(
+        parts.join("assembly.json"),
+        r#"{"joints": [{"name": "J1", "type": "prismatic", "direction": [0, 0, 1]}]}"#,
+    )
+    .unwrap();
+    let r = run(&["extract", parts.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = read_dh(&r.stdout).unwrap();
+    assert_eq!(doc.joints[0].kind, "prismatic");
+    let v = doc.verification.unwrap();
+    assert!(v.position_tolerance < 1e-3, "{}", v.position_tolerance);
+    assert!(
+        doc.joints
+            .iter()
+            .skip(1)
+            .any(|j| j.relation != "parallel" && j.relation != "collinear")
+    );
+    // a typo in the manifest is an error, not a silently ignored key
+    std::fs::write(parts.join("assembly.json"), r#"{"part": ["a.stl"]}"#).unwrap();
+    let r = run(&["extract", parts.to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("unknown field"), "{}", r.stderr);
+    // a glTF node tree with a cycle is an error, not a stack overflow
+    let cycle = dir.path().join("cycle.gltf");
+    std::fs::write(
+        &cycle,
+        r#"{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+            "nodes": [{"children": [1]}, {"children": [0]}]}"#,
+    )
+    .unwrap();
+    let r = run(&["extract", cycle.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("cycle") || r.stderr.contains("not a valid glTF"),
+        "{}",
+        r.stderr
+    );
+}

@@ -37,10 +37,12 @@ impl Default for AssemblyConfig {
     }
 }
 
-/// What the manifest (`assembly.json` in the folder) may say.
+/// What the manifest (`assembly.toml` or `assembly.json` in the folder) may say; any other
+/// key is an error, so a typo is not silently ignored.
 #[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Manifest {
-    /// `"m"` or `"mm"` (STL and OBJ carry no unit).
+    /// `"m"`, `"mm"`, `"cm"` or `"in"` (STL and OBJ carry no unit).
     #[serde(default)]
     pub units: Option<String>,
     /// Part files, base to tip (default: the folder's part files in natural order).
@@ -63,20 +65,25 @@ pub enum ManifestJoint {
     /// Just its name.
     Name(String),
     /// Its name, type and (for prismatic joints, or as a hint) its axis.
-    Spec {
-        /// The name.
-        #[serde(default)]
-        name: Option<String>,
-        /// `revolute` (default) or `prismatic`.
-        #[serde(default, rename = "type")]
-        kind: Option<String>,
-        /// A point of the axis.
-        #[serde(default)]
-        point: Option<[f64; 3]>,
-        /// The axis direction.
-        #[serde(default)]
-        direction: Option<[f64; 3]>,
-    },
+    Spec(JointSpec),
+}
+
+/// A joint's entry in the manifest; any other key is an error.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    /// The name.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// `revolute` (default) or `prismatic`.
+    #[serde(default, rename = "type")]
+    pub kind: Option<String>,
+    /// A point of the axis.
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    /// The axis direction.
+    #[serde(default)]
+    pub direction: Option<[f64; 3]>,
 }
 
 /// An assembly, read.
@@ -131,12 +138,18 @@ fn natural_key(s: &str) -> Vec<(String, u64)> {
 }
 
 fn is_part_file(p: &Path) -> bool {
-    matches!(
-        p.extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase())
-            .as_deref(),
-        Some("stl" | "obj" | "glb" | "gltf")
-    )
+    // AppleDouble `._x.stl` and other dot-files are not parts
+    let hidden = p
+        .file_name()
+        .is_some_and(|n| n.to_string_lossy().starts_with('.'));
+    !hidden
+        && p.is_file()
+        && matches!(
+            p.extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                .as_deref(),
+            Some("stl" | "obj" | "glb" | "gltf")
+        )
 }
 
 /// Reads a folder of part files, ordered by the manifest or by natural sort of file names.
@@ -169,10 +182,12 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError>
         (Some(s), _) => s,
         (None, None | Some("m")) => 1.0,
         (None, Some("mm")) => 1e-3,
+        (None, Some("cm")) => 1e-2,
+        (None, Some("in")) => 0.0254,
         (None, Some(u)) => {
             return Err(CadError::Manifest {
                 file: manifest_path.display().to_string(),
-                why: format!("unknown units {u:?} (m or mm)"),
+                why: format!("unknown units {u:?} (m, mm, cm or in)"),
             });
         }
     };
@@ -187,12 +202,16 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError>
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| is_part_file(p))
                 .collect();
-            files.sort_by_key(|p| {
-                natural_key(
-                    &p.file_name()
+            files.sort_by(|a, b| {
+                let name = |p: &std::path::PathBuf| {
+                    p.file_name()
                         .map(|n| n.to_string_lossy().into_owned())
-                        .unwrap_or_default(),
-                )
+                        .unwrap_or_default()
+                };
+                // natural order, ties (link1 and link01) broken by the name itself
+                natural_key(&name(a))
+                    .cmp(&natural_key(&name(b)))
+                    .then_with(|| name(a).cmp(&name(b)))
             });
             files
         }
@@ -219,6 +238,9 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, CadError>
 pub fn load_gltf_assembly(path: &Path, units: Option<f64>) -> Result<Assembly, CadError> {
     let scale = units.unwrap_or(1.0);
     let mut parts = crate::load_gltf::load_gltf(path, true)?;
+    for p in &parts {
+        crate::load_mesh::validate(p)?;
+    }
     for p in &mut parts {
         for m in &mut p.meshes {
             for v in &mut m.positions {
@@ -255,8 +277,24 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
         }
         (hi - lo).norm()
     };
-    let tol = cfg.relative * size;
+    // tolerances from the median part, so one huge part (a floor plate, a stray vertex)
+    // does not blur every other part
+    let mut part_sizes: Vec<f64> = asm.parts.iter().map(Part::size).collect();
+    part_sizes.sort_by(f64::total_cmp);
+    let typical = part_sizes[part_sizes.len() / 2];
+    let tol = cfg.relative * if typical > 0.0 { typical } else { size };
     let mut warnings = Vec::new();
+    if let Some(big) = asm
+        .parts
+        .iter()
+        .find(|p| p.size() > 100.0 * typical.max(f64::MIN_POSITIVE))
+    {
+        warnings.push(format!(
+            "part {:?} is {:.3e} m across, over 100 times the typical part ({typical:.3e} m): a stray vertex or a floor plate?",
+            big.name,
+            big.size()
+        ));
+    }
     if size > 20.0 {
         warnings.push(format!(
             "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
@@ -305,12 +343,12 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
         let spec = asm.manifest.joints.as_ref().and_then(|j| j.get(i));
         let (name, kind, hint_point, hint_dir) = match spec {
             Some(ManifestJoint::Name(n)) => (n.clone(), None, None, None),
-            Some(ManifestJoint::Spec {
+            Some(ManifestJoint::Spec(JointSpec {
                 name,
                 kind,
                 point,
                 direction,
-            }) => (
+            })) => (
                 name.clone().unwrap_or_else(|| format!("J{}", i + 1)),
                 kind.clone(),
                 point.map(|p| Point3::from(p) * asm.scale),
@@ -355,6 +393,18 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
                     "unknown type {other:?} (revolute or prismatic)"
                 )));
             }
+        }
+        if hint_point.is_some() != hint_dir.is_some() {
+            return Err(manifest_err(
+                "a hint needs both a point and a direction".into(),
+            ));
+        }
+        if let Some(d) = hint_dir
+            && !(d.iter().all(|v| v.is_finite()) && d.norm() > 0.0)
+        {
+            return Err(manifest_err(
+                "its direction has zero length or is not finite".into(),
+            ));
         }
         let hint = hint_point.zip(hint_dir);
         let (pc, cc) = (&circles[i], &circles[i + 1]);

@@ -159,9 +159,32 @@ pub fn chain_edges(m: &Mesh, edges: &[[u32; 2]], max_turn: f64) -> Vec<Vec<u32>>
             back.extend(chain);
             chain = back;
         }
-        chains.push(chain);
+        split_at_repeats(chain, &mut chains);
     }
     chains
+}
+
+/// A chain that comes back to a vertex other than its start (a spur that ran onto a loop, a
+/// "lollipop") is split there: the loop closed on its own, the tails apart.
+fn split_at_repeats(chain: Vec<u32>, out: &mut Vec<Vec<u32>>) {
+    let mut seen: HashMap<u32, usize> = HashMap::new();
+    for (j, &v) in chain.iter().enumerate() {
+        if let Some(&i) = seen.get(&v) {
+            if i == 0 && j == chain.len() - 1 {
+                break; // a proper closed loop
+            }
+            out.push(chain[i..=j].to_vec());
+            if i > 0 {
+                out.push(chain[..=i].to_vec());
+            }
+            if j + 1 < chain.len() {
+                split_at_repeats(chain[j..].to_vec(), out);
+            }
+            return;
+        }
+        seen.insert(v, j);
+    }
+    out.push(chain);
 }
 
 /// The circular edges of a mesh (welded first with `weld` m).

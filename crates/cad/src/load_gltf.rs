@@ -34,13 +34,23 @@ fn local(node: &gltf::Node) -> Matrix4<f64> {
     }
 }
 
-/// Appends the triangle meshes of `node` and its subtree, in world coordinates.
+/// Appends the triangle meshes of `node` and its subtree, in world coordinates. `path` holds
+/// the nodes above: a node that is its own ancestor (the format forbids it, files do it) is an
+/// error, not an endless descent.
 fn collect(
     node: &gltf::Node,
     parent: &Matrix4<f64>,
     buffers: &[gltf::buffer::Data],
     out: &mut Vec<Mesh>,
-) {
+    path: &mut Vec<usize>,
+) -> Result<(), String> {
+    if path.contains(&node.index()) || path.len() > 256 {
+        return Err(format!(
+            "node {} is its own ancestor (the node tree has a cycle)",
+            node.index()
+        ));
+    }
+    path.push(node.index());
     let world = parent * local(node);
     if let Some(mesh) = node.mesh() {
         for prim in mesh.primitives() {
@@ -77,8 +87,10 @@ fn collect(
         }
     }
     for child in node.children() {
-        collect(&child, &world, buffers, out);
+        collect(&child, &world, buffers, out, path)?;
     }
+    path.pop();
+    Ok(())
 }
 
 /// Reads a glTF/GLB file. `as_parts`: one part per root node of the scene (or per child of
@@ -119,7 +131,7 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
     if !as_parts {
         let mut meshes = Vec::new();
         for n in &roots {
-            collect(n, &identity, &buffers, &mut meshes);
+            collect(n, &identity, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
         }
         return Ok(vec![Part { name, meshes }]);
     }
@@ -130,18 +142,20 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
         }
         _ => (roots.clone(), identity),
     };
-    Ok(parts_nodes
-        .iter()
-        .map(|n| {
-            let mut meshes = Vec::new();
-            collect(n, &base, &buffers, &mut meshes);
-            Part {
+    let mut parts = Vec::new();
+    for n in &parts_nodes {
+        let mut meshes = Vec::new();
+        collect(n, &base, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
+        // cameras, lights and empty helper nodes are not parts
+        if meshes.iter().any(|m| !m.triangles.is_empty()) {
+            parts.push(Part {
                 name: n
                     .name()
                     .map(str::to_string)
                     .unwrap_or_else(|| format!("node{}", n.index())),
                 meshes,
-            }
-        })
-        .collect())
+            });
+        }
+    }
+    Ok(parts)
 }

@@ -86,32 +86,37 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
             )));
         }
     };
-    for m in &meshes {
+    let part = Part { name, meshes };
+    validate(&part)?;
+    Ok(part)
+}
+
+/// Checks a part's numbers: finite vertices, triangle indices in range, some triangle.
+///
+/// # Errors
+/// [`CadError::Mesh`] naming the part.
+pub fn validate(part: &Part) -> Result<(), CadError> {
+    let bad = |why: &str| CadError::Mesh {
+        part: part.name.clone(),
+        why: why.into(),
+    };
+    for m in &part.meshes {
         if m.positions
             .iter()
             .any(|p| !p.coords.iter().all(|v| v.is_finite()))
         {
-            return Err(CadError::Mesh {
-                part: name,
-                why: "a vertex is NaN or infinite".into(),
-            });
+            return Err(bad("a vertex is NaN or infinite"));
         }
         if m.triangles
             .iter()
             .flatten()
             .any(|&i| i as usize >= m.positions.len())
         {
-            return Err(CadError::Mesh {
-                part: name,
-                why: "a triangle refers to a vertex that does not exist".into(),
-            });
+            return Err(bad("a triangle refers to a vertex that does not exist"));
         }
     }
-    if meshes.iter().all(|m| m.triangles.is_empty()) {
-        return Err(CadError::Mesh {
-            part: name,
-            why: "the file has no triangles".into(),
-        });
+    if part.meshes.iter().all(|m| m.triangles.is_empty()) {
+        return Err(bad("the part has no triangles"));
     }
-    Ok(Part { name, meshes })
+    Ok(())
 }

@@ -108,6 +108,11 @@ impl Mesh {
             .iter()
             .map(|t| t.map(|i| remap[i as usize]))
             .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            // zero-area slivers carry no normal: they would make both their edges look sharp
+            .filter(|t| {
+                let [a, b, c] = t.map(|i| positions[i as usize]);
+                (b - a).cross(&(c - a)).norm() > 0.0
+            })
             .collect();
         Mesh {
             positions,

@@ -40,17 +40,27 @@ pub struct JointAxisFit {
     pub circles: (Vec<usize>, Vec<usize>),
 }
 
+/// The tolerances for one pair: the configured ones, or what the two fits' own residuals
+/// allow if larger (a noisy or coarse circle's normal and centre are that uncertain).
+fn pair_tolerance(a: &CircleEdge, b: &CircleEdge, cfg: &CoaxialConfig) -> (f64, f64) {
+    (
+        cfg.angle.max(3.0 * (a.rms / a.radius + b.rms / b.radius)),
+        cfg.distance.max(3.0 * (a.rms + b.rms)),
+    )
+}
+
 fn coaxial(a: &CircleEdge, b: &CircleEdge, cfg: &CoaxialConfig) -> bool {
+    let (max_angle, max_distance) = pair_tolerance(a, b, cfg);
     let angle = a
         .normal
         .cross(&b.normal)
         .norm()
         .atan2(a.normal.dot(&b.normal).abs());
-    if angle > cfg.angle {
+    if angle > max_angle {
         return false;
     }
     let off = |p: &CircleEdge, q: &CircleEdge| (q.center - p.center).cross(&p.normal).norm();
-    off(a, b) <= cfg.distance && off(b, a) <= cfg.distance
+    off(a, b) <= max_distance && off(b, a) <= max_distance
 }
 
 struct Cluster {

@@ -397,7 +397,10 @@ pub fn fit_coaxial_circles(
     direction: Vector3<f64>,
 ) -> Result<CoaxialFit, FitError> {
     use nalgebra::{DMatrix, DVector};
-    let circles: Vec<&Vec<Point3<f64>>> = circles.iter().filter(|c| c.len() >= 3).collect();
+    // the circles with the most points carry the fit; beyond 8 more add cost, not accuracy
+    let mut circles: Vec<&Vec<Point3<f64>>> = circles.iter().filter(|c| c.len() >= 3).collect();
+    circles.sort_by_key(|c| std::cmp::Reverse(c.len()));
+    circles.truncate(8);
     let k = circles.len();
     if k == 0 {
         return Err(FitError::TooFewPoints {
@@ -450,22 +453,35 @@ pub fn fit_coaxial_circles(
                 let w = d - n * t;
                 let rho = w.norm();
                 let wh = if rho > 0.0 { w / rho } else { e1 };
-                let mut jh = DVector::<f64>::zeros(m);
-                let mut jr = DVector::<f64>::zeros(m);
-                // point moves across the axis (a e1 + b e2), tilt of n along e1, e2
-                jh[0] = -n.dot(&e1);
-                jh[1] = -n.dot(&e2);
-                jh[2] = d.dot(&e1);
-                jh[3] = d.dot(&e2);
-                jh[4 + 2 * ci] = -1.0;
-                jr[0] = -wh.dot(&e1);
-                jr[1] = -wh.dot(&e2);
-                jr[2] = -t * wh.dot(&e1);
-                jr[3] = -t * wh.dot(&e2);
-                jr[5 + 2 * ci] = -1.0;
-                let (rh, rr) = (t - z, rho - r);
-                jtj += &jh * jh.transpose() + &jr * jr.transpose();
-                jtr += &jh * rh + &jr * rr;
+                // each residual touches the 4 shared parameters (the point's move across the
+                // axis, a e1 + b e2, and the tilt of n along e1, e2) and one of its circle's
+                let rows = [
+                    (
+                        [-n.dot(&e1), -n.dot(&e2), d.dot(&e1), d.dot(&e2), -1.0],
+                        4 + 2 * ci,
+                        t - z,
+                    ),
+                    (
+                        [
+                            -wh.dot(&e1),
+                            -wh.dot(&e2),
+                            -t * wh.dot(&e1),
+                            -t * wh.dot(&e2),
+                            -1.0,
+                        ],
+                        5 + 2 * ci,
+                        rho - r,
+                    ),
+                ];
+                for (v, own, res) in rows {
+                    let idx = [0, 1, 2, 3, own];
+                    for (a, &ia) in idx.iter().enumerate() {
+                        jtr[ia] += v[a] * res;
+                        for (b, &ib) in idx.iter().enumerate() {
+                            jtj[(ia, ib)] += v[a] * v[b];
+                        }
+                    }
+                }
             }
         }
         let mut improved = false;
@@ -488,7 +504,9 @@ pub fn fit_coaxial_circles(
                 .collect();
             let c2 = cost_of(&p2, &n2, &zr2);
             if c2 <= cost {
-                let small = step.norm() <= 1e-14 * (1.0 + p.coords.norm());
+                // converged when the step or the cost's relative decrease is negligible
+                let small =
+                    step.norm() <= 1e-14 * (1.0 + p.coords.norm()) || cost - c2 <= 1e-12 * cost;
                 (p, n, zr, cost) = (p2, n2, zr2, c2);
                 lambda = (lambda / 3.0).max(1e-12);
                 improved = !small;

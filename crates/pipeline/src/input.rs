@@ -137,15 +137,21 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
         .collect();
     // f32 vertices and circle fits: 1e-6 rad and 1e-6 of the size, or 3x the worst fit
     let size = dhx_extract::model_size(&found.axes);
+    // joints given by the manifest have no circles: only fitted ones tell the precision
     let worst = found
         .evidence
         .iter()
+        .filter(|e| e.pairs > 0 && e.radius > 0.0)
         .map(|e| (e.rms, e.radius))
         .fold((0.0f64, f64::INFINITY), |(r, rad), (er, erad)| {
             (r.max(er), rad.min(erad))
         });
     let linear = (1e-6 * size).max(3.0 * worst.0);
-    let angular = 1e-6f64.max(3.0 * worst.0 / worst.1.max(f64::MIN_POSITIVE));
+    let angular = if worst.1.is_finite() {
+        1e-6f64.max(3.0 * worst.0 / worst.1)
+    } else {
+        1e-6
+    };
     let mut notes = found.warnings;
     notes.push(format!(
         "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
