@@ -73,94 +73,14 @@ impl Default for FixtureSpec {
     }
 }
 
-/// A closed cylinder: axis from `a` to `b`, radius `r`, `k` segments, capped by fans.
-pub fn cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, k: usize) -> Mesh {
-    let n = (b - a).normalize();
-    let (e1, e2) = orthonormal_basis(&n);
-    let mut positions = Vec::with_capacity(2 * k + 2);
-    for end in [a, b] {
-        for i in 0..k {
-            let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
-            positions.push(end + (e1 * t.cos() + e2 * t.sin()) * r);
-        }
-    }
-    positions.push(a);
-    positions.push(b);
-    let (ca, cb) = ((2 * k) as u32, (2 * k + 1) as u32);
-    let mut triangles = Vec::with_capacity(4 * k);
-    for i in 0..k as u32 {
-        let j = (i + 1) % k as u32;
-        let (a0, a1, b0, b1) = (i, j, i + k as u32, j + k as u32);
-        triangles.push([a0, a1, b1]);
-        triangles.push([a0, b1, b0]);
-        triangles.push([ca, a1, a0]);
-        triangles.push([cb, b0, b1]);
-    }
-    Mesh {
-        positions,
-        triangles,
-    }
-}
-
-/// A closed cylinder from `a` to `b` of radius `r` whose ends are chamfered by `c` (45°):
-/// rings of radius r − c at the ends and r a distance c inside them.
-pub fn chamfered_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, c: f64, k: usize) -> Mesh {
-    let n = (b - a).normalize();
-    let (e1, e2) = orthonormal_basis(&n);
-    let rings = [(a, r - c), (a + n * c, r), (b - n * c, r), (b, r - c)];
-    let mut positions = Vec::with_capacity(4 * k + 2);
+/// A closed tube along the axis from `a` to `b`: `rings` of (centre, radius) in order from
+/// `a` to `b`, `k` segments each, side bands between consecutive rings, and fans capping the
+/// first ring at `a` and the last at `b`. Cylinders, chamfers and fillets differ only in
+/// their rings.
+fn capped_tube(a: Point3<f64>, b: Point3<f64>, rings: &[(Point3<f64>, f64)], k: usize) -> Mesh {
+    let (e1, e2) = orthonormal_basis(&(b - a).normalize());
+    let mut positions = Vec::with_capacity(rings.len() * k + 2);
     for (center, radius) in rings {
-        for i in 0..k {
-            let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
-            positions.push(center + (e1 * t.cos() + e2 * t.sin()) * radius);
-        }
-    }
-    positions.push(a);
-    positions.push(b);
-    let (ca, cb) = ((4 * k) as u32, (4 * k + 1) as u32);
-    let ku = k as u32;
-    let mut triangles = Vec::with_capacity(8 * k);
-    for ring in 0..3u32 {
-        for i in 0..ku {
-            let j = (i + 1) % ku;
-            let (a0, a1, b0, b1) = (
-                ring * ku + i,
-                ring * ku + j,
-                (ring + 1) * ku + i,
-                (ring + 1) * ku + j,
-            );
-            triangles.push([a0, a1, b1]);
-            triangles.push([a0, b1, b0]);
-        }
-    }
-    for i in 0..ku {
-        let j = (i + 1) % ku;
-        triangles.push([ca, j, i]);
-        triangles.push([cb, 3 * ku + i, 3 * ku + j]);
-    }
-    Mesh {
-        positions,
-        triangles,
-    }
-}
-
-/// A closed cylinder from `a` to `b` of radius `r` whose end at `a` is filleted with radius
-/// `f` in three 30° steps (a smooth edge: no face turn reaches 40°); the end at `b` is sharp.
-pub fn filleted_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, f: f64, k: usize) -> Mesh {
-    let n = (b - a).normalize();
-    let (e1, e2) = orthonormal_basis(&n);
-    // rings from the cap's edge at a, round the fillet to the side, then the sharp rim at b
-    let mut rings: Vec<(Point3<f64>, f64)> = (0..=3)
-        .rev()
-        .map(|s| {
-            let phi = std::f64::consts::FRAC_PI_2 * f64::from(s) / 3.0;
-            (a + n * (f - f * phi.sin()), r - f + f * phi.cos())
-        })
-        .collect();
-    rings.push((b, r));
-    let ku = k as u32;
-    let mut positions = Vec::new();
-    for (center, radius) in &rings {
         for i in 0..k {
             let t = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
             positions.push(center + (e1 * t.cos() + e2 * t.sin()) * *radius);
@@ -168,9 +88,9 @@ pub fn filleted_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, f: f64, k: usiz
     }
     positions.push(a);
     positions.push(b);
-    let nr = rings.len() as u32;
+    let (ku, nr) = (k as u32, rings.len() as u32);
     let (ca, cb) = (nr * ku, nr * ku + 1);
-    let mut triangles = Vec::new();
+    let mut triangles = Vec::with_capacity(2 * k * rings.len());
     for ring in 0..nr - 1 {
         for i in 0..ku {
             let j = (i + 1) % ku;
@@ -189,6 +109,39 @@ pub fn filleted_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, f: f64, k: usiz
         positions,
         triangles,
     }
+}
+
+/// A closed cylinder: axis from `a` to `b`, radius `r`, `k` segments, capped by fans.
+pub fn cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, k: usize) -> Mesh {
+    capped_tube(a, b, &[(a, r), (b, r)], k)
+}
+
+/// A closed cylinder from `a` to `b` of radius `r` whose ends are chamfered by `c` (45°):
+/// rings of radius r − c at the ends and r a distance c inside them.
+pub fn chamfered_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, c: f64, k: usize) -> Mesh {
+    let n = (b - a).normalize();
+    capped_tube(
+        a,
+        b,
+        &[(a, r - c), (a + n * c, r), (b - n * c, r), (b, r - c)],
+        k,
+    )
+}
+
+/// A closed cylinder from `a` to `b` of radius `r` whose end at `a` is filleted with radius
+/// `f` in three 30° steps (a smooth edge: no face turn reaches 40°); the end at `b` is sharp.
+pub fn filleted_cylinder(a: Point3<f64>, b: Point3<f64>, r: f64, f: f64, k: usize) -> Mesh {
+    let n = (b - a).normalize();
+    // rings from the cap's edge at a, round the fillet to the side, then the sharp rim at b
+    let mut rings: Vec<(Point3<f64>, f64)> = (0..=3)
+        .rev()
+        .map(|s| {
+            let phi = std::f64::consts::FRAC_PI_2 * f64::from(s) / 3.0;
+            (a + n * (f - f * phi.sin()), r - f + f * phi.cos())
+        })
+        .collect();
+    rings.push((b, r));
+    capped_tube(a, b, &rings, k)
 }
 
 /// A box around the segment from `a` to `b`, half-width `w`.

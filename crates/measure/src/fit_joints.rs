@@ -142,12 +142,7 @@ fn robust_circle(
         .collect();
     let mut circle = seed;
     for _ in 0..5 {
-        let used: Vec<Point3<f64>> = points
-            .iter()
-            .zip(&keep)
-            .filter(|k| *k.1)
-            .map(|k| *k.0)
-            .collect();
+        let used = kept(points, &keep);
         if used.len() < 3 {
             return Err(format!(
                 "only {} of {m} points agree on one circle",
@@ -170,6 +165,16 @@ fn robust_circle(
     Ok((circle, keep))
 }
 
+/// The points flagged `true` in `keep`.
+fn kept(points: &[Point3<f64>], keep: &[bool]) -> Vec<Point3<f64>> {
+    points
+        .iter()
+        .zip(keep)
+        .filter(|k| *k.1)
+        .map(|k| *k.0)
+        .collect()
+}
+
 /// Iterative rejection for lines (σ from the RMS of the kept points).
 fn robust_line(points: &[Point3<f64>]) -> Result<(FittedLine, Vec<bool>), String> {
     let mut keep = vec![true; points.len()];
@@ -187,12 +192,7 @@ fn robust_line(points: &[Point3<f64>]) -> Result<(FittedLine, Vec<bool>), String
             break;
         }
         keep = next;
-        let used: Vec<Point3<f64>> = points
-            .iter()
-            .zip(&keep)
-            .filter(|k| *k.1)
-            .map(|k| *k.0)
-            .collect();
+        let used = kept(points, &keep);
         line = fit_line(&used).map_err(|e| e.to_string())?;
     }
     Ok((line, keep))
