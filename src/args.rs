@@ -148,6 +148,13 @@ pub struct ExtractArgs {
     /// Length unit of the table and markdown output (machine formats are always metres).
     #[arg(long, value_enum, default_value = "m")]
     pub length_unit: LengthArg,
+    /// Also write the model with its DH frames inserted, as glTF (.glb binary or .gltf text)
+    #[arg(long, value_name = "FILE.glb")]
+    pub gltf_out: Option<PathBuf>,
+    /// Folders searched for URDF `package://` meshes (besides ROS_PACKAGE_PATH and the
+    /// folders above the URDF)
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
 }
 
 /// The DH engine's options.

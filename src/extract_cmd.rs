@@ -106,6 +106,24 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
             eprintln!("dhx: warning: {w}");
         }
     }
+    if let Some(glb) = &a.gltf_out {
+        let mut search = a.package_path.clone();
+        if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
+            search.extend(std::env::split_paths(&ros));
+        }
+        let annotated = dhx_pipeline::annotated_gltf(
+            &a.input,
+            &source_options(&a.source),
+            &outcome,
+            glb,
+            &search,
+        )
+        .map_err(input_failure)?;
+        for n in &annotated.notes {
+            eprintln!("dhx: warning: {n}");
+        }
+        output::write_atomic_bytes(glb, &annotated.bytes)?;
+    }
     match &a.output {
         Some(file) => output::write_atomic(file, &text)?,
         None => output::print(&text)?,

@@ -7,6 +7,11 @@ use std::path::Path;
 /// Writes `text` to `path` through a temporary file in the same folder, renamed into place,
 /// so a failure never leaves a half-written file.
 pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
+    write_atomic_bytes(path, text.as_bytes())
+}
+
+/// [`write_atomic`] for binary contents (GLB files).
+pub fn write_atomic_bytes(path: &Path, text: &[u8]) -> anyhow::Result<()> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),

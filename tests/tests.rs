@@ -4,6 +4,7 @@
 mod batch;
 mod cad;
 mod cli;
+mod gltf_out;
 mod harness;
 mod published;
 mod traces;

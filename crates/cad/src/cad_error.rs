@@ -35,6 +35,14 @@ pub enum CadError {
         /// What is wrong.
         why: String,
     },
+    /// The annotated glTF cannot be written from this input.
+    #[error("{file}: {why}")]
+    Annotate {
+        /// The file concerned (the input, or the output's name).
+        file: String,
+        /// What is wrong.
+        why: String,
+    },
     /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
     #[error(
         "joint {joint} between parts {parent:?} and {child:?}: no coaxial circular edges of equal radius were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"

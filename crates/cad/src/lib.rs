@@ -33,13 +33,16 @@ mod circle_edges;
 mod dh_urdf;
 mod error;
 pub mod fixture;
+mod gltf_annotate;
 mod load_gltf;
 mod load_mesh;
 mod mesh;
 mod pair_coaxial;
+mod primitives;
 mod urdf_chain;
 mod urdf_io;
 mod urdf_model;
+mod urdf_visuals;
 
 pub use assembly::{
     Assembly, AssemblyConfig, CadAxes, Manifest, axes_from_assembly, load_folder,
@@ -49,10 +52,12 @@ pub use cad_error::CadError;
 pub use circle_edges::{CircleEdge, EdgeConfig, chain_edges, circle_edges, sharp_edges};
 pub use dh_urdf::dh_to_urdf;
 pub use error::UrdfError;
+pub use gltf_annotate::{Annotation, FRAMES_NODE, FrameMark, SceneSource, annotated_gltf};
 pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};
 pub use urdf_io::{read_urdf, write_urdf};
-pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel};
+pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+pub use urdf_visuals::{VisualScene, resolve_mesh, visual_parts};

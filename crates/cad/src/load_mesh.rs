@@ -1,11 +1,12 @@
-//! Reading part files: STL (stl_io) and OBJ (tobj). Lengths are scaled to metres here.
+//! Reading part files: STL (stl_io), OBJ (tobj), glTF (gltf) and COLLADA (mesh-loader, which
+//! applies the file's `<unit meter>`). Lengths are scaled to metres here.
 
 use crate::CadError;
 use crate::mesh::{Mesh, Part};
 use nalgebra::Point3;
 use std::path::Path;
 
-/// Reads one part file (`.stl`, `.obj`), scaling lengths by `scale` (metres per unit).
+/// Reads one part file (`.stl`, `.obj`, `.glb`/`.gltf`, `.dae`), scaling lengths by `scale` (metres per unit).
 ///
 /// # Errors
 /// [`CadError::Read`] for unreadable, corrupt or truncated files, [`CadError::Mesh`] for NaN
@@ -80,9 +81,30 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
                 triangles: m.triangles,
             })
             .collect(),
+        "dae" => {
+            // COLLADA's <unit> is applied by the reader; its up_axis is not (as in ROS tools)
+            let scene = mesh_loader::Loader::default()
+                .merge_meshes(false)
+                .load_collada(path)
+                .map_err(|e| read_err(format!("not a readable COLLADA file: {e}")))?;
+            scene
+                .meshes
+                .iter()
+                .map(|m| Mesh {
+                    positions: m
+                        .vertices
+                        .iter()
+                        .map(|v| {
+                            Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])) * scale
+                        })
+                        .collect(),
+                    triangles: m.faces.clone(),
+                })
+                .collect()
+        }
         other => {
             return Err(read_err(format!(
-                "cannot read .{other} parts (STL, OBJ, glTF and GLB are read)"
+                "cannot read .{other} parts (STL, OBJ, glTF, GLB and COLLADA are read)"
             )));
         }
     };

@@ -1,7 +1,9 @@
 //! The only module that touches `urdf-rs`: URDF text ⇄ [`UrdfModel`].
 
 use crate::UrdfError;
-use crate::urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel};
+use crate::urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+use dhx_extract::Pose;
+use nalgebra::{Rotation3, Translation3, Vector3};
 use std::collections::HashMap;
 
 /// Reads a URDF document. `file` names it in messages (and `.xacro` files are refused).
@@ -19,12 +21,16 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
         return Err(xacro());
     }
     let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
+    let mut dropped = None;
     let robot = match urdf_rs::read_from_string(text) {
         Ok(r) => r,
         // geometry the kinematics do not need (a <texture/> without a file, an odd mesh
         // element) should not cost the robot: retry without visuals and collisions
         Err(first) => match without_geometry(text).map(|t| urdf_rs::read_from_string(&t)) {
-            Some(Ok(r)) => r,
+            Some(Ok(r)) => {
+                dropped = Some(format!("urdf-rs cannot read its geometry: {first}"));
+                r
+            }
             _ if text.contains("<xacro:") || unexpanded(text) => return Err(xacro()),
             _ => {
                 return Err(UrdfError::Parse {
@@ -82,7 +88,36 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
         })
         .collect();
     let links = robot.links.iter().map(|l| l.name.clone()).collect();
-    UrdfModel::new(robot.name, links, joints, &link_lines)
+    let visuals = robot
+        .links
+        .iter()
+        .flat_map(|l| l.visual.iter().map(move |v| (l, v)))
+        .map(|(l, v)| UrdfVisual {
+            link: l.name.clone(),
+            name: v.name.clone(),
+            origin: Pose::from_parts(
+                Translation3::from(Vector3::from(v.origin.xyz.0)),
+                Rotation3::from_euler_angles(v.origin.rpy[0], v.origin.rpy[1], v.origin.rpy[2]),
+            ),
+            geometry: match &v.geometry {
+                urdf_rs::Geometry::Box { size } => VisualGeometry::Box { size: size.0 },
+                urdf_rs::Geometry::Cylinder { radius, length } => VisualGeometry::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Capsule { radius, length } => VisualGeometry::Capsule {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Sphere { radius } => VisualGeometry::Sphere { radius: *radius },
+                urdf_rs::Geometry::Mesh { filename, scale } => VisualGeometry::Mesh {
+                    filename: filename.clone(),
+                    scale: scale.map_or([1.0; 3], |s| s.0),
+                },
+            },
+        })
+        .collect();
+    Ok(UrdfModel::new(robot.name, links, joints, &link_lines)?.with_visuals(visuals, dropped))
 }
 
 /// Writes a model as URDF text (links carry no geometry or inertia).

@@ -115,6 +115,55 @@ impl UrdfJoint {
     }
 }
 
+/// A `<visual>` element's geometry, in its own frame (metres).
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisualGeometry {
+    /// `<box size>`, centred.
+    Box {
+        /// Edge lengths.
+        size: [f64; 3],
+    },
+    /// `<cylinder>` along Z, centred.
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Length.
+        length: f64,
+    },
+    /// `<capsule>` along Z, centred (length between the hemispheres' centres).
+    Capsule {
+        /// Radius.
+        radius: f64,
+        /// Length.
+        length: f64,
+    },
+    /// `<sphere>`.
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
+    /// `<mesh filename scale>`.
+    Mesh {
+        /// The file, as written (`package://`, `file://` or relative).
+        filename: String,
+        /// Per-axis scale (default 1).
+        scale: [f64; 3],
+    },
+}
+
+/// One `<visual>` of a link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfVisual {
+    /// The link it belongs to.
+    pub link: String,
+    /// `name`, if any.
+    pub name: Option<String>,
+    /// `<origin>`: the geometry's frame in the link frame.
+    pub origin: Pose,
+    /// The geometry.
+    pub geometry: VisualGeometry,
+}
+
 /// A validated URDF: every joint joins existing links, every link has at most one parent,
 /// and there are no cycles.
 #[derive(Debug, Clone)]
@@ -124,6 +173,9 @@ pub struct UrdfModel {
     joints: Vec<UrdfJoint>,
     /// child link → index of the joint above it.
     parent_joint: HashMap<String, usize>,
+    visuals: Vec<UrdfVisual>,
+    /// Why the visuals could not be read, when they could not.
+    visuals_dropped: Option<String>,
 }
 
 impl UrdfModel {
@@ -204,6 +256,8 @@ impl UrdfModel {
             links,
             joints,
             parent_joint,
+            visuals: Vec::new(),
+            visuals_dropped: None,
         };
         for link in &model.links {
             let mut at = link.as_str();
@@ -220,6 +274,50 @@ impl UrdfModel {
             }
         }
         Ok(model)
+    }
+
+    /// The model with its links' visuals; `dropped` says why they are missing, if they are.
+    pub(crate) fn with_visuals(
+        mut self,
+        visuals: Vec<UrdfVisual>,
+        dropped: Option<String>,
+    ) -> Self {
+        self.visuals = visuals;
+        self.visuals_dropped = dropped;
+        self
+    }
+
+    /// Every `<visual>`, in file order.
+    pub fn visuals(&self) -> &[UrdfVisual] {
+        &self.visuals
+    }
+
+    /// Why the visuals could not be read (urdf-rs refused them), when they could not.
+    pub fn visuals_dropped(&self) -> Option<&str> {
+        self.visuals_dropped.as_deref()
+    }
+
+    /// Every link's pose at the home position (all joints at 0) in the frame of `base`,
+    /// for the links of `base`'s tree.
+    pub fn home_poses(&self, base: &str) -> HashMap<String, Pose> {
+        // a link's pose in its tree's root frame, and that root
+        let up = |link: &str| {
+            let (mut pose, mut at) = (Pose::identity(), link);
+            while let Some(j) = self.parent_of(at) {
+                pose = j.origin() * pose;
+                at = &j.parent;
+            }
+            (pose, at.to_string())
+        };
+        let (base_pose, base_root) = up(base);
+        let inv = base_pose.inverse();
+        self.links
+            .iter()
+            .filter_map(|l| {
+                let (p, root) = up(l);
+                (root == base_root).then(|| (l.clone(), inv * p))
+            })
+            .collect()
     }
 
     /// The robot's `name`.

@@ -6,10 +6,12 @@
 //! the engine, verifies the table against the source's own kinematics where it has any, and
 //! builds the [`DhDocument`](dhx_formats::DhDocument) every output is rendered from.
 
+mod annotate;
 mod document;
 mod error;
 mod input;
 
+pub use annotate::{Annotated, annotated_gltf, frame_marks};
 pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
 pub use input::{InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, read_text};

@@ -1,0 +1,582 @@
+//! The annotated glTF: the assembly written back with its DH frames inserted, so that a user
+//! can open it in any viewer and see at a glance that the frames sit where they should.
+//!
+//! A glTF input is carried through untouched: its JSON is read into `gltf-json`'s document,
+//! new objects are only appended (existing indices and byte offsets never move), and new
+//! bytes go after the end of the binary chunk. Before anything is written, the carried
+//! document is compared with the original JSON, and a property the writer would drop is an
+//! error naming it, never a silently damaged copy. Parts (STL, OBJ, URDF visuals) become
+//! one node each. The layout is in `docs/gltf.md`.
+
+use crate::CadError;
+use crate::mesh::{Mesh, Part};
+use crate::primitives::{cone_mesh, cylinder_mesh};
+use base64::Engine;
+use dhx_extract::Pose;
+use gltf::json;
+use json::validation::{Checked::Valid, USize64};
+use nalgebra::{Point3, UnitQuaternion};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The name of the node that holds the DH frames.
+pub const FRAMES_NODE: &str = "DH frames";
+
+/// One frame to insert: its world pose at the home position, and what to attach.
+#[derive(Debug, Clone)]
+pub struct FrameMark {
+    /// The node's name (e.g. `frame 2`).
+    pub name: String,
+    /// The frame's pose in the model's world frame (metres).
+    pub pose: Pose,
+    /// Whether to draw the joint axis along the frame's Z (frames that carry a joint).
+    pub joint_axis: bool,
+    /// The node's `extras` (the joint's DH row, the convention).
+    pub extras: Value,
+}
+
+/// What to insert into the scene.
+#[derive(Debug, Clone)]
+pub struct Annotation {
+    /// The frames, in order.
+    pub frames: Vec<FrameMark>,
+    /// The model size (m), which the markers are drawn in proportion to.
+    pub size: f64,
+    /// Metres per unit of the scene's coordinates (1 but for glTF files in other units):
+    /// the `DH frames` node scales metres back to them.
+    pub scene_unit: f64,
+    /// The `extras` of the `DH frames` node.
+    pub extras: Value,
+}
+
+/// Where the scene's own geometry comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum SceneSource<'a> {
+    /// A glTF/GLB file, carried through as it is.
+    Gltf(&'a Path),
+    /// Parts in world coordinates (metres), one node each, named after the part.
+    Parts(&'a [Part]),
+    /// No geometry (axes files, traces): the frames alone.
+    Empty,
+}
+
+/// Triad arrow length and axis length and thickness, as fractions of the model size.
+const TRIAD: f64 = 0.1;
+const AXIS_LENGTH: f64 = 0.45;
+const AXIS_RADIUS: f64 = 0.003;
+
+/// A rotation of marker geometry, as a map of points.
+type Turn = fn(&Point3<f64>) -> Point3<f64>;
+
+/// Extensions this writer adds.
+const UNLIT: &str = "KHR_materials_unlit";
+
+/// Builds the annotated file for `out` (`.glb` binary, `.gltf` JSON with embedded buffers).
+///
+/// # Errors
+/// [`CadError::Annotate`] for an output name that is neither, an input that cannot be read,
+/// or an input property the writer cannot carry through (named).
+pub fn annotated_gltf(
+    source: SceneSource,
+    annotation: &Annotation,
+    out: &Path,
+) -> Result<Vec<u8>, CadError> {
+    let fail = |file: &Path, why: String| CadError::Annotate {
+        file: file.display().to_string(),
+        why,
+    };
+    let binary = match out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .as_deref()
+    {
+        Some("glb") => true,
+        Some("gltf") => false,
+        _ => return Err(fail(out, "the output must be named .glb or .gltf".into())),
+    };
+    let (mut root, blob) = match source {
+        SceneSource::Gltf(path) => carried(path, out).map_err(|why| fail(path, why))?,
+        SceneSource::Parts(_) | SceneSource::Empty => (new_root(), Some(Vec::new())),
+    };
+    // where the new bytes go: after the binary chunk, or in a buffer of their own
+    let (buffer, mut bin) = match blob {
+        Some(mut b) => {
+            if root.buffers.is_empty() {
+                root.buffers.push(json::Buffer {
+                    byte_length: USize64(0),
+                    name: None,
+                    uri: None,
+                    extensions: None,
+                    extras: None,
+                });
+            }
+            pad4(&mut b);
+            (0, b)
+        }
+        None => {
+            root.buffers.push(json::Buffer {
+                byte_length: USize64(0),
+                name: Some("dhx annotation".into()),
+                uri: None,
+                extensions: None,
+                extras: None,
+            });
+            (root.buffers.len() - 1, Vec::new())
+        }
+    };
+    let mut w = Writer {
+        root: &mut root,
+        bin: &mut bin,
+        buffer: json::Index::new(buffer as u32),
+    };
+    if let SceneSource::Parts(parts) = source {
+        let nodes: Vec<_> = parts.iter().map(|p| w.part(p)).collect();
+        let scene = w.scene();
+        w.root.scenes[scene].nodes.extend(nodes);
+    }
+    let frames = w.frames(annotation);
+    let scene = w.scene();
+    w.root.scenes[scene].nodes.push(frames);
+    if !root.extensions_used.iter().any(|e| e == UNLIT) {
+        root.extensions_used.push(UNLIT.into());
+    }
+    pad4(&mut bin);
+    root.buffers[buffer].byte_length = USize64(bin.len() as u64);
+    // a buffer without a URI is the binary chunk in a GLB, embedded as base64 in a .gltf
+    let in_chunk = binary && buffer == 0 && root.buffers[0].uri.is_none();
+    if !in_chunk {
+        root.buffers[buffer].uri = Some(format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&bin)
+        ));
+    }
+    let json = json::serialize::to_vec(&root).map_err(|e| fail(out, e.to_string()))?;
+    if !binary {
+        return Ok(json);
+    }
+    let glb = gltf::binary::Glb {
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: 0,
+        },
+        json: json.into(),
+        bin: in_chunk.then(|| bin.into()),
+    };
+    glb.to_vec().map_err(|e| fail(out, e.to_string()))
+}
+
+fn new_root() -> json::Root {
+    json::Root {
+        asset: json::Asset {
+            generator: Some(format!("dhx {}", env!("CARGO_PKG_VERSION"))),
+            version: "2.0".into(),
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+fn pad4(b: &mut Vec<u8>) {
+    b.resize(b.len().div_ceil(4) * 4, 0);
+}
+
+/// The input's document and binary chunk, checked to carry through whole, with relative
+/// URIs rebased onto the output's folder.
+fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>), String> {
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("not a valid glTF file: {e}"))?;
+    let original: Value = if bytes.starts_with(b"glTF") {
+        let glb = gltf::binary::Glb::from_slice(&bytes).map_err(|e| e.to_string())?;
+        serde_json::from_slice(&glb.json)
+    } else {
+        serde_json::from_slice(&bytes)
+    }
+    .map_err(|e| format!("its JSON cannot be read: {e}"))?;
+    let blob = gltf.blob.clone();
+    let mut root = gltf.document.into_json();
+    let kept = serde_json::to_value(&root).map_err(|e| e.to_string())?;
+    let mut lost = Vec::new();
+    lost_properties(&original, &kept, "", &mut lost);
+    if !lost.is_empty() {
+        return Err(format!(
+            "the writer cannot carry through {} (an extension or property it does not know); no copy was written",
+            lost.join(", ")
+        ));
+    }
+    // the binary chunk belongs to buffer 0 only when that buffer has no URI
+    let blob = blob.filter(|_| root.buffers.first().is_some_and(|b| b.uri.is_none()));
+    let from = path.parent().unwrap_or(Path::new("."));
+    let to = out.parent().unwrap_or(Path::new("."));
+    for b in &mut root.buffers {
+        if let Some(uri) = &mut b.uri {
+            *uri = rebase(uri, from, to)?;
+        }
+    }
+    for i in &mut root.images {
+        if let Some(uri) = &mut i.uri {
+            *uri = rebase(uri, from, to)?;
+        }
+    }
+    Ok((root, blob))
+}
+
+/// Whether `value` is the glTF 2.0 default of property `key`, which a writer may leave out.
+fn spec_default(key: &str, value: &Value) -> bool {
+    let num = |v: &Value, d: f64| v.as_f64() == Some(d);
+    let nums = |v: &Value, d: &[f64]| {
+        v.as_array()
+            .is_some_and(|a| a.len() == d.len() && a.iter().zip(d).all(|(x, &y)| num(x, y)))
+    };
+    match key {
+        "mode" => num(value, 4.0),
+        "normalized" | "doubleSided" => value == &Value::Bool(false),
+        "byteOffset" | "texCoord" => num(value, 0.0),
+        "alphaMode" => value == "OPAQUE",
+        "alphaCutoff" => num(value, 0.5),
+        "metallicFactor" | "roughnessFactor" | "strength" => num(value, 1.0),
+        "scale" => num(value, 1.0) || nums(value, &[1.0; 3]),
+        "emissiveFactor" | "translation" => nums(value, &[0.0; 3]),
+        "baseColorFactor" => nums(value, &[1.0; 4]),
+        "rotation" => nums(value, &[0.0, 0.0, 0.0, 1.0]),
+        "wrapS" | "wrapT" => num(value, 10497.0),
+        "matrix" => nums(
+            value,
+            &[
+                1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.,
+            ],
+        ),
+        _ => false,
+    }
+}
+
+/// Lists, as JSON paths, the properties of `original` that `kept` lacks. Empty arrays and
+/// objects carry nothing, and spec defaults mean the same left out.
+fn lost_properties(original: &Value, kept: &Value, at: &str, out: &mut Vec<String>) {
+    let empty = |v: &Value| match v {
+        Value::Array(a) => a.is_empty(),
+        Value::Object(o) => o.is_empty(),
+        _ => false,
+    };
+    match (original, kept) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, v) in a {
+                let here = if at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{at}.{k}")
+                };
+                match b.get(k) {
+                    Some(w) => lost_properties(v, w, &here, out),
+                    None if empty(v) || spec_default(k, v) => {}
+                    None => out.push(here),
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            for (i, v) in a.iter().enumerate() {
+                match b.get(i) {
+                    Some(w) => lost_properties(v, w, &format!("{at}[{i}]"), out),
+                    None => out.push(format!("{at}[{i}]")),
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// A relative URI of a file beside `from`, rewritten to reach the same file from `to`.
+fn rebase(uri: &str, from: &Path, to: &Path) -> Result<String, String> {
+    if uri.starts_with("data:") || uri.contains("://") {
+        return Ok(uri.to_string());
+    }
+    let canon = |p: &Path| {
+        let p = if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        };
+        std::fs::canonicalize(p).map_err(|e| format!("{}: {e}", p.display()))
+    };
+    let (from, to) = (canon(from)?, canon(to)?);
+    if from == to {
+        return Ok(uri.to_string());
+    }
+    let decoded = percent_encoding::percent_decode_str(uri)
+        .decode_utf8()
+        .map_err(|_| format!("the URI {uri:?} is not UTF-8"))?;
+    let target: PathBuf = from.join(decoded.as_ref());
+    let rel = pathdiff::diff_paths(&target, &to).unwrap_or(target);
+    let text = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join("/");
+    const KEEP: &percent_encoding::AsciiSet = &percent_encoding::CONTROLS
+        .add(b' ')
+        .add(b'"')
+        .add(b'#')
+        .add(b'%')
+        .add(b'?')
+        .add(b'<')
+        .add(b'>');
+    Ok(percent_encoding::utf8_percent_encode(&text, KEEP).to_string())
+}
+
+/// Appends objects to a document, and their bytes to one buffer.
+struct Writer<'a> {
+    root: &'a mut json::Root,
+    bin: &'a mut Vec<u8>,
+    buffer: json::Index<json::Buffer>,
+}
+
+impl Writer<'_> {
+    /// The scene the frames go into: the default one, else the first, else a new one.
+    fn scene(&mut self) -> usize {
+        if let Some(s) = self.root.scene {
+            return s.value();
+        }
+        if self.root.scenes.is_empty() {
+            self.root.scenes.push(json::Scene {
+                extensions: None,
+                extras: None,
+                name: None,
+                nodes: Vec::new(),
+            });
+        }
+        self.root.scene = Some(json::Index::new(0));
+        0
+    }
+
+    fn view(
+        &mut self,
+        bytes: &[u8],
+        target: json::buffer::Target,
+    ) -> json::Index<json::buffer::View> {
+        pad4(self.bin);
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.root.push(json::buffer::View {
+            buffer: self.buffer,
+            byte_length: USize64(bytes.len() as u64),
+            byte_offset: Some(USize64(offset as u64)),
+            byte_stride: None,
+            name: None,
+            target: Some(Valid(target)),
+            extensions: None,
+            extras: None,
+        })
+    }
+
+    /// A primitive of `mesh`'s triangles (positions as f32, u32 indices when needed).
+    fn primitive(
+        &mut self,
+        mesh: &Mesh,
+        material: Option<json::Index<json::Material>>,
+    ) -> json::mesh::Primitive {
+        let pos: Vec<[f32; 3]> = mesh
+            .positions
+            .iter()
+            .map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect();
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for p in &pos {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let bytes: Vec<u8> = pos.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+        let view = self.view(&bytes, json::buffer::Target::ArrayBuffer);
+        let positions = self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64(pos.len() as u64),
+            component_type: Valid(json::accessor::GenericComponentType(
+                json::accessor::ComponentType::F32,
+            )),
+            extensions: None,
+            extras: None,
+            type_: Valid(json::accessor::Type::Vec3),
+            min: Some(serde_json::json!(lo)),
+            max: Some(serde_json::json!(hi)),
+            name: None,
+            normalized: false,
+            sparse: None,
+        });
+        let small = pos.len() <= usize::from(u16::MAX);
+        let (bytes, kind): (Vec<u8>, _) = if small {
+            let b = mesh
+                .triangles
+                .iter()
+                .flatten()
+                .flat_map(|&i| (i as u16).to_le_bytes())
+                .collect();
+            (b, json::accessor::ComponentType::U16)
+        } else {
+            let b = mesh
+                .triangles
+                .iter()
+                .flatten()
+                .flat_map(|&i| i.to_le_bytes())
+                .collect();
+            (b, json::accessor::ComponentType::U32)
+        };
+        let view = self.view(&bytes, json::buffer::Target::ElementArrayBuffer);
+        let indices = self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64(mesh.triangles.len() as u64 * 3),
+            component_type: Valid(json::accessor::GenericComponentType(kind)),
+            extensions: None,
+            extras: None,
+            type_: Valid(json::accessor::Type::Scalar),
+            min: None,
+            max: None,
+            name: None,
+            normalized: false,
+            sparse: None,
+        });
+        json::mesh::Primitive {
+            attributes: [(Valid(json::mesh::Semantic::Positions), positions)].into(),
+            extensions: None,
+            extras: None,
+            indices: Some(indices),
+            material,
+            mode: Valid(json::mesh::Mode::Triangles),
+            targets: None,
+        }
+    }
+
+    fn mesh(
+        &mut self,
+        name: &str,
+        primitives: Vec<json::mesh::Primitive>,
+    ) -> json::Index<json::Mesh> {
+        self.root.push(json::Mesh {
+            extensions: None,
+            extras: None,
+            name: Some(name.into()),
+            primitives,
+            weights: None,
+        })
+    }
+
+    /// A part as a node of its own, its meshes (already in world coordinates) untransformed.
+    fn part(&mut self, part: &Part) -> json::Index<json::Node> {
+        let prims: Vec<_> = part
+            .meshes
+            .iter()
+            .filter(|m| !m.triangles.is_empty())
+            .map(|m| self.primitive(m, None))
+            .collect();
+        let mesh = (!prims.is_empty()).then(|| self.mesh(&part.name, prims));
+        self.root.push(json::Node {
+            mesh,
+            name: Some(part.name.clone()),
+            ..Default::default()
+        })
+    }
+
+    fn unlit(&mut self, name: &str, rgb: [f32; 3]) -> json::Index<json::Material> {
+        let mut ext = json::extensions::material::Material::default();
+        ext.others
+            .insert(UNLIT.into(), Value::Object(Default::default()));
+        self.root.push(json::Material {
+            name: Some(name.into()),
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor([
+                    rgb[0], rgb[1], rgb[2], 1.0,
+                ]),
+                metallic_factor: json::material::StrengthFactor(0.0),
+                roughness_factor: json::material::StrengthFactor(1.0),
+                ..Default::default()
+            },
+            extensions: Some(ext),
+            ..Default::default()
+        })
+    }
+
+    /// The `DH frames` node: per frame a node at its pose, with a triad (X red, Y green,
+    /// Z blue) and, for joint frames, the joint axis along Z.
+    fn frames(&mut self, a: &Annotation) -> json::Index<json::Node> {
+        // unit arrows along +Z, turned onto X and Y by cyclic permutations (rotations)
+        let arrow = |m: Mesh, perm: Turn| Mesh {
+            positions: m.positions.iter().map(perm).collect(),
+            triangles: m.triangles,
+        };
+        let unit_arrow = || {
+            let mut shaft = cylinder_mesh(0.025, 0.0, 0.8, 12);
+            let head = cone_mesh(0.07, 0.8, 1.0, 12);
+            let base = shaft.positions.len() as u32;
+            shaft.positions.extend(head.positions);
+            shaft
+                .triangles
+                .extend(head.triangles.iter().map(|t| t.map(|i| i + base)));
+            shaft
+        };
+        let colours = [
+            ("DH X (red)", [1.0, 0.0, 0.0]),
+            ("DH Y (green)", [0.0, 0.8, 0.0]),
+            ("DH Z (blue)", [0.0, 0.2, 1.0]),
+        ];
+        let perms: [Turn; 3] = [
+            |p| Point3::new(p.z, p.x, p.y),
+            |p| Point3::new(p.y, p.z, p.x),
+            |p| *p,
+        ];
+        let mut prims = Vec::new();
+        for ((name, rgb), perm) in colours.into_iter().zip(perms) {
+            let material = self.unlit(name, rgb);
+            prims.push(self.primitive(&arrow(unit_arrow(), perm), Some(material)));
+        }
+        let triad = self.mesh("DH triad", prims);
+        let axis_material = self.unlit("DH joint axis (yellow)", [1.0, 0.8, 0.0]);
+        let axis_prim = self.primitive(&cylinder_mesh(1.0, -0.5, 0.5, 16), Some(axis_material));
+        let axis = self.mesh("DH joint axis", vec![axis_prim]);
+        let s = (TRIAD * a.size) as f32;
+        let (r, l) = ((AXIS_RADIUS * a.size) as f32, (AXIS_LENGTH * a.size) as f32);
+        let mut children = Vec::new();
+        for f in &a.frames {
+            let mut kids = vec![self.root.push(json::Node {
+                mesh: Some(triad),
+                name: Some(format!("{} triad", f.name)),
+                scale: Some([s, s, s]),
+                ..Default::default()
+            })];
+            if f.joint_axis {
+                kids.push(self.root.push(json::Node {
+                    mesh: Some(axis),
+                    name: Some(format!("{} joint axis", f.name)),
+                    scale: Some([r, r, l]),
+                    ..Default::default()
+                }));
+            }
+            let t = f.pose.translation.vector;
+            let q = UnitQuaternion::from_rotation_matrix(&f.pose.rotation);
+            children.push(self.root.push(json::Node {
+                children: Some(kids),
+                name: Some(f.name.clone()),
+                translation: Some([t.x as f32, t.y as f32, t.z as f32]),
+                rotation: Some(json::scene::UnitQuaternion([
+                    q.i as f32, q.j as f32, q.k as f32, q.w as f32,
+                ])),
+                extras: raw(&f.extras),
+                ..Default::default()
+            }));
+        }
+        let back = (1.0 / a.scene_unit) as f32;
+        self.root.push(json::Node {
+            children: Some(children),
+            name: Some(FRAMES_NODE.into()),
+            scale: (a.scene_unit != 1.0).then_some([back, back, back]),
+            extras: raw(&a.extras),
+            ..Default::default()
+        })
+    }
+}
+
+fn raw(v: &Value) -> json::Extras {
+    serde_json::value::to_raw_value(v).ok()
+}

@@ -1,0 +1,184 @@
+//! A URDF's visual geometry at the home pose, as parts in the chain base's frame: what the
+//! annotated glTF shows of a URDF, and the meshes the joint axes can be checked against.
+//!
+//! Mesh files are found the way ROS tools find them: `package://NAME/REST` in a folder
+//! `NAME` on the search path or above the URDF (packages often ship as `NAME/urdf/x.urdf`
+//! beside `NAME/meshes/`), `file://` as an absolute path, anything else relative to the URDF.
+
+use crate::load_mesh::load_part;
+use crate::mesh::{Mesh, Part};
+use crate::primitives::{ROUND_SEGMENTS, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh};
+use crate::urdf_model::{UrdfModel, VisualGeometry};
+use nalgebra::Point3;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The posed visuals of a URDF, and what could not be shown.
+#[derive(Debug, Clone, Default)]
+pub struct VisualScene {
+    /// One part per link that has visual geometry, named after the link, in metres in the
+    /// frame of the chain's base link.
+    pub parts: Vec<Part>,
+    /// Visuals skipped, each naming the link and the file (missing, unreadable).
+    pub notes: Vec<String>,
+}
+
+/// Poses every visual of the links in `base`'s tree at the home position.
+pub fn visual_parts(
+    model: &UrdfModel,
+    base: &str,
+    urdf: &Path,
+    package_path: &[PathBuf],
+) -> VisualScene {
+    let dir = urdf.parent().unwrap_or(Path::new("."));
+    let poses = model.home_poses(base);
+    let mut out = VisualScene::default();
+    if let Some(why) = model.visuals_dropped() {
+        out.notes
+            .push(format!("{}: visuals not shown: {why}", urdf.display()));
+    }
+    // a mesh file is often used by several links: read each once
+    let mut cache: HashMap<PathBuf, Result<Vec<Mesh>, String>> = HashMap::new();
+    let mut by_link: Vec<(String, Vec<Mesh>)> = Vec::new();
+    for v in model.visuals() {
+        let Some(link_pose) = poses.get(&v.link) else {
+            continue;
+        };
+        let (meshes, scale): (Vec<Mesh>, [f64; 3]) = match &v.geometry {
+            VisualGeometry::Box { size } => (vec![box_mesh(*size)], [1.0; 3]),
+            VisualGeometry::Cylinder { radius, length } => (
+                vec![cylinder_mesh(
+                    *radius,
+                    -length / 2.0,
+                    length / 2.0,
+                    ROUND_SEGMENTS,
+                )],
+                [1.0; 3],
+            ),
+            VisualGeometry::Capsule { radius, length } => (
+                vec![capsule_mesh(*radius, *length, ROUND_SEGMENTS)],
+                [1.0; 3],
+            ),
+            VisualGeometry::Sphere { radius } => {
+                (vec![sphere_mesh(*radius, ROUND_SEGMENTS)], [1.0; 3])
+            }
+            VisualGeometry::Mesh { filename, scale } => {
+                let found = resolve_mesh(filename, dir, package_path).and_then(|path| {
+                    cache
+                        .entry(path.clone())
+                        .or_insert_with(|| {
+                            load_part(&path, 1.0)
+                                .map(|p| p.meshes)
+                                .map_err(|e| e.to_string())
+                        })
+                        .clone()
+                });
+                match found {
+                    Ok(m) => (m, *scale),
+                    Err(why) => {
+                        out.notes.push(format!(
+                            "link {:?}: visual mesh {filename:?} skipped: {why}",
+                            v.link
+                        ));
+                        continue;
+                    }
+                }
+            }
+        };
+        let pose = link_pose * v.origin;
+        let placed = meshes.into_iter().map(|m| Mesh {
+            positions: m
+                .positions
+                .iter()
+                .map(|p| pose * Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2]))
+                .collect(),
+            triangles: m.triangles,
+        });
+        match by_link.iter_mut().find(|(l, _)| *l == v.link) {
+            Some((_, list)) => list.extend(placed),
+            None => by_link.push((v.link.clone(), placed.collect())),
+        }
+    }
+    out.parts = by_link
+        .into_iter()
+        .map(|(name, meshes)| Part { name, meshes })
+        .collect();
+    out
+}
+
+/// The file a URDF mesh `filename` names.
+///
+/// # Errors
+/// A message naming where it was looked for.
+pub fn resolve_mesh(
+    filename: &str,
+    urdf_dir: &Path,
+    package_path: &[PathBuf],
+) -> Result<PathBuf, String> {
+    if let Some(rest) = filename.strip_prefix("package://") {
+        let (package, rel) = rest.split_once('/').unwrap_or((rest, ""));
+        let mut tried = Vec::new();
+        let roots = package_path
+            .iter()
+            .map(PathBuf::as_path)
+            .chain(urdf_dir.ancestors());
+        for root in roots {
+            let candidates = [
+                (root.file_name().is_some_and(|n| n == package)).then(|| root.join(rel)),
+                Some(root.join(package).join(rel)),
+            ];
+            for c in candidates.into_iter().flatten() {
+                if c.is_file() {
+                    return Ok(c);
+                }
+                tried.push(c.display().to_string());
+            }
+        }
+        return Err(format!(
+            "package {package:?} not found (looked for {}; add its parent folder with --package-path)",
+            tried.first().map_or("nothing", String::as_str)
+        ));
+    }
+    let path = match filename.strip_prefix("file://") {
+        Some(abs) => PathBuf::from(abs),
+        None => urdf_dir.join(filename),
+    };
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(format!("{} does not exist", path.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn packages_resolve_beside_and_on_the_search_path() {
+        let tmp = tempfile::tempdir().unwrap();
+        let pkg = tmp.path().join("share/my_robot");
+        std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+        std::fs::create_dir_all(pkg.join("meshes")).unwrap();
+        std::fs::write(pkg.join("meshes/a.stl"), b"x").unwrap();
+        let found =
+            resolve_mesh("package://my_robot/meshes/a.stl", &pkg.join("urdf"), &[]).unwrap();
+        assert_eq!(found, pkg.join("meshes/a.stl"));
+        let elsewhere = tmp.path().join("other");
+        std::fs::create_dir_all(&elsewhere).unwrap();
+        assert!(resolve_mesh("package://my_robot/meshes/a.stl", &elsewhere, &[]).is_err());
+        let via_path = resolve_mesh(
+            "package://my_robot/meshes/a.stl",
+            &elsewhere,
+            &[tmp.path().join("share")],
+        )
+        .unwrap();
+        assert_eq!(via_path, pkg.join("meshes/a.stl"));
+        assert_eq!(
+            resolve_mesh("../meshes/a.stl", &pkg.join("urdf"), &[]).unwrap(),
+            pkg.join("urdf/../meshes/a.stl")
+        );
+        let missing = resolve_mesh("package://nope/x.stl", &elsewhere, &[]).unwrap_err();
+        assert!(missing.contains("\"nope\""), "{missing}");
+    }
+}

@@ -1,0 +1,167 @@
+//! The annotated glTF of an extraction: the input's own geometry (a glTF carried through,
+//! CAD parts, a URDF's visuals at the home pose) with the DH frames inserted.
+
+use crate::PipelineError;
+use crate::document::Outcome;
+use crate::input::{InputKind, SourceOptions, input_kind};
+use dhx_cad::{Annotation, FrameMark, SceneSource};
+use dhx_extract::{Convention, Extraction, Pose};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+
+/// The annotated file's bytes, and what of the input could not be shown.
+#[derive(Debug, Clone)]
+pub struct Annotated {
+    /// The `.glb` or `.gltf` file's contents.
+    pub bytes: Vec<u8>,
+    /// Geometry skipped (URDF meshes missing or unreadable), each naming what.
+    pub notes: Vec<String>,
+}
+
+/// The frames of `x` to insert: frame 1..n+1 (standard) or 0..n (modified), then the tool.
+pub fn frame_marks(x: &Extraction) -> Vec<FrameMark> {
+    let t = &x.table;
+    let convention = t.convention.as_str();
+    let n = t.rows.len();
+    let mut marks: Vec<FrameMark> = x
+        .frames
+        .iter()
+        .enumerate()
+        .map(|(i, pose)| {
+            // the frame's number, and the row of the joint whose axis is its Z
+            let (k, joint) = match t.convention {
+                Convention::Standard => (i + 1, (i < n).then_some(i)),
+                Convention::Modified => (i, i.checked_sub(1)),
+            };
+            let extras = match joint.and_then(|j| t.rows.get(j)) {
+                Some(row) => {
+                    let mut e = json!({
+                        "frame": k,
+                        "convention": convention,
+                        "joint": row.name,
+                        "type": row.kind.as_str(),
+                        "theta": row.theta,
+                        "d": row.d,
+                        "a": row.a,
+                        "alpha": row.alpha,
+                        "relation": row.relation.as_str(),
+                    });
+                    if let Some(beta) = row.beta {
+                        e["beta"] = json!(beta);
+                    }
+                    e
+                }
+                None => json!({
+                    "frame": k,
+                    "convention": convention,
+                    "role": if k == 0 { "base" } else { "end" },
+                }),
+            };
+            FrameMark {
+                name: match joint.and_then(|j| t.rows.get(j)) {
+                    Some(row) => format!("frame {k} ({})", row.name),
+                    None => format!("frame {k}"),
+                },
+                pose: *pose,
+                joint_axis: joint.is_some(),
+                extras,
+            }
+        })
+        .collect();
+    let tool = t.fk(&vec![0.0; n]);
+    marks.push(FrameMark {
+        name: "tool frame".into(),
+        pose: tool,
+        joint_axis: false,
+        extras: json!({
+            "frame": "tool",
+            "convention": convention,
+            "tool": matrix(&t.tool),
+        }),
+    });
+    marks
+}
+
+/// A pose as a row-major 4×4 matrix.
+fn matrix(p: &Pose) -> Value {
+    let m = p.to_homogeneous();
+    json!(
+        (0..4)
+            .map(|r| (0..4).map(|c| m[(r, c)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
+}
+
+/// Writes the annotated glTF of `outcome`, read from `input`, for the output name `out`.
+/// `package_path` is searched for URDF `package://` meshes.
+///
+/// # Errors
+/// The input's geometry cannot be read again, or cannot be carried through (each naming
+/// the file and what).
+pub fn annotated_gltf(
+    input: &Path,
+    options: &SourceOptions,
+    outcome: &Outcome,
+    out: &Path,
+    package_path: &[PathBuf],
+) -> Result<Annotated, PipelineError> {
+    let file = input.display().to_string();
+    let cad = |source| PipelineError::Cad {
+        file: file.clone(),
+        source,
+    };
+    let x = &outcome.extraction;
+    let kind = if input.is_dir() {
+        Some(InputKind::Parts)
+    } else {
+        input_kind(input, &std::fs::read_to_string(input).unwrap_or_default())
+    };
+    let mut notes = Vec::new();
+    let mut scene_unit = 1.0;
+    let parts;
+    let source = match kind {
+        Some(InputKind::Gltf) => {
+            scene_unit = options.units.unwrap_or(1.0);
+            SceneSource::Gltf(input)
+        }
+        Some(InputKind::Parts) => {
+            parts = dhx_cad::load_folder(input, options.units)
+                .map_err(cad)?
+                .parts;
+            SceneSource::Parts(&parts)
+        }
+        Some(InputKind::Urdf) => {
+            let text = crate::input::read_text(input)?;
+            let model = dhx_cad::read_urdf(&text, &file).map_err(|source| PipelineError::Urdf {
+                file: file.clone(),
+                source,
+            })?;
+            let base = outcome
+                .loaded
+                .chain
+                .as_ref()
+                .map(|c| c.base.clone())
+                .unwrap_or_default();
+            let scene = dhx_cad::visual_parts(&model, &base, input, package_path);
+            notes = scene.notes;
+            parts = scene.parts;
+            SceneSource::Parts(&parts)
+        }
+        _ => SceneSource::Empty,
+    };
+    let annotation = Annotation {
+        frames: frame_marks(x),
+        size: x.scale,
+        scene_unit,
+        extras: json!({
+            "generator": format!("dhx {}", env!("CARGO_PKG_VERSION")),
+            "source": outcome.document.source,
+            "robot": outcome.document.robot,
+            "convention": x.table.convention.as_str(),
+            "joints": x.table.rows.len(),
+            "units": { "length": "m", "angle": "rad" },
+        }),
+    };
+    let bytes = dhx_cad::annotated_gltf(source, &annotation, out).map_err(cad)?;
+    Ok(Annotated { bytes, notes })
+}
