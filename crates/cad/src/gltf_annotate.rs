@@ -61,7 +61,7 @@ pub enum SceneSource<'a> {
 }
 
 /// Triad arrow length and axis length and thickness, as fractions of the model size.
-const TRIAD: f64 = 0.1;
+const TRIAD: f64 = 0.12;
 const AXIS_LENGTH: f64 = 0.45;
 const AXIS_RADIUS: f64 = 0.003;
 
