@@ -21,6 +21,37 @@ pub enum Command {
     Axes(AxesArgs),
     /// Extract, verify and compare many robots at once, for CI.
     Batch(BatchArgs),
+    /// Check a URDF's joint axes against its own visual meshes
+    Check(CheckArgs),
+}
+
+#[derive(Args)]
+pub struct CheckArgs {
+    /// The URDF
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// Folders searched for `package://` meshes (besides ROS_PACKAGE_PATH and the folders
+    /// above the URDF)
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
+    /// Largest angle between a URDF axis and the meshes' axis
+    #[arg(long, value_name = "RAD", default_value_t = 2e-3, value_parser = non_negative)]
+    pub tol_angle: f64,
+    /// Largest distance between them at the mating features (raised to 5x the fit residual)
+    #[arg(long, value_name = "M", default_value_t = 5e-4, value_parser = non_negative)]
+    pub tol_offset: f64,
+    /// Output format
+    #[arg(long, short = 'f', value_enum, default_value = "table")]
+    pub format: CheckFormatArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CheckFormatArg {
+    /// Aligned columns for people
+    Table,
+    /// JSON for programs (SI units)
+    Json,
 }
 
 #[derive(Args)]

@@ -47,6 +47,15 @@ pub fn source_options(s: &SourceArgs) -> SourceOptions {
     }
 }
 
+/// The `package://` search path: the folders given, then `ROS_PACKAGE_PATH`.
+pub fn package_path(given: &[std::path::PathBuf]) -> Vec<std::path::PathBuf> {
+    let mut search = given.to_vec();
+    if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
+        search.extend(std::env::split_paths(&ros));
+    }
+    search
+}
+
 /// A pipeline error as the binary reports it: bad input is exit 3.
 pub fn input_failure(e: PipelineError) -> Failure {
     Failure::input(anyhow!(e))
@@ -107,10 +116,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         }
     }
     if let Some(glb) = &a.gltf_out {
-        let mut search = a.package_path.clone();
-        if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
-            search.extend(std::env::split_paths(&ros));
-        }
+        let search = package_path(&a.package_path);
         let annotated = dhx_pipeline::annotated_gltf(
             &a.input,
             &source_options(&a.source),

@@ -9,6 +9,7 @@ mod args;
 mod axes_cmd;
 mod batch_cmd;
 mod chains_cmd;
+mod check_cmd;
 mod extract_cmd;
 mod output;
 
@@ -66,5 +67,6 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
         args::Command::Chains(a) => chains_cmd::run(&a),
         args::Command::Axes(a) => axes_cmd::run(&a),
         args::Command::Batch(a) => batch_cmd::run(&a),
+        args::Command::Check(a) => check_cmd::run(&a),
     }
 }

@@ -37,6 +37,7 @@ mod gltf_annotate;
 mod load_gltf;
 mod load_mesh;
 mod mesh;
+mod mesh_joints;
 mod pair_coaxial;
 mod primitives;
 mod urdf_chain;
@@ -56,8 +57,9 @@ pub use gltf_annotate::{Annotation, FRAMES_NODE, FrameMark, SceneSource, annotat
 pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
+pub use mesh_joints::{EvidenceConfig, Feature, MeshJoint, Side, mesh_joints};
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};
 pub use urdf_io::{read_urdf, write_urdf};
 pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
-pub use urdf_visuals::{VisualScene, resolve_mesh, visual_parts};
+pub use urdf_visuals::{VisualScene, chain_bodies, resolve_mesh, visual_parts};

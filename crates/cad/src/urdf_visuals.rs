@@ -8,6 +8,7 @@
 use crate::load_mesh::load_part;
 use crate::mesh::{Mesh, Part};
 use crate::primitives::{ROUND_SEGMENTS, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh};
+use crate::urdf_chain::Chain;
 use crate::urdf_model::{UrdfModel, VisualGeometry};
 use nalgebra::Point3;
 use std::collections::HashMap;
@@ -104,6 +105,68 @@ pub fn visual_parts(
         .map(|(name, meshes)| Part { name, meshes })
         .collect();
     out
+}
+
+/// The chain's rigid bodies as parts, base to tip: body k holds the visuals of every link
+/// that joint k's child link (or, for k = 0, the base) reaches through fixed joints, up or
+/// down the tree; links behind a movable joint outside the chain (grippers' fingers) belong
+/// to no body. Each part is named after its links, joined by `+`.
+pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Vec<Part> {
+    let movable: Vec<&str> = chain.movable().map(|j| j.child.as_str()).collect();
+    // the body of each chain link: the number of movable chain joints above it
+    let mut body_of: HashMap<String, usize> = HashMap::new();
+    body_of.insert(chain.base.clone(), 0);
+    let mut k = 0;
+    for j in &chain.joints {
+        if movable.contains(&j.child.as_str()) {
+            k += 1;
+        }
+        body_of.insert(j.child.clone(), k);
+    }
+    // links joined to a chain link by fixed joints only, in either direction
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for j in model.joints() {
+            if j.kind != crate::UrdfJointKind::Fixed {
+                continue;
+            }
+            let (p, c) = (
+                body_of.get(&j.parent).copied(),
+                body_of.get(&j.child).copied(),
+            );
+            match (p, c) {
+                (Some(b), None) => {
+                    body_of.insert(j.child.clone(), b);
+                    changed = true;
+                }
+                (None, Some(b)) => {
+                    body_of.insert(j.parent.clone(), b);
+                    changed = true;
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut bodies: Vec<(Vec<String>, Vec<Mesh>)> = vec![(Vec::new(), Vec::new()); k + 1];
+    for part in &scene.parts {
+        if let Some(&b) = body_of.get(&part.name) {
+            bodies[b].0.push(part.name.clone());
+            bodies[b].1.extend(part.meshes.iter().cloned());
+        }
+    }
+    bodies
+        .into_iter()
+        .enumerate()
+        .map(|(b, (links, meshes))| Part {
+            name: if links.is_empty() {
+                format!("body {b} (no visuals)")
+            } else {
+                links.join("+")
+            },
+            meshes,
+        })
+        .collect()
 }
 
 /// The file a URDF mesh `filename` names.

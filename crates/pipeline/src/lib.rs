@@ -7,11 +7,16 @@
 //! builds the [`DhDocument`](dhx_formats::DhDocument) every output is rendered from.
 
 mod annotate;
+mod check;
 mod document;
 mod error;
 mod input;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
+pub use check::{
+    CheckReport, CheckTolerance, JointCheck, JointVerdict, MeshEvidence, check_json, check_urdf,
+    mesh_evidence,
+};
 pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
 pub use input::{InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, read_text};

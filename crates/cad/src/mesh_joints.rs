@@ -1,0 +1,335 @@
+//! Joint axes from the evidence real meshes carry: coaxial families of circles shared by two
+//! consecutive parts (radii may differ: a bore meets a flange or shaft; equal radii are a
+//! bonus), ranked by contact (mating features touch along the axis), then assigned along the
+//! chain globally so that a family that explains one joint is not taken again by its
+//! neighbour. A joint without a family is reported as such, never guessed.
+
+use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
+use crate::mesh::Part;
+use dhx_geom::fit_coaxial_circles;
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+
+/// Tolerances of the family search, relative to the parts (scaled by the caller's sizes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EvidenceConfig {
+    /// Circle-edge search.
+    pub edges: EdgeConfig,
+    /// Largest angle (rad) between coaxial circles' normals. Default 2e-3.
+    pub angle: f64,
+    /// Largest distance of a circle's centre from another's axis, as a fraction of the
+    /// median part size. Default 5e-4 (0.25 mm on a 0.5 m link).
+    pub relative: f64,
+    /// Radii within this fraction count as equal (a mating shaft and bore). Default 0.02.
+    pub equal_radius: f64,
+    /// The contact scale: a family whose parts' features are this fraction of the median
+    /// part size apart along the axis counts half as much as one that touches. Default 0.05.
+    pub contact: f64,
+}
+
+impl Default for EvidenceConfig {
+    fn default() -> Self {
+        Self {
+            edges: EdgeConfig::default(),
+            angle: 2e-3,
+            relative: 5e-4,
+            equal_radius: 0.02,
+            contact: 0.05,
+        }
+    }
+}
+
+/// Which side of a joint a feature is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The part before the joint (towards the base).
+    Parent,
+    /// The part after it.
+    Child,
+}
+
+/// One circular feature supporting a joint's axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feature {
+    /// The part it is on.
+    pub part: String,
+    /// Which side of the joint.
+    pub side: Side,
+    /// Its centre (m).
+    pub center: Point3<f64>,
+    /// Its radius (m).
+    pub radius: f64,
+    /// RMS distance of its edge points from the fitted circle (m).
+    pub rms: f64,
+    /// The angle its edge covers (2π for a closed loop).
+    pub coverage: f64,
+}
+
+/// A joint's axis as the meshes show it, with its evidence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshJoint {
+    /// The axis (point, unit direction), or `None` when the meshes show no coaxial features.
+    pub axis: Option<(Point3<f64>, Vector3<f64>)>,
+    /// The mating point: on the axis, between the two parts' nearest features.
+    pub contact: Option<Point3<f64>>,
+    /// The axial gap between those features (m).
+    pub gap: f64,
+    /// RMS distance of every edge point of the family from the fitted axis's circles (m).
+    pub rms: f64,
+    /// Share of this joint's candidate support that the chosen family has (1: no rival;
+    /// 0.5: a tie; 0: no evidence).
+    pub confidence: f64,
+    /// Pairs of equal radius (shaft and bore) in the family.
+    pub equal_pairs: usize,
+    /// The features used, both sides.
+    pub features: Vec<Feature>,
+    /// Other candidate families that were not taken.
+    pub rivals: usize,
+    /// Circles found on the parent and the child.
+    pub circles: (usize, usize),
+}
+
+/// A candidate family of one joint.
+#[derive(Debug, Clone)]
+struct Family {
+    parent: Vec<usize>,
+    child: Vec<usize>,
+    score: f64,
+    gap: f64,
+    equal_pairs: usize,
+}
+
+fn coaxial(a: &CircleEdge, b: &CircleEdge, angle: f64, distance: f64) -> bool {
+    let max_angle = angle.max(3.0 * (a.rms / a.radius + b.rms / b.radius));
+    let max_distance = distance.max(3.0 * (a.rms + b.rms));
+    let cross = a.normal.cross(&b.normal).norm();
+    if cross.atan2(a.normal.dot(&b.normal).abs()) > max_angle {
+        return false;
+    }
+    let off = |p: &CircleEdge, q: &CircleEdge| (q.center - p.center).cross(&p.normal).norm();
+    off(a, b) <= max_distance && off(b, a) <= max_distance
+}
+
+/// The coaxial families between two parts' circles, each with circles on both sides.
+fn families(
+    parent: &[CircleEdge],
+    child: &[CircleEdge],
+    cfg: &EvidenceConfig,
+    distance: f64,
+    contact: f64,
+) -> Vec<Family> {
+    // union-find over all circles of both parts, joined when coaxial
+    let all: Vec<&CircleEdge> = parent.iter().chain(child).collect();
+    let mut up: Vec<usize> = (0..all.len()).collect();
+    fn find(up: &mut [usize], mut i: usize) -> usize {
+        while up[i] != i {
+            up[i] = up[up[i]];
+            i = up[i];
+        }
+        i
+    }
+    for i in 0..all.len() {
+        for j in i + 1..all.len() {
+            if coaxial(all[i], all[j], cfg.angle, distance) {
+                let (a, b) = (find(&mut up, i), find(&mut up, j));
+                up[a] = b;
+            }
+        }
+    }
+    let mut groups: std::collections::HashMap<usize, (Vec<usize>, Vec<usize>)> = Default::default();
+    for i in 0..all.len() {
+        let g = groups.entry(find(&mut up, i)).or_default();
+        if i < parent.len() {
+            g.0.push(i);
+        } else {
+            g.1.push(i - parent.len());
+        }
+    }
+    let mut out: Vec<Family> = groups
+        .into_values()
+        .filter(|(p, c)| !p.is_empty() && !c.is_empty())
+        .map(|(p, c)| {
+            let n = parent[p[0]].normal;
+            let mut gap = f64::INFINITY;
+            let mut equal_pairs = 0;
+            for &i in &p {
+                for &j in &c {
+                    let (a, b) = (&parent[i], &child[j]);
+                    gap = gap.min((b.center - a.center).dot(&n).abs());
+                    let r = a.radius.max(b.radius);
+                    if (a.radius - b.radius).abs() <= cfg.equal_radius * r + distance {
+                        equal_pairs += 1;
+                    }
+                }
+            }
+            // support: each side's circles by radius and coverage, the weaker side counting
+            // (a joint needs features on both parts)
+            let side = |ids: &[usize], cs: &[CircleEdge]| {
+                ids.iter()
+                    .map(|&k| cs[k].radius * (cs[k].coverage / std::f64::consts::TAU).min(1.0))
+                    .sum::<f64>()
+            };
+            let support = side(&p, parent).min(side(&c, child));
+            let bonus = if equal_pairs > 0 { 2.0 } else { 1.0 };
+            Family {
+                score: support * bonus / (1.0 + gap / contact),
+                parent: p,
+                child: c,
+                gap,
+                equal_pairs,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| b.score.total_cmp(&a.score));
+    out
+}
+
+/// The median of the parts' sizes (m): the scale of the tolerances.
+fn median_size(parts: &[Part]) -> f64 {
+    let mut s: Vec<f64> = parts.iter().map(Part::size).filter(|s| *s > 0.0).collect();
+    s.sort_by(f64::total_cmp);
+    s.get(s.len() / 2).copied().unwrap_or(1.0)
+}
+
+/// The axis of each joint between consecutive `parts` (base to tip), from their meshes.
+pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
+    let size = median_size(parts);
+    let distance = cfg.relative * size;
+    let contact = cfg.contact * size;
+    let weld = 1e-5 * size;
+    let circles: Vec<Vec<CircleEdge>> = parts
+        .par_iter()
+        .map(|p| {
+            p.meshes
+                .par_iter()
+                .flat_map_iter(|m| circle_edges(m, weld, &cfg.edges))
+                .collect()
+        })
+        .collect();
+    let n = parts.len().saturating_sub(1);
+    let mut candidates: Vec<Vec<Family>> = (0..n)
+        .into_par_iter()
+        .map(|k| families(&circles[k], &circles[k + 1], cfg, distance, contact))
+        .collect();
+    // global assignment: the best-scoring (joint, family) first; its circles are then taken
+    // from the neighbouring joints that share a part with it
+    let mut chosen: Vec<Option<Family>> = vec![None; n];
+    let mut rivals = vec![0usize; n];
+    let mut runner_up = vec![0.0f64; n];
+    loop {
+        let best = (0..n)
+            .filter(|&k| chosen[k].is_none())
+            .filter_map(|k| candidates[k].first().map(|f| (k, f.score)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((k, _)) = best else { break };
+        let family = candidates[k].remove(0);
+        rivals[k] = candidates[k].len();
+        runner_up[k] = candidates[k].first().map_or(0.0, |f| f.score);
+        // the child part's circles are the next joint's parent circles, and vice versa
+        if k + 1 < n {
+            candidates[k + 1].retain(|f| !f.parent.iter().any(|i| family.child.contains(i)));
+        }
+        if k > 0 {
+            candidates[k - 1].retain(|f| !f.child.iter().any(|i| family.parent.contains(i)));
+        }
+        chosen[k] = Some(family);
+    }
+    (0..n)
+        .map(|k| {
+            let (pc, cc) = (&circles[k], &circles[k + 1]);
+            let Some(f) = &chosen[k] else {
+                return MeshJoint {
+                    axis: None,
+                    contact: None,
+                    gap: f64::NAN,
+                    rms: f64::NAN,
+                    confidence: 0.0,
+                    equal_pairs: 0,
+                    features: Vec::new(),
+                    rivals: 0,
+                    circles: (pc.len(), cc.len()),
+                };
+            };
+            let used: Vec<(&CircleEdge, Side, &str)> = f
+                .parent
+                .iter()
+                .map(|&i| (&pc[i], Side::Parent, parts[k].name.as_str()))
+                .chain(
+                    f.child
+                        .iter()
+                        .map(|&j| (&cc[j], Side::Child, parts[k + 1].name.as_str())),
+                )
+                .collect();
+            let (point, direction, rms) = fit_family(&used);
+            // the mating point: between the two sides' features nearest each other
+            let along = |c: &CircleEdge| (c.center - point).dot(&direction);
+            let mut best = (f64::INFINITY, 0.0);
+            for &i in &f.parent {
+                for &j in &f.child {
+                    let (a, b) = (along(&pc[i]), along(&cc[j]));
+                    if (a - b).abs() < best.0 {
+                        best = ((a - b).abs(), (a + b) / 2.0);
+                    }
+                }
+            }
+            MeshJoint {
+                axis: Some((point, direction)),
+                contact: Some(point + direction * best.1),
+                gap: f.gap,
+                rms,
+                confidence: f.score / (f.score + runner_up[k]),
+                equal_pairs: f.equal_pairs,
+                features: used
+                    .iter()
+                    .map(|(c, side, part)| Feature {
+                        part: part.to_string(),
+                        side: *side,
+                        center: c.center,
+                        radius: c.radius,
+                        rms: c.rms,
+                        coverage: c.coverage,
+                    })
+                    .collect(),
+                rivals: rivals[k],
+                circles: (pc.len(), cc.len()),
+            }
+        })
+        .collect()
+}
+
+/// One geometric fit of the axis to the edge points of a family's circles (the largest
+/// eight: the fit is capped), started from their radius-weighted mean normal and centroid.
+fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>, f64) {
+    let mut by_size: Vec<&CircleEdge> = used.iter().map(|u| u.0).collect();
+    by_size.sort_by(|a, b| (b.radius * b.coverage).total_cmp(&(a.radius * a.coverage)));
+    by_size.truncate(8);
+    let n0 = by_size[0].normal;
+    let dir = by_size
+        .iter()
+        .fold(Vector3::zeros(), |s, c| {
+            s + c.normal * c.normal.dot(&n0).signum() * c.radius
+        })
+        .normalize();
+    let center = Point3::from(
+        by_size
+            .iter()
+            .fold(Vector3::zeros(), |s, c| s + c.center.coords)
+            / by_size.len() as f64,
+    );
+    let points: Vec<Vec<Point3<f64>>> = by_size.iter().map(|c| c.edge_points.clone()).collect();
+    match fit_coaxial_circles(&points, center, dir) {
+        Ok(f) if f.rms.is_finite() => {
+            let d = if f.direction.dot(&dir) < 0.0 {
+                -f.direction
+            } else {
+                f.direction
+            };
+            (f.point, d, f.rms)
+        }
+        _ => {
+            let rms =
+                (by_size.iter().map(|c| c.rms * c.rms).sum::<f64>() / by_size.len() as f64).sqrt();
+            (center, dir, rms)
+        }
+    }
+}

@@ -1,0 +1,241 @@
+//! `dhx check`: do a URDF's joints agree with its own CAD meshes? Joint by joint, the URDF's
+//! axis against the axis its visual meshes show (coaxial features shared by the two bodies
+//! the joint connects), measured where the features mate.
+
+use crate::PipelineError;
+use crate::input::{SourceOptions, read_text};
+use dhx_cad::{Chain, EvidenceConfig, MeshJoint};
+use nalgebra::{Point3, Vector3};
+use std::path::{Path, PathBuf};
+
+/// What the check allows before it flags a joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckTolerance {
+    /// Angle (rad) between the URDF axis and the meshes' axis.
+    pub angle: f64,
+    /// Distance (m) of the URDF axis from the meshes' axis at the mating features; also
+    /// raised to 5 times the fit's own RMS residual where that is larger.
+    pub offset: f64,
+}
+
+impl Default for CheckTolerance {
+    fn default() -> Self {
+        Self {
+            angle: 2e-3,
+            offset: 5e-4,
+        }
+    }
+}
+
+/// The verdict on one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointVerdict {
+    /// Within tolerance.
+    Agrees,
+    /// The URDF axis is off the meshes' axis.
+    Disagrees,
+    /// The meshes show no coaxial features for this joint: nothing to check against.
+    NoEvidence,
+}
+
+impl JointVerdict {
+    /// `"agrees"`, `"disagrees"`, `"no evidence"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointVerdict::Agrees => "agrees",
+            JointVerdict::Disagrees => "disagrees",
+            JointVerdict::NoEvidence => "no evidence",
+        }
+    }
+}
+
+/// One joint of the check.
+#[derive(Debug, Clone)]
+pub struct JointCheck {
+    /// The URDF joint.
+    pub name: String,
+    /// The two bodies (their links).
+    pub parent: String,
+    /// The child body.
+    pub child: String,
+    /// The URDF axis (point, unit direction) in the base link frame at home.
+    pub urdf: (Point3<f64>, Vector3<f64>),
+    /// What the meshes show.
+    pub mesh: MeshJoint,
+    /// Angle between the axes (rad; NaN without evidence).
+    pub angle: f64,
+    /// Distance of the URDF axis from the meshes' axis at the mating point (m).
+    pub offset: f64,
+    /// The offset this joint is allowed (m).
+    pub allowed_offset: f64,
+    /// The verdict.
+    pub verdict: JointVerdict,
+}
+
+/// The whole check.
+#[derive(Debug, Clone)]
+pub struct CheckReport {
+    /// The URDF.
+    pub file: String,
+    /// The chain's base and tip.
+    pub chain: (String, String),
+    /// Per movable joint.
+    pub joints: Vec<JointCheck>,
+    /// Visuals skipped and other notes.
+    pub notes: Vec<String>,
+}
+
+impl CheckReport {
+    /// Whether any joint disagrees.
+    pub fn disagrees(&self) -> bool {
+        self.joints
+            .iter()
+            .any(|j| j.verdict == JointVerdict::Disagrees)
+    }
+}
+
+/// A URDF chain's bodies and the joint axes their meshes show.
+#[derive(Debug, Clone)]
+pub struct MeshEvidence {
+    /// The chain.
+    pub chain: Chain,
+    /// Its rigid bodies (links joined by fixed joints), base to tip, at the home pose.
+    pub bodies: Vec<dhx_cad::Part>,
+    /// Per movable joint, what the meshes show.
+    pub joints: Vec<MeshJoint>,
+    /// Visuals skipped.
+    pub notes: Vec<String>,
+}
+
+/// The chain's bodies and the meshes' joints, for `dhx check` and `dhx axes --from-meshes`.
+///
+/// # Errors
+/// An unreadable or invalid URDF, an unknown base or tip.
+pub fn mesh_evidence(
+    path: &Path,
+    options: &SourceOptions,
+    package_path: &[PathBuf],
+) -> Result<MeshEvidence, PipelineError> {
+    let file = path.display().to_string();
+    let text = read_text(path)?;
+    let urdf_err = |source| PipelineError::Urdf {
+        file: file.clone(),
+        source,
+    };
+    let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
+    let chain = dhx_cad::select_chain(&model, options.base.as_deref(), options.tip.as_deref())
+        .map_err(urdf_err)?;
+    let scene = dhx_cad::visual_parts(&model, &chain.base, path, package_path);
+    let bodies = dhx_cad::chain_bodies(&model, &chain, &scene);
+    let joints = dhx_cad::mesh_joints(&bodies, &EvidenceConfig::default());
+    Ok(MeshEvidence {
+        chain,
+        bodies,
+        joints,
+        notes: scene.notes,
+    })
+}
+
+/// Checks each movable joint of the chain against the meshes.
+///
+/// # Errors
+/// As [`mesh_evidence`].
+pub fn check_urdf(
+    path: &Path,
+    options: &SourceOptions,
+    package_path: &[PathBuf],
+    tol: &CheckTolerance,
+) -> Result<CheckReport, PipelineError> {
+    let MeshEvidence {
+        chain,
+        bodies,
+        joints: meshes,
+        notes,
+    } = mesh_evidence(path, options, package_path)?;
+    let axes = chain.axes();
+    let joints = axes
+        .axes
+        .iter()
+        .zip(meshes)
+        .enumerate()
+        .map(|(k, (a, mesh))| {
+            let urdf = (
+                a.point.unwrap_or_else(Point3::origin),
+                a.direction.normalize(),
+            );
+            let (angle, offset) = match (mesh.axis, mesh.contact) {
+                (Some((_, d)), Some(c)) => (
+                    d.cross(&urdf.1).norm().atan2(d.dot(&urdf.1).abs()),
+                    (c - urdf.0).cross(&urdf.1).norm(),
+                ),
+                _ => (f64::NAN, f64::NAN),
+            };
+            let allowed_offset = tol.offset.max(5.0 * mesh.rms);
+            let verdict = if mesh.axis.is_none() {
+                JointVerdict::NoEvidence
+            } else if angle <= tol.angle && offset <= allowed_offset {
+                JointVerdict::Agrees
+            } else {
+                JointVerdict::Disagrees
+            };
+            JointCheck {
+                name: a.name.clone(),
+                parent: bodies[k].name.clone(),
+                child: bodies[k + 1].name.clone(),
+                urdf,
+                mesh,
+                angle,
+                offset,
+                allowed_offset,
+                verdict,
+            }
+        })
+        .collect();
+    Ok(CheckReport {
+        file: path.display().to_string(),
+        chain: (chain.base.clone(), chain.tip.clone()),
+        joints,
+        notes,
+    })
+}
+
+/// The report as JSON (SI units; `docs/check.md`).
+pub fn check_json(r: &CheckReport) -> serde_json::Value {
+    use serde_json::json;
+    let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
+    let p3 = |p: &Point3<f64>| json!([p.x, p.y, p.z]);
+    let v3 = |v: &Vector3<f64>| json!([v.x, v.y, v.z]);
+    json!({
+        "file": r.file,
+        "base": r.chain.0,
+        "tip": r.chain.1,
+        "passed": !r.disagrees(),
+        "joints": r.joints.iter().map(|j| json!({
+            "name": j.name,
+            "verdict": j.verdict.as_str(),
+            "parent": j.parent,
+            "child": j.child,
+            "urdf_axis": {"point": p3(&j.urdf.0), "direction": v3(&j.urdf.1)},
+            "mesh_axis": j.mesh.axis.map(|(p, d)| json!({"point": p3(&p), "direction": v3(&d)})),
+            "contact": j.mesh.contact.as_ref().map(p3),
+            "angle": finite(j.angle),
+            "offset": finite(j.offset),
+            "allowed_offset": j.allowed_offset,
+            "confidence": j.mesh.confidence,
+            "gap": finite(j.mesh.gap),
+            "fit_rms": finite(j.mesh.rms),
+            "equal_radius_pairs": j.mesh.equal_pairs,
+            "rival_families": j.mesh.rivals,
+            "circles": {"parent": j.mesh.circles.0, "child": j.mesh.circles.1},
+            "features": j.mesh.features.iter().map(|f| json!({
+                "part": f.part,
+                "side": match f.side { dhx_cad::Side::Parent => "parent", dhx_cad::Side::Child => "child" },
+                "center": p3(&f.center),
+                "radius": f.radius,
+                "rms": f.rms,
+                "coverage": f.coverage,
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "notes": r.notes,
+    })
+}
