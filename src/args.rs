@@ -63,6 +63,14 @@ pub struct AxesArgs {
     /// Write to FILE (atomically) instead of standard output.
     #[arg(long, short = 'o', value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// URDF: fit the axes from its visual meshes instead of reading its joints (a joint
+    /// without mesh evidence is written with a null axis).
+    #[arg(long)]
+    pub from_meshes: bool,
+    /// Folders searched for `package://` meshes (besides ROS_PACKAGE_PATH and the folders
+    /// above the URDF).
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
 }
 
 #[derive(Args)]

@@ -1,10 +1,15 @@
 //! `dhx axes`: the joint axes of any input, as an axes JSON file.
 
 use crate::args::AxesArgs;
-use crate::extract_cmd::{input_failure, source_options};
+use crate::extract_cmd::{input_failure, package_path, source_options};
 use crate::{Failure, output};
+use dhx_extract::JointKind;
+use dhx_formats::{AxisDiagnostics, FoundAxis};
 
 pub fn run(a: &AxesArgs) -> Result<(), Failure> {
+    if a.from_meshes {
+        return from_meshes(a);
+    }
     let loaded = dhx_pipeline::load(&a.input, &source_options(&a.source)).map_err(input_failure)?;
     for w in &loaded.notes {
         eprintln!("dhx: warning: {w}");
@@ -21,4 +26,82 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
         None => output::print(&text)?,
     }
     Ok(())
+}
+
+/// `--from-meshes`: the axes a URDF's visual meshes show, joint by joint; a joint without
+/// evidence is written null. The sense of each axis (which meshes cannot show) is the
+/// URDF's, its point the mating point of the features, and the tool frame the URDF's tip.
+fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
+    let ev = dhx_pipeline::mesh_evidence(
+        &a.input,
+        &source_options(&a.source),
+        &package_path(&a.package_path),
+    )
+    .map_err(input_failure)?;
+    for n in &ev.notes {
+        eprintln!("dhx: warning: {n}");
+    }
+    let urdf = ev.chain.axes();
+    let mut found = Vec::new();
+    let mut diagnostics = Vec::new();
+    for (k, (u, m)) in urdf.axes.iter().zip(&ev.joints).enumerate() {
+        let line = match (u.kind, m.axis, m.contact) {
+            (JointKind::Revolute, Some((_, d)), Some(c)) => {
+                Some((Some(c), if d.dot(&u.direction) < 0.0 { -d } else { d }))
+            }
+            _ => None,
+        };
+        if line.is_none() {
+            eprintln!(
+                "dhx: warning: joint {}: no evidence in the meshes of {} ({} circles) and {} ({} circles){}; its axis is written null",
+                u.name,
+                ev.bodies[k].name,
+                m.circles.0,
+                ev.bodies[k + 1].name,
+                m.circles.1,
+                if u.kind == JointKind::Prismatic {
+                    " (a prismatic joint shows no circles)"
+                } else {
+                    ""
+                }
+            );
+        }
+        let parents = m
+            .features
+            .iter()
+            .filter(|f| f.side == dhx_cad::Side::Parent)
+            .count();
+        diagnostics.push(AxisDiagnostics {
+            radius: m.features.iter().map(|f| f.radius).reduce(f64::max),
+            fit_rms: m.rms.is_finite().then_some(m.rms),
+            evidence: Some((parents * (m.features.len() - parents)) as u64),
+        });
+        found.push(FoundAxis {
+            name: u.name.clone(),
+            kind: u.kind,
+            line,
+        });
+    }
+    let about = format!(
+        "joint axes of {} fitted from its visual meshes at the home pose by dhx axes --from-meshes (senses and tool frame from the URDF)",
+        a.input.display()
+    );
+    let text = dhx_formats::write_found_axes(
+        Some(&urdf_name(&a.input)),
+        Some(&about),
+        &found,
+        &diagnostics,
+        &urdf.tool,
+    );
+    match &a.output {
+        Some(file) => output::write_atomic(file, &text)?,
+        None => output::print(&text)?,
+    }
+    Ok(())
+}
+
+fn urdf_name(p: &std::path::Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }

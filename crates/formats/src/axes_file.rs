@@ -183,6 +183,19 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
     })
 }
 
+/// An axis as a source found it: its name and type are known, its line may not be (a CAD
+/// joint without evidence), and is then written as `"point": null, "direction": null`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoundAxis {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// The axis: a point (optional for prismatic joints) and a direction; `None` when the
+    /// source shows no evidence for it.
+    pub line: Option<(Option<Point3<f64>>, Vector3<f64>)>,
+}
+
 /// Writes an axes file (metres). `about` documents where the values come from;
 /// `diagnostics` (one per axis, or empty) adds `radius` and `fit_rms`.
 pub fn write_axes(
@@ -191,13 +204,33 @@ pub fn write_axes(
     axes: &RobotAxes,
     diagnostics: &[AxisDiagnostics],
 ) -> String {
+    let found: Vec<FoundAxis> = axes
+        .axes
+        .iter()
+        .map(|a| FoundAxis {
+            name: a.name.clone(),
+            kind: a.kind,
+            line: Some((a.point, a.direction)),
+        })
+        .collect();
+    write_found_axes(robot, about, &found, diagnostics, &axes.tool)
+}
+
+/// Writes an axes file in which some axes may be missing (`"point": null, "direction":
+/// null, "evidence": 0`), so that a reader stops on them by name.
+pub fn write_found_axes(
+    robot: Option<&str>,
+    about: Option<&str>,
+    axes: &[FoundAxis],
+    diagnostics: &[AxisDiagnostics],
+    tool: &Tool,
+) -> String {
     let file = AxesFile {
         dhx: FORMAT_VERSION.into(),
         robot: robot.map(str::to_string),
         about: about.map(str::to_string),
         units: Some(Units { length: "m".into() }),
         axes: axes
-            .axes
             .iter()
             .enumerate()
             .map(|(i, a)| AxisEntry {
@@ -205,18 +238,26 @@ pub fn write_axes(
                 radius: diagnostics.get(i).and_then(|d| d.radius),
                 fit_rms: diagnostics.get(i).and_then(|d| d.fit_rms),
                 kind: Some(a.kind.as_str().into()),
-                point: a.point.map(|p| p.coords.iter().map(|v| v + 0.0).collect()),
-                direction: Some(a.direction.normalize().iter().map(|v| v + 0.0).collect()),
-                evidence: diagnostics.get(i).and_then(|d| d.evidence),
+                point: a
+                    .line
+                    .and_then(|(p, _)| p)
+                    .map(|p| p.coords.iter().map(|v| v + 0.0).collect()),
+                direction: a
+                    .line
+                    .map(|(_, d)| d.normalize().iter().map(|v| v + 0.0).collect()),
+                evidence: match a.line {
+                    None => Some(0),
+                    Some(_) => diagnostics.get(i).and_then(|d| d.evidence),
+                },
             })
             .collect(),
-        tool_point: match axes.tool {
+        tool_point: match tool {
             Tool::Point(p) => Some(p.coords.iter().copied().collect()),
             Tool::Frame(f) => Some(f.translation.vector.iter().copied().collect()),
             Tool::None => None,
         },
-        tool_frame: match axes.tool {
-            Tool::Frame(f) => Some(to_rows(&f).iter().map(|r| r.to_vec()).collect()),
+        tool_frame: match tool {
+            Tool::Frame(f) => Some(to_rows(f).iter().map(|r| r.to_vec()).collect()),
             _ => None,
         },
     };
@@ -269,6 +310,33 @@ mod tests {
         );
         assert!(
             e.starts_with("tool_frame") && e.contains("orthonormal"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn axes_without_evidence_are_written_null_and_stop_the_reader() {
+        let found = [
+            FoundAxis {
+                name: "J1".into(),
+                kind: JointKind::Revolute,
+                line: Some((Some(Point3::new(0.0, 0.0, 0.3)), Vector3::z())),
+            },
+            FoundAxis {
+                name: "J2".into(),
+                kind: JointKind::Revolute,
+                line: None,
+            },
+        ];
+        let text = write_found_axes(Some("r"), None, &found, &[], &Tool::None);
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["axes"][1]["point"], serde_json::Value::Null);
+        assert_eq!(v["axes"][1]["direction"], serde_json::Value::Null);
+        assert_eq!(v["axes"][1]["evidence"], 0);
+        assert_eq!(v["axes"][0]["point"][2], 0.3);
+        let e = read_axes(&text, None).unwrap_err().to_string();
+        assert!(
+            e.starts_with("axes[1].direction") && e.contains("\"J2\"") && e.contains("no evidence"),
             "{e}"
         );
     }

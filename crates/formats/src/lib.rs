@@ -17,7 +17,9 @@ mod matrix;
 mod python;
 mod render;
 
-pub use axes_file::{AxesDocument, AxisDiagnostics, read_axes, write_axes};
+pub use axes_file::{
+    AxesDocument, AxisDiagnostics, FoundAxis, read_axes, write_axes, write_found_axes,
+};
 pub use dh_file::{
     ChainEntry, DeviationEntry, DhDocument, JointEntry, MeasurementEntry, NominalEntry, SnapEntry,
     VerificationEntry, read_dh,
