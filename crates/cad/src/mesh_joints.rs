@@ -25,6 +25,9 @@ pub struct EvidenceConfig {
     /// The contact scale: a family whose parts' features are this fraction of the median
     /// part size apart along the axis counts half as much as one that touches. Default 0.05.
     pub contact: f64,
+    /// Families whose two parts' features are farther apart along the axis than this
+    /// fraction of the median part size do not touch: they are not a joint. Default 0.25.
+    pub max_gap: f64,
 }
 
 impl Default for EvidenceConfig {
@@ -35,6 +38,7 @@ impl Default for EvidenceConfig {
             relative: 5e-4,
             equal_radius: 0.02,
             contact: 0.05,
+            max_gap: 0.25,
         }
     }
 }
@@ -209,7 +213,11 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
     let n = parts.len().saturating_sub(1);
     let mut candidates: Vec<Vec<Family>> = (0..n)
         .into_par_iter()
-        .map(|k| families(&circles[k], &circles[k + 1], cfg, distance, contact))
+        .map(|k| {
+            let mut f = families(&circles[k], &circles[k + 1], cfg, distance, contact);
+            f.retain(|f| f.gap <= cfg.max_gap * size);
+            f
+        })
         .collect();
     // global assignment: the best-scoring (joint, family) first; its circles are then taken
     // from the neighbouring joints that share a part with it
@@ -250,7 +258,7 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
                     circles: (pc.len(), cc.len()),
                 };
             };
-            let used: Vec<(&CircleEdge, Side, &str)> = f
+            let all: Vec<(&CircleEdge, Side, &str)> = f
                 .parent
                 .iter()
                 .map(|&i| (&pc[i], Side::Parent, parts[k].name.as_str()))
@@ -260,9 +268,10 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
                         .map(|&j| (&cc[j], Side::Child, parts[k + 1].name.as_str())),
                 )
                 .collect();
-            let (point, direction, rms) = fit_family(&used);
-            // the mating point: between the two sides' features nearest each other
-            let along = |c: &CircleEdge| (c.center - point).dot(&direction);
+            // the mating point: between the two sides' features nearest each other along
+            // the family's axis
+            let (p0, d0, _) = fit_family(&all);
+            let along = |c: &CircleEdge| (c.center - p0).dot(&d0);
             let mut best = (f64::INFINITY, 0.0);
             for &i in &f.parent {
                 for &j in &f.child {
@@ -272,6 +281,23 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
                     }
                 }
             }
+            // the joint is where the parts mate: features far along the axis (a base's
+            // mounting flange, the far end of a link) share the line only as well as the
+            // parts were modelled, so the axis is fitted to the features near the contact
+            let window = contact.max(best.0);
+            let near: Vec<(&CircleEdge, Side, &str)> = all
+                .iter()
+                .copied()
+                .filter(|(c, ..)| (along(c) - best.1).abs() <= window)
+                .collect();
+            let sides = |side| near.iter().filter(|u| u.1 == side).count();
+            let used = if sides(Side::Parent) > 0 && sides(Side::Child) > 0 {
+                near
+            } else {
+                all
+            };
+            let (point, direction, rms) = fit_family(&used);
+            let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
             MeshJoint {
                 axis: Some((point, direction)),
                 contact: Some(point + direction * best.1),

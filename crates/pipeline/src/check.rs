@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 /// What the check allows before it flags a joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckTolerance {
-    /// Angle (rad) between the URDF axis and the meshes' axis.
+    /// Angle (rad) between the URDF axis and the meshes' axis; raised to 5 times the fit's
+    /// residual over its largest feature's radius where that is larger.
     pub angle: f64,
     /// Distance (m) of the URDF axis from the meshes' axis at the mating features; also
     /// raised to 5 times the fit's own RMS residual where that is larger.
@@ -27,6 +28,9 @@ impl Default for CheckTolerance {
     }
 }
 
+/// Below this confidence a disagreement is reported as ambiguous rather than flagged.
+pub const AMBIGUOUS: f64 = 0.6;
+
 /// The verdict on one joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointVerdict {
@@ -36,6 +40,9 @@ pub enum JointVerdict {
     Disagrees,
     /// The meshes show no coaxial features for this joint: nothing to check against.
     NoEvidence,
+    /// The URDF axis is off the family taken, but a rival family has nearly as much support
+    /// (confidence below 0.6): the meshes cannot say which is the joint.
+    Ambiguous,
 }
 
 impl JointVerdict {
@@ -45,6 +52,7 @@ impl JointVerdict {
             JointVerdict::Agrees => "agrees",
             JointVerdict::Disagrees => "disagrees",
             JointVerdict::NoEvidence => "no evidence",
+            JointVerdict::Ambiguous => "ambiguous",
         }
     }
 }
@@ -66,8 +74,11 @@ pub struct JointCheck {
     pub angle: f64,
     /// Distance of the URDF axis from the meshes' axis at the mating point (m).
     pub offset: f64,
-    /// The offset this joint is allowed (m).
+    /// The offset this joint is allowed (m): the tolerance, or 5 times the fit's residual.
     pub allowed_offset: f64,
+    /// The angle this joint is allowed (rad): the tolerance, or 5 times the fit's residual
+    /// over its largest feature's radius.
+    pub allowed_angle: f64,
     /// The verdict.
     pub verdict: JointVerdict,
 }
@@ -170,11 +181,21 @@ pub fn check_urdf(
                 ),
                 _ => (f64::NAN, f64::NAN),
             };
+            // a fit is only as good as its features: a coarse or noisy circle of radius r
+            // and residual s fixes the axis to about s and its direction to about s / r
             let allowed_offset = tol.offset.max(5.0 * mesh.rms);
+            let radius = mesh.features.iter().map(|f| f.radius).fold(0.0, f64::max);
+            let allowed_angle = if radius > 0.0 {
+                tol.angle.max(5.0 * mesh.rms / radius)
+            } else {
+                tol.angle
+            };
             let verdict = if mesh.axis.is_none() {
                 JointVerdict::NoEvidence
-            } else if angle <= tol.angle && offset <= allowed_offset {
+            } else if angle <= allowed_angle && offset <= allowed_offset {
                 JointVerdict::Agrees
+            } else if mesh.confidence < AMBIGUOUS {
+                JointVerdict::Ambiguous
             } else {
                 JointVerdict::Disagrees
             };
@@ -187,6 +208,7 @@ pub fn check_urdf(
                 angle,
                 offset,
                 allowed_offset,
+                allowed_angle,
                 verdict,
             }
         })
@@ -221,6 +243,7 @@ pub fn check_json(r: &CheckReport) -> serde_json::Value {
             "angle": finite(j.angle),
             "offset": finite(j.offset),
             "allowed_offset": j.allowed_offset,
+            "allowed_angle": j.allowed_angle,
             "confidence": j.mesh.confidence,
             "gap": finite(j.mesh.gap),
             "fit_rms": finite(j.mesh.rms),

@@ -1,0 +1,227 @@
+"""`dhx check` on real URDFs and the visual meshes they ship with (PyPI `example-robot-data`).
+
+For every serial arm below, `dhx check URDF -f json` compares each joint's URDF axis with the
+axis its two bodies' meshes show. The outcome of every joint is pinned here, with the reason:
+
+- "agrees": the meshes' axis is within 1e-3 rad and 0.5 mm of the URDF's (measured at the
+  mating features), or within what the fit itself can tell (5 x its residual, over the
+  feature radius for the angle) where the meshes are coarse or noisy;
+- "no evidence": the two bodies share no coaxial circular edges (smooth-shaded housings
+  whose only sharp edges are elsewhere, covers that hide the joint, a gripper's slide): the
+  check says so and writes no axis, rather than guess one;
+- "disagrees": the meshes and the URDF really differ; the offset measured is pinned to 0.1 mm.
+
+Then the tool is put to its purpose: in a copy of a URDF, one joint's axis is moved 2 mm
+sideways (its origin shifted, the child link's geometry and the next joints' origins shifted
+back, so every mesh stays where it was); `dhx check` must flag that joint, and only it, and
+pass the original. `dhx axes --from-meshes` must write null axes for the joints without
+evidence, which `dhx extract` must refuse by name.
+
+    python tests/conformance/mesh_check.py path/to/dhx
+"""
+
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import xml.etree.ElementTree as ET
+
+ANGLE, OFFSET = 1e-3, 5e-4
+
+# file under example-robot-data/robots, tip link or None, and the joints that are not
+# "agrees": joint -> ("no evidence", why) | ("disagrees", offset in m, why)
+SMOOTH = "smooth-shaded housings: no sharp circular edges shared by the two bodies"
+ARMS = [
+    ("ur_description/urdf/ur3_robot.urdf", "tool0", {
+        "wrist_2_joint": ("disagrees", 1.948e-3, "the wrist_1/wrist_2 meshes' bearing is 1.95 mm off the URDF axis (all 8 features agree within 0.1 mm)"),
+        "wrist_3_joint": ("disagrees", 2.220e-3, "the wrist_2/wrist_3 meshes' bearing is 2.22 mm off the URDF axis"),
+    }),
+    ("ur_description/urdf/ur5_robot.urdf", "tool0", {
+        "wrist_1_joint": ("no evidence", SMOOTH),
+    }),
+    ("ur_description/urdf/ur10_robot.urdf", "tool0", {
+        "shoulder_pan_joint": ("no evidence", SMOOTH),
+        "shoulder_lift_joint": ("no evidence", SMOOTH),
+        "elbow_joint": ("disagrees", 1.256e-3, "the upper arm/forearm meshes' bearing is 1.26 mm off the URDF axis"),
+        "wrist_1_joint": ("no evidence", SMOOTH),
+        "wrist_3_joint": ("no evidence", SMOOTH),
+    }),
+    ("panda_description/urdf/panda.urdf", "panda_hand", {
+        "panda_joint4": ("no evidence", SMOOTH),
+        "panda_joint6": ("no evidence", SMOOTH),
+    }),
+    ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", {
+        "j2s6s200_joint_2": ("no evidence", SMOOTH),
+        "j2s6s200_joint_5": ("no evidence", SMOOTH),
+        "j2s6s200_joint_6": ("no evidence", SMOOTH),
+    }),
+    ("xarm_description/urdf/xarm7.urdf", None, {
+        "joint5": ("no evidence", SMOOTH),
+    }),
+    ("z1_description/urdf/z1.urdf", None, {
+        "joint5": ("no evidence", SMOOTH),
+        "jointGripper": ("no evidence", "the gripper's moving jaw has no circular edges"),
+    }),
+    ("so_arm_description/urdf/so100.urdf", None, {
+        "shoulder_lift": ("no evidence", "the servo horns' circles are not shared by the two bodies"),
+        "elbow_flex": ("no evidence", "the servo horns' circles are not shared by the two bodies"),
+    }),
+    ("baxter_description/urdf/baxter.urdf", "right_hand_link", {
+        "right_w2": ("no evidence", SMOOTH),
+    }),
+    ("tiago_description/robots/tiago_no_hand.urdf", "wrist_ft_tool_link", {
+        "torso_lift_joint": ("no evidence", "a prismatic lift shows no circles"),
+        **{f"arm_{k}_joint": ("no evidence", SMOOTH) for k in (1, 2, 3, 4, 6)},
+    }),
+]
+
+# URDF copies with one joint moved 2 mm off the meshes: (file, tip, joint)
+SHIFTED = [
+    ("panda_description/urdf/panda.urdf", "panda_hand", "panda_joint3"),
+    ("ur_description/urdf/ur5_robot.urdf", "tool0", "elbow_joint"),
+    ("xarm_description/urdf/xarm7.urdf", None, "joint6"),
+]
+
+
+def robots_dir() -> pathlib.Path:
+    prefix = pathlib.Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
+    return prefix / "share" / "example-robot-data" / "robots"
+
+
+def check(dhx: str, urdf: pathlib.Path, tip):
+    args = [dhx, "check", str(urdf), "-f", "json"] + (["--tip", tip] if tip else [])
+    run = subprocess.run(args, capture_output=True, text=True)
+    if run.returncode not in (0, 4):
+        raise RuntimeError(f"{' '.join(args)} exited {run.returncode}: {run.stderr}")
+    report = json.loads(run.stdout)
+    if (run.returncode == 4) == report["passed"]:
+        raise RuntimeError(f"{urdf}: exit code {run.returncode} but passed={report['passed']}")
+    return report
+
+
+def within_precision(j) -> bool:
+    return j["angle"] <= max(ANGLE, j["allowed_angle"]) and j["offset"] <= max(OFFSET, j["allowed_offset"])
+
+
+def vec(text, default="0 0 0"):
+    return [float(v) for v in (text or default).split()]
+
+
+def rpy_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+
+
+def shifted_copy(src: pathlib.Path, joint: str, dest: pathlib.Path, amount=2e-3):
+    """A copy of `src` in which `joint`'s axis moves `amount` sideways and every mesh stays."""
+    tree = ET.parse(src)
+    root = tree.getroot()
+    j = next(e for e in root.findall("joint") if e.get("name") == joint)
+    axis = vec(j.find("axis").get("xyz") if j.find("axis") is not None else None, "1 0 0")
+    n = math.sqrt(sum(a * a for a in axis))
+    axis = [a / n for a in axis]
+    # a direction perpendicular to the axis, in the joint (= child link) frame
+    helper = [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 1.0, 0.0]
+    side = [axis[1] * helper[2] - axis[2] * helper[1], axis[2] * helper[0] - axis[0] * helper[2], axis[0] * helper[1] - axis[1] * helper[0]]
+    n = math.sqrt(sum(a * a for a in side))
+    delta = [amount * a / n for a in side]
+    origin = j.find("origin")
+    if origin is None:
+        origin = ET.SubElement(j, "origin")
+    rot = rpy_matrix(*vec(origin.get("rpy")))
+    xyz = vec(origin.get("xyz"))
+    # the joint frame moves by delta (its own axes): in the parent frame by rot · delta
+    moved = [xyz[r] + sum(rot[r][c] * delta[c] for c in range(3)) for r in range(3)]
+    origin.set("xyz", " ".join(repr(v) for v in moved))
+    child = j.find("child").get("link")
+
+    def back(element):
+        o = element.find("origin")
+        if o is None:
+            o = ET.SubElement(element, "origin")
+        p = vec(o.get("xyz"))
+        o.set("xyz", " ".join(repr(p[k] - delta[k]) for k in range(3)))
+
+    link = next(e for e in root.findall("link") if e.get("name") == child)
+    for element in link.findall("visual") + link.findall("collision") + link.findall("inertial"):
+        back(element)
+    for k in root.findall("joint"):
+        if k.find("parent").get("link") == child:
+            back(k)
+    tree.write(dest)
+
+
+def main() -> int:
+    dhx = sys.argv[1]
+    robots = robots_dir()
+    failures = []
+    cases = 0
+    for rel, tip, expected in ARMS:
+        urdf = robots / rel
+        report = check(dhx, urdf, tip)
+        seen = set()
+        for j in report["joints"]:
+            cases += 1
+            name, verdict = j["name"], j["verdict"]
+            seen.add(name)
+            want = expected.get(name, ("agrees",))
+            if verdict != want[0]:
+                failures.append(f"{rel} {name}: {verdict} (angle {j['angle']}, offset {j['offset']}), expected {want[0]}")
+            elif verdict == "agrees" and not within_precision(j):
+                failures.append(f"{rel} {name}: agrees but {j['angle']:.2e} rad, {j['offset']:.2e} m")
+            elif verdict == "disagrees" and abs(j["offset"] - want[1]) > 1e-4:
+                failures.append(f"{rel} {name}: disagrees by {j['offset']:.4e} m, pinned at {want[1]:.4e}")
+            elif verdict == "no evidence" and (j["mesh_axis"] is not None or j["features"]):
+                failures.append(f"{rel} {name}: no evidence, yet an axis or features are reported")
+        missing = set(expected) - seen
+        if missing:
+            failures.append(f"{rel}: expected joints not in the chain: {sorted(missing)}")
+        agree = sum(j["verdict"] == "agrees" for j in report["joints"])
+        worst = max((j["offset"] for j in report["joints"] if j["verdict"] == "agrees"), default=0.0)
+        print(f"  {rel} ({tip or 'default tip'}): {agree}/{len(report['joints'])} joints agree, worst offset {worst * 1e3:.3f} mm")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for rel, tip, joint in SHIFTED:
+            src = robots / rel
+            # beside the original, so that its package:// meshes resolve the same way
+            dest = src.parent / f".dhx-shifted-{joint}-{src.name}"
+            try:
+                shifted_copy(src, joint, dest)
+                report = check(dhx, dest, tip)
+            finally:
+                dest.unlink(missing_ok=True)
+            cases += 1
+            flagged = [j["name"] for j in report["joints"] if j["verdict"] == "disagrees"]
+            original = [j["name"] for j in check(dhx, src, tip)["joints"] if j["verdict"] == "disagrees"]
+            if flagged != original + [joint] and sorted(flagged) != sorted(original + [joint]):
+                failures.append(f"shifted {joint} in {rel}: flagged {flagged}, expected {original + [joint]}")
+            moved = next(j for j in report["joints"] if j["name"] == joint)
+            print(f"  {rel} with {joint} moved 2 mm: flagged {flagged} (offset {moved['offset'] * 1e3:.3f} mm)")
+
+        # null axes for the joints without evidence, refused by name
+        axes = pathlib.Path(tmp) / "panda.axes.json"
+        run = subprocess.run([dhx, "axes", str(robots / "panda_description/urdf/panda.urdf"), "--tip", "panda_hand", "--from-meshes", "-o", str(axes)], capture_output=True, text=True)
+        cases += 1
+        doc = json.loads(axes.read_text())
+        nulls = [a["name"] for a in doc["axes"] if a["direction"] is None]
+        if run.returncode != 0 or nulls != ["panda_joint4", "panda_joint6"] or any(a["evidence"] != 0 for a in doc["axes"] if a["direction"] is None):
+            failures.append(f"dhx axes --from-meshes panda: exit {run.returncode}, null axes {nulls}")
+        ext = subprocess.run([dhx, "extract", str(axes)], capture_output=True, text=True)
+        if ext.returncode != 3 or "panda_joint4" not in ext.stderr:
+            failures.append(f"dhx extract on null axes: exit {ext.returncode}: {ext.stderr}")
+
+    for f in failures:
+        print("FAIL", f)
+    print(f"mesh check: {cases - len(failures)} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
