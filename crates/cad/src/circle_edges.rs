@@ -56,6 +56,17 @@ pub struct CircleEdge {
     pub coverage: f64,
     /// The edge's points (m), for fits that combine several circles.
     pub edge_points: Vec<Point3<f64>>,
+    /// Where the circle was seen.
+    pub kind: FeatureKind,
+}
+
+/// Where a circle feature was seen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeatureKind {
+    /// A loop or arc of sharp or boundary edges (a rim, a bore's edge, an open cover's rim).
+    Edge,
+    /// A ring of vertices of a smooth cylindrical surface patch (supporting evidence).
+    Surface,
 }
 
 fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
@@ -233,6 +244,7 @@ pub fn circle_edges(m: &Mesh, weld: f64, cfg: &EdgeConfig) -> Vec<CircleEdge> {
             points: ids.len(),
             coverage,
             edge_points: pts,
+            kind: FeatureKind::Edge,
         });
     }
     out

@@ -30,6 +30,7 @@
 mod assembly;
 mod cad_error;
 mod circle_edges;
+mod cylinder_patches;
 mod dh_urdf;
 mod error;
 pub mod fixture;
@@ -50,7 +51,10 @@ pub use assembly::{
     load_gltf_assembly,
 };
 pub use cad_error::CadError;
-pub use circle_edges::{CircleEdge, EdgeConfig, chain_edges, circle_edges, sharp_edges};
+pub use circle_edges::{
+    CircleEdge, EdgeConfig, FeatureKind, chain_edges, circle_edges, sharp_edges,
+};
+pub use cylinder_patches::cylinder_patches;
 pub use dh_urdf::dh_to_urdf;
 pub use error::UrdfError;
 pub use gltf_annotate::{Annotation, FRAMES_NODE, FrameMark, SceneSource, annotated_gltf};

@@ -4,7 +4,8 @@
 //! chain globally so that a family that explains one joint is not taken again by its
 //! neighbour. A joint without a family is reported as such, never guessed.
 
-use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
+use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges};
+use crate::cylinder_patches::cylinder_patches;
 use crate::mesh::Part;
 use dhx_geom::fit_coaxial_circles;
 use nalgebra::{Point3, Vector3};
@@ -67,6 +68,8 @@ pub struct Feature {
     pub rms: f64,
     /// The angle its edge covers (2π for a closed loop).
     pub coverage: f64,
+    /// An edge loop, or a ring of a cylindrical surface patch.
+    pub kind: FeatureKind,
 }
 
 /// A joint's axis as the meshes show it, with its evidence.
@@ -170,7 +173,15 @@ fn families(
             // (a joint needs features on both parts)
             let side = |ids: &[usize], cs: &[CircleEdge]| {
                 ids.iter()
-                    .map(|&k| cs[k].radius * (cs[k].coverage / std::f64::consts::TAU).min(1.0))
+                    .map(|&k| {
+                        // a surface ring only supports: half the weight of an edge
+                        let w = if cs[k].kind == FeatureKind::Surface {
+                            0.5
+                        } else {
+                            1.0
+                        };
+                        w * cs[k].radius * (cs[k].coverage / std::f64::consts::TAU).min(1.0)
+                    })
                     .sum::<f64>()
             };
             let support = side(&p, parent).min(side(&c, child));
@@ -206,7 +217,11 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
         .map(|p| {
             p.meshes
                 .par_iter()
-                .flat_map_iter(|m| circle_edges(m, weld, &cfg.edges))
+                .flat_map_iter(|m| {
+                    let mut found = circle_edges(m, weld, &cfg.edges);
+                    found.extend(cylinder_patches(&m.welded(weld), &cfg.edges));
+                    found
+                })
                 .collect()
         })
         .collect();
@@ -314,6 +329,7 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
                         radius: c.radius,
                         rms: c.rms,
                         coverage: c.coverage,
+                        kind: c.kind,
                     })
                     .collect(),
                 rivals: rivals[k],

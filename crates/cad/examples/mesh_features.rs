@@ -1,0 +1,51 @@
+//! Lists the circle features (edge loops and cylindrical patches) found on each body of a
+//! URDF's chain: `cargo run -p dhx-cad --release --example mesh_features -- robot.urdf [tip]`.
+
+use dhx_cad::{EdgeConfig, FeatureKind, chain_bodies, circle_edges, cylinder_patches};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(path) = args.first() else {
+        eprintln!("usage: mesh_features robot.urdf [tip]");
+        std::process::exit(2);
+    };
+    let path = std::path::Path::new(path);
+    let text = std::fs::read_to_string(path).expect("the URDF is readable");
+    let model = dhx_cad::read_urdf(&text, &path.display().to_string()).expect("a valid URDF");
+    let chain =
+        dhx_cad::select_chain(&model, None, args.get(1).map(String::as_str)).expect("a chain");
+    let scene = dhx_cad::visual_parts(&model, &chain.base, path, &[]);
+    let cfg = EdgeConfig::default();
+    for body in chain_bodies(&model, &chain, &scene) {
+        let size = body.size();
+        let tris: usize = body.meshes.iter().map(|m| m.triangles.len()).sum();
+        println!(
+            "{} ({} meshes, {tris} triangles, {size:.3} m)",
+            body.name,
+            body.meshes.len()
+        );
+        for m in &body.meshes {
+            let mut found = circle_edges(m, 1e-5 * size, &cfg);
+            found.extend(cylinder_patches(&m.welded(1e-5 * size), &cfg));
+            for c in found {
+                println!(
+                    "  {:<7} r {:8.3} mm  at {:8.2} {:8.2} {:8.2} mm  n {:6.3} {:6.3} {:6.3}  rms {:6.1} µm  cover {:3.0}°",
+                    if c.kind == FeatureKind::Edge {
+                        "edge"
+                    } else {
+                        "surface"
+                    },
+                    c.radius * 1e3,
+                    c.center.x * 1e3,
+                    c.center.y * 1e3,
+                    c.center.z * 1e3,
+                    c.normal.x,
+                    c.normal.y,
+                    c.normal.z,
+                    c.rms * 1e6,
+                    c.coverage.to_degrees()
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,177 @@
+//! Cylindrical surface patches: where a housing is smooth-shaded, its only sharp edges are
+//! elsewhere, but its surface still shows the axis. Smooth regions of a mesh (faces joined
+//! across edges that turn less than the sharp angle) whose normals all lie perpendicular to
+//! one direction are fitted as cylinders by least squares on their vertices; each vertex
+//! ring of a patch then stands as a circle feature (supporting evidence, marked as such).
+
+use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind};
+use crate::mesh::Mesh;
+use dhx_geom::fit_circle;
+use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
+
+/// Fewest faces a patch needs.
+const MIN_FACES: usize = 8;
+
+fn find(up: &mut [u32], mut i: u32) -> u32 {
+    while up[i as usize] != i {
+        up[i as usize] = up[up[i as usize] as usize];
+        i = up[i as usize];
+    }
+    i
+}
+
+/// The cylindrical patches of a welded mesh, as one circle feature per ring of vertices.
+pub fn cylinder_patches(m: &Mesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    let normals: Vec<Vector3<f64>> = m
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| m.positions[i as usize]);
+            (b - a).cross(&(c - a))
+        })
+        .collect();
+    // faces joined across smooth manifold edges
+    let mut inc: Vec<(u64, u32)> = Vec::with_capacity(3 * m.triangles.len());
+    for (f, t) in m.triangles.iter().enumerate() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            inc.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), f as u32));
+        }
+    }
+    inc.sort_unstable();
+    let mut up: Vec<u32> = (0..m.triangles.len() as u32).collect();
+    let cos_sharp = cfg.sharp.cos();
+    for w in inc.chunk_by(|x, y| x.0 == y.0) {
+        if let [(_, f), (_, g)] = w {
+            let (n1, n2) = (normals[*f as usize], normals[*g as usize]);
+            let l = n1.norm() * n2.norm();
+            if l > 0.0 && n1.dot(&n2) / l >= cos_sharp {
+                let (a, b) = (find(&mut up, *f), find(&mut up, *g));
+                up[a as usize] = b;
+            }
+        }
+    }
+    let mut regions: std::collections::HashMap<u32, Vec<u32>> = Default::default();
+    for f in 0..m.triangles.len() as u32 {
+        let r = find(&mut up, f);
+        regions.entry(r).or_default().push(f);
+    }
+    let mut out = Vec::new();
+    for faces in regions.into_values().filter(|f| f.len() >= MIN_FACES) {
+        out.extend(patch(m, &normals, &faces, cfg));
+    }
+    out
+}
+
+/// One smooth region fitted as a cylinder, or nothing when it is not one.
+fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    // the axis is the direction all face normals are perpendicular to: the least eigenvector
+    // of their area-weighted scatter; a cylinder's normals span one plane, a plane's one line
+    let mut scatter = Matrix3::zeros();
+    for &f in faces {
+        let n = normals[f as usize];
+        let a = n.norm();
+        if a > 0.0 {
+            scatter += n * n.transpose() / a;
+        }
+    }
+    let eig = SymmetricEigen::new(scatter);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let (l0, l1, l2) = (
+        eig.eigenvalues[order[0]],
+        eig.eigenvalues[order[1]],
+        eig.eigenvalues[order[2]],
+    );
+    // normals off the plane: not a cylinder (a sphere, a free-form); too narrow a fan of
+    // normals: a plane or a sliver of surface that fixes no axis
+    if l2.is_nan() || l2 <= 0.0 || l0 > 1e-3 * l2 || l1 < 0.05 * l2 {
+        return Vec::new();
+    }
+    let axis: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned().normalize();
+    let mut ids: Vec<u32> = faces
+        .iter()
+        .flat_map(|&f| m.triangles[f as usize])
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
+    // the section: every vertex projected onto one plane across the axis
+    let o = pts[0];
+    let flat: Vec<Point3<f64>> = pts.iter().map(|p| p - axis * (p - o).dot(&axis)).collect();
+    let Ok(section) = fit_circle(&flat) else {
+        return Vec::new();
+    };
+    if section.rms.is_nan()
+        || section.rms > cfg.max_rms * section.radius
+        || section.normal.dot(&axis).abs() < 0.999
+    {
+        return Vec::new();
+    }
+    // the arc the patch covers: 2π less the widest gap between its vertices' angles
+    let (e1, e2) = dhx_geom::orthonormal_basis(&axis);
+    let mut angles: Vec<f64> = flat
+        .iter()
+        .map(|p| {
+            let v = p - section.center;
+            v.dot(&e2).atan2(v.dot(&e1))
+        })
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    let mut widest = angles[0] + std::f64::consts::TAU - angles[angles.len() - 1];
+    for w in angles.windows(2) {
+        widest = widest.max(w[1] - w[0]);
+    }
+    let coverage = std::f64::consts::TAU - widest;
+    if coverage < cfg.min_arc {
+        return Vec::new();
+    }
+    // rings: vertices grouped by their height along the axis
+    let tol = 1e-3 * section.radius;
+    let mut by_height: Vec<(f64, Point3<f64>)> =
+        pts.iter().map(|p| ((p - o).dot(&axis), *p)).collect();
+    by_height.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = Vec::new();
+    for ring in by_height.chunk_by(|a, b| b.0 - a.0 <= tol) {
+        if ring.len() < 3 {
+            continue;
+        }
+        let h = ring.iter().map(|r| r.0).sum::<f64>() / ring.len() as f64;
+        out.push(CircleEdge {
+            center: section.center + axis * (h - (section.center - o).dot(&axis)),
+            normal: axis,
+            radius: section.radius,
+            rms: section.rms,
+            points: ring.len(),
+            coverage,
+            edge_points: ring.iter().map(|r| r.1).collect(),
+            kind: FeatureKind::Surface,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixture::cylinder;
+
+    #[test]
+    fn a_smooth_cylinder_gives_its_axis_and_a_box_gives_nothing() {
+        let a = Point3::new(0.1, -0.2, 0.3);
+        let d = Vector3::new(1.0, 2.0, 2.0).normalize();
+        // 64 segments: facet edges turn 5.6°, so the side is one smooth region
+        let m = cylinder(a, a + d * 0.4, 0.05, 64).welded(1e-9);
+        let rings = cylinder_patches(&m, &EdgeConfig::default());
+        assert_eq!(rings.len(), 2, "the side's two vertex rings");
+        for r in &rings {
+            assert!(r.normal.cross(&d).norm() < 1e-9);
+            assert!((r.center - a).cross(&d).norm() < 1e-9);
+            assert!((r.radius - 0.05).abs() < 1e-9);
+            assert_eq!(r.kind, FeatureKind::Surface);
+        }
+        let cube = crate::primitives::box_mesh([0.1, 0.2, 0.3]).welded(1e-9);
+        assert!(cylinder_patches(&cube, &EdgeConfig::default()).is_empty());
+        let ball = crate::primitives::sphere_mesh(0.1, 64).welded(1e-9);
+        assert!(cylinder_patches(&ball, &EdgeConfig::default()).is_empty());
+    }
+}
