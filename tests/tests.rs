@@ -3,6 +3,7 @@
 
 mod batch;
 mod cad;
+mod check;
 mod cli;
 mod gltf_out;
 mod harness;

@@ -284,6 +284,103 @@ pub fn robot_parts(table: &DhTable, spec: &FixtureSpec) -> Vec<Part> {
     parts
 }
 
+/// What [`mated_parts`] generates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MatedSpec {
+    /// Bore radius of every joint (m).
+    pub radius: f64,
+    /// Bore depth (m).
+    pub length: f64,
+    /// Segments per circle.
+    pub segments: usize,
+    /// A joint (0-based) whose circles have 12 segments only.
+    pub coarse_joint: Option<usize>,
+    /// A joint (0-based) that shows no circular feature at all (a smooth ball on each side).
+    pub hidden_joint: Option<usize>,
+}
+
+impl Default for MatedSpec {
+    fn default() -> Self {
+        Self {
+            radius: 0.04,
+            length: 0.05,
+            segments: 48,
+            coarse_joint: None,
+            hidden_joint: None,
+        }
+    }
+}
+
+/// An open tube (no caps: its rims are boundary edges) from `a` to `b`.
+fn open_tube(a: Point3<f64>, b: Point3<f64>, r: f64, k: usize) -> Mesh {
+    let mut m = capped_tube(a, b, &[(a, r), (b, r)], k);
+    // the caps are the fans around the last two vertices
+    let centres = [m.positions.len() as u32 - 2, m.positions.len() as u32 - 1];
+    m.triangles
+        .retain(|t| !t.iter().any(|i| centres.contains(i)));
+    m
+}
+
+/// Parts that mate the way real exports do, not by equal radii: at each joint the parent
+/// has an open bore (radius R, its own shell) and a smooth housing (1.8 R) behind it; the
+/// child a shaft (0.7 R) inside the bore, a flange (1.25 R) flush against the bore's rim,
+/// and a hexagonal nut on the same axis (a hexagon is not a circle). Parts are several
+/// shells; link bars join a part's joints. With axes that coincide at home (a 7-axis arm's
+/// 1, 3, 5, 7), a part shows coaxial features of two joints that do not touch.
+pub fn mated_parts(table: &DhTable, spec: &MatedSpec) -> Vec<Part> {
+    let n = table.rows.len();
+    let home = vec![0.0; n];
+    let frames = table.joint_frames(&home);
+    let mut parts: Vec<Part> = (0..=n)
+        .map(|i| Part {
+            name: format!("body{i}"),
+            meshes: Vec::new(),
+        })
+        .collect();
+    let (r, h) = (spec.radius, spec.length);
+    for (i, f) in frames.iter().enumerate() {
+        let c = Point3::from(f.translation.vector);
+        let z = f.rotation * Vector3::z();
+        if spec.hidden_joint == Some(i) {
+            for part in [i, i + 1] {
+                let mut ball = crate::primitives::sphere_mesh(1.2 * r, spec.segments);
+                for p in &mut ball.positions {
+                    *p += c.coords;
+                }
+                parts[part].meshes.push(ball);
+            }
+            continue;
+        }
+        let k = if spec.coarse_joint == Some(i) {
+            12
+        } else {
+            spec.segments
+        };
+        parts[i].meshes.push(open_tube(c - z * h, c, r, k));
+        parts[i].meshes.push(cylinder(
+            c - z * (1.5 * h),
+            c - z * (1.1 * h),
+            1.8 * r,
+            64.max(k),
+        ));
+        parts[i + 1]
+            .meshes
+            .push(cylinder(c - z * (0.8 * h), c + z * h, 0.7 * r, k));
+        parts[i + 1]
+            .meshes
+            .push(cylinder(c, c + z * (0.15 * h), 1.25 * r, k));
+        parts[i + 1]
+            .meshes
+            .push(cylinder(c + z * (0.15 * h), c + z * (0.3 * h), 0.9 * r, 6));
+    }
+    for i in 1..n {
+        let a = Point3::from(frames[i - 1].translation.vector);
+        let b = Point3::from(frames[i].translation.vector);
+        parts[i].meshes.push(bar(a, b, 0.3 * r));
+    }
+    parts
+}
+
 /// The part as binary STL bytes (f32 coordinates, as real exporters write), lengths
 /// multiplied by `scale` (1000 for millimetres).
 pub fn to_stl(part: &Part, scale: f64) -> Vec<u8> {

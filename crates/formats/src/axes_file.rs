@@ -13,6 +13,8 @@ pub struct AxesDocument {
     pub robot: Option<String>,
     /// The axes in metres.
     pub axes: RobotAxes,
+    /// Per axis, what the file records of its fit (`radius`, `fit_rms`, `evidence`).
+    pub diagnostics: Vec<AxisDiagnostics>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -177,9 +179,19 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
         (None, Some(p)) => Tool::Point(Point3::from(vec3(p, "tool_point")?) * scale),
         (None, None) => Tool::None,
     };
+    let diagnostics = file
+        .axes
+        .iter()
+        .map(|e| AxisDiagnostics {
+            radius: e.radius.map(|r| r * scale),
+            fit_rms: e.fit_rms.map(|r| r * scale),
+            evidence: e.evidence,
+        })
+        .collect();
     Ok(AxesDocument {
         robot: file.robot,
         axes: RobotAxes { axes, tool },
+        diagnostics,
     })
 }
 

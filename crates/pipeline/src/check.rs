@@ -138,6 +138,21 @@ pub fn mesh_evidence(
         .map_err(urdf_err)?;
     let scene = dhx_cad::visual_parts(&model, &chain.base, path, package_path);
     let bodies = dhx_cad::chain_bodies(&model, &chain, &scene);
+    if bodies.iter().all(|b| b.meshes.is_empty()) {
+        return Err(PipelineError::Options {
+            file,
+            why: format!(
+                "the chain {} → {} has no visual geometry to check its joints against{}",
+                chain.base,
+                chain.tip,
+                scene
+                    .notes
+                    .first()
+                    .map(|n| format!(" ({n})"))
+                    .unwrap_or_default()
+            ),
+        });
+    }
     let joints = dhx_cad::mesh_joints(&bodies, &EvidenceConfig::default());
     Ok(MeshEvidence {
         chain,
@@ -257,6 +272,7 @@ pub fn check_json(r: &CheckReport) -> serde_json::Value {
                 "radius": f.radius,
                 "rms": f.rms,
                 "coverage": f.coverage,
+                "kind": match f.kind { dhx_cad::FeatureKind::Edge => "edge", dhx_cad::FeatureKind::Surface => "surface" },
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "notes": r.notes,

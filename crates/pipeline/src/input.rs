@@ -125,7 +125,7 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
         path.file_stem().map(|n| n.to_string_lossy().into_owned())
     }
     .unwrap_or_else(|| "assembly".into());
-    let evidence = found
+    let evidence: Vec<dhx_formats::AxisDiagnostics> = found
         .evidence
         .iter()
         .zip(&found.axes.axes)
@@ -135,23 +135,7 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
             evidence: Some(e.pairs as u64),
         })
         .collect();
-    // f32 vertices and circle fits: 1e-6 rad and 1e-6 of the size, or 3x the worst fit
-    let size = dhx_extract::model_size(&found.axes);
-    // joints given by the manifest have no circles: only fitted ones tell the precision
-    let worst = found
-        .evidence
-        .iter()
-        .filter(|e| e.pairs > 0 && e.radius > 0.0)
-        .map(|e| (e.rms, e.radius))
-        .fold((0.0f64, f64::INFINITY), |(r, rad), (er, erad)| {
-            (r.max(er), rad.min(erad))
-        });
-    let linear = (1e-6 * size).max(3.0 * worst.0);
-    let angular = if worst.1.is_finite() {
-        1e-6f64.max(3.0 * worst.0 / worst.1)
-    } else {
-        1e-6
-    };
+    let (angular, linear) = mesh_precision(&found.axes, &evidence);
     let mut notes = found.warnings;
     notes.push(format!(
         "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
@@ -167,6 +151,24 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
         diagnostics: evidence,
         precision: Some((angular, linear)),
     })
+}
+
+/// The precision of axes fitted to mesh circles: f32 vertices and circle fits give 1e-6 rad
+/// and 1e-6 of the model size, or 3 times the worst fit (its residual, over its radius for
+/// the angle). Axes without circles (given by a manifest) tell nothing and are skipped.
+fn mesh_precision(axes: &RobotAxes, diagnostics: &[dhx_formats::AxisDiagnostics]) -> (f64, f64) {
+    let size = dhx_extract::model_size(axes);
+    let (mut rms, mut angle) = (0.0f64, 0.0f64);
+    for d in diagnostics {
+        if let (Some(r), Some(radius), Some(n)) = (d.fit_rms, d.radius, d.evidence)
+            && n > 0
+            && radius > 0.0
+        {
+            rms = rms.max(r);
+            angle = angle.max(r / radius);
+        }
+    }
+    ((1e-6f64).max(3.0 * angle), (1e-6 * size).max(3.0 * rms))
 }
 
 /// Reads `path` into joint axes.
@@ -205,16 +207,26 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                     file: file.clone(),
                     source,
                 })?;
+            // axes fitted to CAD circles (they record their evidence) are only as precise as
+            // the meshes; measured axes keep the engine's tolerances, near-parallel and all
+            let from_cad = doc.diagnostics.iter().any(|d| d.evidence.is_some());
+            let precision = from_cad.then(|| mesh_precision(&doc.axes, &doc.diagnostics));
+            let mut notes = Vec::new();
+            if let Some((angular, linear)) = precision {
+                notes.push(format!(
+                    "tolerances raised to the CAD fits' precision recorded in the file: {angular:.1e} rad and {linear:.1e} m"
+                ));
+            }
             Ok(Loaded {
                 robot: doc.robot.unwrap_or_else(|| file_stem(path)),
                 file,
                 axes: doc.axes,
                 chain: None,
-                notes: Vec::new(),
+                notes,
                 snap: None,
                 measurement: None,
-                diagnostics: Vec::new(),
-                precision: None,
+                diagnostics: doc.diagnostics,
+                precision,
             })
         }
         InputKind::Traces => {

@@ -1,0 +1,134 @@
+//! Joint axes from meshes that mate the way real exports do (`fixture::mated_parts`): bores
+//! meeting shafts and flanges of other radii, smooth housings, open shells, coarse circles,
+//! hexagonal nuts, axes that coincide at home, and a joint that shows nothing. Each axis is
+//! checked against the DH table that generated the parts.
+
+use dhx_cad::fixture::{MatedSpec, mated_parts, puma560, to_stl};
+use dhx_cad::{EvidenceConfig, FeatureKind, MeshJoint, Part, mesh_joints};
+use dhx_extract::{DhTable, JointKind::Revolute as R};
+use nalgebra::{Point3, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+/// A 7-axis arm whose axes 1, 3, 5 and 7 coincide at home (KUKA iiwa 14 proportions).
+fn iiwa() -> DhTable {
+    DhTable::standard(&[
+        (R, 0.0, 0.36, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.42, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.4, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.126, 0.0, 0.0),
+    ])
+}
+
+/// The worst angle (rad) and offset at the contact point (m) of the found axes against the
+/// table's, for the joints that have evidence.
+fn errors(table: &DhTable, found: &[MeshJoint]) -> (f64, f64) {
+    let frames = table.joint_frames(&vec![0.0; table.rows.len()]);
+    let mut worst = (0.0f64, 0.0f64);
+    for (f, j) in frames.iter().zip(found) {
+        let (Some((_, d)), Some(c)) = (j.axis, j.contact) else {
+            continue;
+        };
+        let z = f.rotation * Vector3::z();
+        let o = Point3::from(f.translation.vector);
+        worst.0 = worst.0.max(d.cross(&z).norm());
+        worst.1 = worst.1.max((c - o).cross(&z).norm());
+    }
+    worst
+}
+
+#[test]
+fn bores_shafts_and_flanges_of_other_radii_give_every_axis() {
+    for (name, table) in [("PUMA 560", puma560(0.1)), ("iiwa", iiwa())] {
+        let spec = MatedSpec {
+            coarse_joint: Some(2),
+            ..MatedSpec::default()
+        };
+        let parts = mated_parts(&table, &spec);
+        let found = mesh_joints(&parts, &EvidenceConfig::default());
+        assert_eq!(found.len(), table.rows.len());
+        for (k, j) in found.iter().enumerate() {
+            assert!(j.axis.is_some(), "{name} joint {}: no axis", k + 1);
+            assert!(
+                j.confidence > 0.6,
+                "{name} joint {}: confidence {}",
+                k + 1,
+                j.confidence
+            );
+            assert_eq!(j.equal_pairs, 0, "no two mating radii are equal here");
+            assert!(
+                j.gap < 1e-9,
+                "{name} joint {}: the flange touches the bore",
+                k + 1
+            );
+            let sides = |s| j.features.iter().filter(|f| f.side == s).count();
+            assert!(sides(dhx_cad::Side::Parent) > 0 && sides(dhx_cad::Side::Child) > 0);
+            // a hexagon (circumradius 0.9 R) is never taken for a circle
+            assert!(
+                j.features
+                    .iter()
+                    .all(|f| (f.radius - 0.9 * spec.radius).abs() > 1e-3),
+                "{name} joint {}: a hexagon was taken",
+                k + 1
+            );
+        }
+        let (angle, offset) = errors(&table, &found);
+        assert!(
+            angle < 1e-9 && offset < 1e-9,
+            "{name}: {angle:e} rad, {offset:e} m"
+        );
+        // the smooth housings were seen as surface patches
+        assert!(
+            found
+                .iter()
+                .flat_map(|j| &j.features)
+                .any(|f| f.kind == FeatureKind::Surface)
+        );
+    }
+}
+
+#[test]
+fn a_joint_without_features_is_reported_not_guessed() {
+    let table = iiwa();
+    let parts = mated_parts(
+        &table,
+        &MatedSpec {
+            hidden_joint: Some(3),
+            ..MatedSpec::default()
+        },
+    );
+    let found = mesh_joints(&parts, &EvidenceConfig::default());
+    let hidden = &found[3];
+    assert!(hidden.axis.is_none() && hidden.contact.is_none());
+    assert_eq!(hidden.confidence, 0.0);
+    assert!(hidden.features.is_empty());
+    // its neighbours are not disturbed
+    for k in [2, 4] {
+        assert!(found[k].axis.is_some(), "joint {}", k + 1);
+    }
+    let (angle, offset) = errors(&table, &found);
+    assert!(angle < 1e-9 && offset < 1e-9, "{angle:e} rad, {offset:e} m");
+}
+
+#[test]
+fn f32_millimetre_exports_keep_the_axes_to_their_precision() {
+    let table = iiwa();
+    let parts = mated_parts(&table, &MatedSpec::default());
+    // through binary STL in millimetres (f32), read back in metres
+    let dir = tempfile::tempdir().unwrap();
+    let read: Vec<Part> = parts
+        .iter()
+        .map(|p| {
+            let path = dir.path().join(format!("{}.stl", p.name));
+            std::fs::write(&path, to_stl(p, 1000.0)).unwrap();
+            dhx_cad::load_part(&path, 1e-3).unwrap()
+        })
+        .collect();
+    let found = mesh_joints(&read, &EvidenceConfig::default());
+    assert!(found.iter().all(|j| j.axis.is_some()));
+    let (angle, offset) = errors(&table, &found);
+    // f32 millimetres carry about 1e-7 of a 1 m model
+    assert!(angle < 1e-6 && offset < 1e-6, "{angle:e} rad, {offset:e} m");
+}

@@ -1,0 +1,98 @@
+//! `dhx check` and `dhx axes --from-meshes` on the committed fixture
+//! (`assets/check/mated_arm`, from `cargo run -p dhx-cad --example make_check_fixture`): a
+//! 4-axis URDF whose STL visuals mate by bores and flanges of other radii, and a copy in
+//! which joint 2's axis is moved 2 mm while every mesh stays where it was.
+
+use crate::harness::{joint_samples, run};
+
+const ARM: &str = "assets/check/mated_arm/mated_arm.urdf";
+const MOVED: &str = "assets/check/mated_arm/mated_arm_j2_moved_2mm.urdf";
+
+fn report(file: &str) -> (i32, serde_json::Value) {
+    let r = run(&["check", file, "-f", "json"]);
+    assert!(r.code == 0 || r.code == 4, "{file}: {}", r.stderr);
+    (r.code, serde_json::from_str(&r.stdout).unwrap())
+}
+
+#[test]
+fn the_fixture_agrees_with_its_meshes() {
+    let (code, v) = report(ARM);
+    assert_eq!(code, 0);
+    assert_eq!(v["passed"], true);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 4);
+    for j in joints {
+        assert_eq!(j["verdict"], "agrees", "{j}");
+        // f32 metres of a metre-sized arm: 1e-7 is what the files carry
+        assert!(j["offset"].as_f64().unwrap() < 1e-6, "{j}");
+        assert!(j["angle"].as_f64().unwrap() < 1e-6, "{j}");
+        let sides: Vec<&str> = j["features"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["side"].as_str().unwrap())
+            .collect();
+        assert!(sides.contains(&"parent") && sides.contains(&"child"));
+    }
+}
+
+#[test]
+fn a_joint_moved_2_mm_off_its_meshes_is_flagged_alone() {
+    let (code, v) = report(MOVED);
+    assert_eq!(code, 4);
+    assert_eq!(v["passed"], false);
+    for j in v["joints"].as_array().unwrap() {
+        if j["name"] == "j2" {
+            assert_eq!(j["verdict"], "disagrees");
+            let off = j["offset"].as_f64().unwrap();
+            assert!((off - 2e-3).abs() < 1e-5, "offset {off}");
+        } else {
+            assert_eq!(j["verdict"], "agrees", "{j}");
+        }
+    }
+    let table = run(&["check", MOVED]);
+    assert_eq!(table.code, 4);
+    assert!(table.stderr.contains("j2"), "{}", table.stderr);
+}
+
+#[test]
+fn axes_from_the_meshes_give_the_urdfs_dh_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let axes = tmp.path().join("arm.axes.json");
+    let r = run(&["axes", ARM, "--from-meshes", "-o", axes.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let from_meshes = run(&["extract", axes.to_str().unwrap(), "-f", "json"]);
+    let from_urdf = run(&["extract", ARM, "-f", "json"]);
+    assert_eq!(from_meshes.code, 0, "{}", from_meshes.stderr);
+    let a = dhx_formats::read_dh(&from_meshes.stdout)
+        .unwrap()
+        .table()
+        .unwrap();
+    let b = dhx_formats::read_dh(&from_urdf.stdout)
+        .unwrap()
+        .table()
+        .unwrap();
+    // the axes' points differ (the mating point, the URDF's joint origin), so the DH
+    // representation may (parallel axes); the kinematics may not
+    for q in joint_samples(4, 50, 7) {
+        let gap = (a.fk(&q).to_homogeneous() - b.fk(&q).to_homogeneous())
+            .abs()
+            .max();
+        assert!(gap < 1e-6, "FK differs by {gap:e} at {q:?}");
+    }
+    // and the axes are the URDF's (the a's and alpha's of the skew and intersecting pairs)
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        assert!(
+            (x.alpha - y.alpha).abs() < 1e-6 && (x.a - y.a).abs() < 1e-6,
+            "{}",
+            x.name
+        );
+    }
+}
+
+#[test]
+fn a_urdf_without_visuals_cannot_be_checked() {
+    let r = run(&["check", "assets/robots/puma560.urdf"]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(r.stderr.contains("no visual geometry"), "{}", r.stderr);
+}
