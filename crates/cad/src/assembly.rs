@@ -5,6 +5,7 @@ use crate::CadError;
 use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
 use crate::load_mesh::load_part;
 use crate::mesh::Part;
+use crate::mesh_joints::{EvidenceConfig, Side, mesh_joints};
 use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use nalgebra::Point3;
@@ -339,6 +340,7 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
     };
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
+    let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
     for i in 0..asm.parts.len() - 1 {
         let spec = asm.manifest.joints.as_ref().and_then(|j| j.get(i));
         let (name, kind, hint_point, hint_dir) = match spec {
@@ -422,6 +424,53 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
                 continue;
             }
             (None, None) => {
+                // no equal-radius Insert: the evidence real exports carry (coaxial features of
+                // other radii, cylindrical surfaces, ranked by contact along the whole chain)
+                let mesh = mesh_evidence
+                    .get_or_insert_with(|| mesh_joints(&asm.parts, &EvidenceConfig::default()));
+                if let (Some((p, d)), Some(c)) = (mesh[i].axis, mesh[i].contact) {
+                    let mean = |side: Side| {
+                        let f: Vec<_> =
+                            mesh[i].features.iter().filter(|f| f.side == side).collect();
+                        f.iter().map(|f| (f.center - p).dot(&d)).sum::<f64>()
+                            / f.len().max(1) as f64
+                    };
+                    let mut step = mean(Side::Child) - mean(Side::Parent);
+                    if step.abs() <= tol {
+                        step = (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&d);
+                    }
+                    let direction = if step < 0.0 { -d } else { d };
+                    let parents = mesh[i]
+                        .features
+                        .iter()
+                        .filter(|f| f.side == Side::Parent)
+                        .count();
+                    warnings.push(format!(
+                        "joint {name}: no equal-radius pair between {:?} and {:?}; the axis is the coaxial family of other radii they share ({} features, gap {:.3e} m, confidence {:.2})",
+                        asm.parts[i].name,
+                        asm.parts[i + 1].name,
+                        mesh[i].features.len(),
+                        mesh[i].gap,
+                        mesh[i].confidence
+                    ));
+                    axes.push(JointAxis::revolute(name.clone(), c, direction));
+                    evidence.push(JointAxisFit {
+                        point: c,
+                        direction,
+                        pairs: parents * (mesh[i].features.len() - parents),
+                        flush: 0,
+                        radius: mesh[i]
+                            .features
+                            .iter()
+                            .map(|f| f.radius)
+                            .fold(0.0, f64::max),
+                        rms: mesh[i].rms,
+                        runner_up: 0.0,
+                        runner_up_axis: None,
+                        circles: (Vec::new(), Vec::new()),
+                    });
+                    continue;
+                }
                 return Err(CadError::NoEvidence {
                     joint: i + 1,
                     parent: asm.parts[i].name.clone(),

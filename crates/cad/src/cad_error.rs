@@ -45,7 +45,7 @@ pub enum CadError {
     },
     /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
     #[error(
-        "joint {joint} between parts {parent:?} and {child:?}: no coaxial circular edges of equal radius were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"
+        "joint {joint} between parts {parent:?} and {child:?}: no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"
     )]
     NoEvidence {
         /// The joint (1-based).

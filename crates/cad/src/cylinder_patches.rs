@@ -117,11 +117,19 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
         })
         .collect();
     angles.sort_by(f64::total_cmp);
-    let mut widest = angles[0] + std::f64::consts::TAU - angles[angles.len() - 1];
-    for w in angles.windows(2) {
-        widest = widest.max(w[1] - w[0]);
-    }
-    let coverage = std::f64::consts::TAU - widest;
+    // the rings of a patch repeat their angles: gaps between distinct angles only
+    angles.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut gaps: Vec<f64> = angles.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.push(angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]);
+    let widest = gaps.iter().copied().fold(0.0, f64::max);
+    gaps.sort_by(f64::total_cmp);
+    // a closed surface's widest gap is one facet, like its others
+    let typical = gaps[gaps.len() / 2];
+    let coverage = if widest <= 2.5 * typical {
+        std::f64::consts::TAU
+    } else {
+        std::f64::consts::TAU - widest
+    };
     if coverage < cfg.min_arc {
         return Vec::new();
     }
@@ -168,6 +176,7 @@ mod tests {
             assert!((r.center - a).cross(&d).norm() < 1e-9);
             assert!((r.radius - 0.05).abs() < 1e-9);
             assert_eq!(r.kind, FeatureKind::Surface);
+            assert_eq!(r.coverage, std::f64::consts::TAU, "a closed side");
         }
         let cube = crate::primitives::box_mesh([0.1, 0.2, 0.3]).welded(1e-9);
         assert!(cylinder_patches(&cube, &EdgeConfig::default()).is_empty());

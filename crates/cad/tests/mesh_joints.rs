@@ -132,3 +132,35 @@ fn f32_millimetre_exports_keep_the_axes_to_their_precision() {
     // f32 millimetres carry about 1e-7 of a 1 m model
     assert!(angle < 1e-6 && offset < 1e-6, "{angle:e} rad, {offset:e} m");
 }
+
+#[test]
+fn part_folders_that_mate_by_other_radii_give_their_axes() {
+    let table = puma560(0.1);
+    let parts = mated_parts(&table, &MatedSpec::default());
+    let dir = tempfile::tempdir().unwrap();
+    for p in &parts {
+        std::fs::write(dir.path().join(format!("{}.stl", p.name)), to_stl(p, 1.0)).unwrap();
+    }
+    let asm = dhx_cad::load_folder(dir.path(), None).unwrap();
+    let found = dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).unwrap();
+    let frames = table.joint_frames(&[0.0; 6]);
+    for (k, (a, f)) in found.axes.axes.iter().zip(&frames).enumerate() {
+        let z = f.rotation * Vector3::z();
+        let o = Point3::from(f.translation.vector);
+        let p = a.point.unwrap();
+        assert!(a.direction.cross(&z).norm() < 1e-6, "joint {}", k + 1);
+        assert!((p - o).cross(&z).norm() < 1e-6, "joint {}", k + 1);
+        // the sense runs from the parent's features to the child's, as the Insert's does
+        assert!(a.direction.dot(&z) > 0.0, "joint {}: sense", k + 1);
+    }
+    assert!(
+        found
+            .warnings
+            .iter()
+            .filter(|w| w.contains("no equal-radius pair"))
+            .count()
+            == 6,
+        "{:?}",
+        found.warnings
+    );
+}
