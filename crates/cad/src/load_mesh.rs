@@ -142,3 +142,46 @@ pub fn validate(part: &Part) -> Result<(), CadError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One triangle in a COLLADA file whose unit is the inch.
+    const INCH_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="inch" meter="0.0254"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="pos">
+        <float_array id="pos-array" count="9">0 0 0 1 0 0 0 2 0</float_array>
+        <technique_common><accessor source="#pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#verts" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene"><node id="n"><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>"##;
+
+    #[test]
+    fn collada_units_are_honoured() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("inch.dae");
+        std::fs::write(&path, INCH_DAE).unwrap();
+        let part = load_part(&path, 1.0).unwrap();
+        let pts: Vec<&Point3<f64>> = part.points().collect();
+        assert_eq!(pts.len(), 3);
+        let far = pts.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+        assert!((far - 2.0 * 0.0254).abs() < 1e-9, "{far}");
+        let bad = dir.path().join("bad.dae");
+        std::fs::write(&bad, "<COLLADA><oops").unwrap();
+        let e = load_part(&bad, 1.0).unwrap_err().to_string();
+        assert!(e.contains("bad") && e.contains("COLLADA"), "{e}");
+    }
+}
