@@ -10,16 +10,18 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
     if a.from_meshes {
         return from_meshes(a);
     }
-    let loaded = dhx_pipeline::load(&a.input, &source_options(&a.source)).map_err(input_failure)?;
-    for w in &loaded.notes {
+    let found =
+        dhx_pipeline::load_found(&a.input, &source_options(&a.source)).map_err(input_failure)?;
+    for w in &found.notes {
         eprintln!("dhx: warning: {w}");
     }
     let about = format!("joint axes of {}, written by dhx axes", a.input.display());
-    let text = dhx_formats::write_axes(
-        Some(&loaded.robot),
+    let text = dhx_formats::write_found_axes(
+        Some(&found.robot),
         Some(&about),
-        &loaded.axes,
-        &loaded.diagnostics,
+        &found.axes,
+        &found.diagnostics,
+        &found.tool,
     );
     match &a.output {
         Some(file) => output::write_atomic(file, &text)?,

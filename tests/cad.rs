@@ -119,3 +119,50 @@ fn manifest_joints_cycles_and_typos() {
         r.stderr
     );
 }
+
+#[test]
+fn a_joint_without_evidence_is_written_null_and_stops_extract() {
+    use dhx_cad::fixture::{MatedSpec, mated_parts, puma560, to_stl};
+    let parts = mated_parts(
+        &puma560(0.1),
+        &MatedSpec {
+            hidden_joint: Some(2),
+            ..MatedSpec::default()
+        },
+    );
+    let dir = tempfile::tempdir().unwrap();
+    for p in &parts {
+        std::fs::write(dir.path().join(format!("{}.stl", p.name)), to_stl(p, 1.0)).unwrap();
+    }
+    let folder = dir.path().to_str().unwrap();
+    let r = run(&["axes", folder]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let axes = v["axes"].as_array().unwrap();
+    assert_eq!(axes.len(), 6);
+    for (k, a) in axes.iter().enumerate() {
+        if k == 2 {
+            assert!(a["point"].is_null() && a["direction"].is_null(), "{a}");
+            assert_eq!(a["evidence"], 0);
+        } else {
+            assert!(a["direction"].is_array(), "joint {}: {a}", k + 1);
+        }
+    }
+    assert!(
+        r.stderr.contains("joint 3") && r.stderr.contains("\"body2\" and \"body3\""),
+        "{}",
+        r.stderr
+    );
+    // the written file stops dhx extract by name; so does the folder itself
+    let (_tmp, axes_file) = crate::harness::temp_file("a.axes.json", &r.stdout);
+    let e = run(&["extract", axes_file.to_str().unwrap()]);
+    assert_eq!(e.code, 3);
+    assert!(
+        e.stderr.contains("J3") && e.stderr.contains("no evidence"),
+        "{}",
+        e.stderr
+    );
+    let e = run(&["extract", folder]);
+    assert_eq!(e.code, 3);
+    assert!(e.stderr.contains("joint 3"), "{}", e.stderr);
+}

@@ -111,6 +111,19 @@ pub struct CadAxes {
     pub warnings: Vec<String>,
 }
 
+/// The joints an assembly shows, each found or missing.
+#[derive(Debug)]
+pub struct FoundCadAxes {
+    /// Per joint, its axis and evidence, or why it has none.
+    pub joints: Vec<Result<(JointAxis, JointAxisFit), CadError>>,
+    /// The tool point (none when the last joint is missing and no manifest gives it).
+    pub tool: Tool,
+    /// Per part, the circles found.
+    pub circles: Vec<Vec<CircleEdge>>,
+    /// Ambiguities, unit guesses, the flange taken as tool point.
+    pub warnings: Vec<String>,
+}
+
 /// Splits a name into text and number runs, so `link10` sorts after `link9`.
 fn natural_key(s: &str) -> Vec<(String, u64)> {
     let mut out = Vec::new();
@@ -269,6 +282,35 @@ pub fn load_gltf_assembly(path: &Path, units: Option<f64>) -> Result<Assembly, C
 /// [`CadError::NoEvidence`] naming the joint and its parts when two consecutive parts share
 /// no coaxial circles.
 pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxes, CadError> {
+    let found = found_axes_from_assembly(asm, cfg)?;
+    let mut axes = Vec::with_capacity(found.joints.len());
+    let mut evidence = Vec::with_capacity(found.joints.len());
+    for j in found.joints {
+        let (a, e) = j?;
+        axes.push(a);
+        evidence.push(e);
+    }
+    Ok(CadAxes {
+        axes: RobotAxes {
+            axes,
+            tool: found.tool,
+        },
+        evidence,
+        circles: found.circles,
+        warnings: found.warnings,
+    })
+}
+
+/// The joint axes an assembly shows, joint by joint: a joint whose parts share no coaxial
+/// features is its [`CadError::NoEvidence`], the others are found as by
+/// [`axes_from_assembly`] (for `dhx axes`, which writes such joints as null axes).
+///
+/// # Errors
+/// A bad manifest joint.
+pub fn found_axes_from_assembly(
+    asm: &Assembly,
+    cfg: &AssemblyConfig,
+) -> Result<FoundCadAxes, CadError> {
     let size = {
         let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
         let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
@@ -341,6 +383,7 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
     let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
+    let mut missing: Vec<(usize, CadError)> = Vec::new();
     for i in 0..asm.parts.len() - 1 {
         let spec = asm.manifest.joints.as_ref().and_then(|j| j.get(i));
         let (name, kind, hint_point, hint_dir) = match spec {
@@ -471,13 +514,21 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
                     });
                     continue;
                 }
-                return Err(CadError::NoEvidence {
-                    joint: i + 1,
-                    parent: asm.parts[i].name.clone(),
-                    child: asm.parts[i + 1].name.clone(),
-                    parent_circles: pc.len(),
-                    child_circles: cc.len(),
-                });
+                missing.push((
+                    i,
+                    CadError::NoEvidence {
+                        joint: i + 1,
+                        parent: asm.parts[i].name.clone(),
+                        child: asm.parts[i + 1].name.clone(),
+                        parent_circles: pc.len(),
+                        child_circles: cc.len(),
+                    },
+                ));
+                // a placeholder, never returned: the joint is reported as missing
+                let z = nalgebra::Vector3::z();
+                axes.push(JointAxis::revolute(name.clone(), Point3::origin(), z));
+                evidence.push(no_evidence(Point3::origin(), z));
+                continue;
             }
         };
         let along = |ids: &[usize], cs: &[CircleEdge]| {
@@ -528,8 +579,13 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
         axes.push(JointAxis::revolute(name.clone(), fit.point, direction));
         evidence.push(JointAxisFit { direction, ..fit });
     }
+    let last_missing = missing
+        .last()
+        .is_some_and(|(i, _)| *i + 1 == evidence.len());
     let tool = match asm.manifest.tool_point {
         Some(p) => Tool::Point(Point3::from(p) * asm.scale),
+        // the flange is found along the last axis: without that axis there is none
+        None if last_missing => Tool::None,
         None => {
             let last = circles.len() - 1;
             // outermost: farthest along the last axis, into the last part
@@ -552,9 +608,14 @@ pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxe
             }
         }
     };
-    Ok(CadAxes {
-        axes: RobotAxes { axes, tool },
-        evidence,
+    let mut joints: Vec<Result<(JointAxis, JointAxisFit), CadError>> =
+        axes.into_iter().zip(evidence).map(Ok).collect();
+    for (i, e) in missing {
+        joints[i] = Err(e);
+    }
+    Ok(FoundCadAxes {
+        joints,
+        tool,
         circles,
         warnings,
     })

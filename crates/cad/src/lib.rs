@@ -47,8 +47,8 @@ mod urdf_model;
 mod urdf_visuals;
 
 pub use assembly::{
-    Assembly, AssemblyConfig, CadAxes, Manifest, axes_from_assembly, load_folder,
-    load_gltf_assembly,
+    Assembly, AssemblyConfig, CadAxes, FoundCadAxes, JointSpec, Manifest, ManifestJoint,
+    axes_from_assembly, found_axes_from_assembly, load_folder, load_gltf_assembly,
 };
 pub use cad_error::CadError;
 pub use circle_edges::{

@@ -315,3 +315,119 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
         }
     }
 }
+
+/// Axes as a source found them, some possibly missing: what `dhx axes` writes.
+#[derive(Debug, Clone)]
+pub struct FoundAxes {
+    /// The robot's name.
+    pub robot: String,
+    /// Per joint, its axis or none.
+    pub axes: Vec<dhx_formats::FoundAxis>,
+    /// Per joint, what the file records of its fit.
+    pub diagnostics: Vec<dhx_formats::AxisDiagnostics>,
+    /// The tool.
+    pub tool: dhx_extract::Tool,
+    /// Warnings, including one per missing joint naming it and its parts.
+    pub notes: Vec<String>,
+}
+
+/// Reads `path` into the axes it shows. For CAD assemblies a joint whose parts share no
+/// coaxial features is missing (written null by `dhx axes`); every other input gives all
+/// its axes or an error, as [`load`].
+///
+/// # Errors
+/// As [`load`], but for joints without evidence in CAD assemblies.
+pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineError> {
+    let cad_input = path.is_dir() || input_kind(path, "") == Some(InputKind::Gltf);
+    if !cad_input {
+        return load(path, o).map(found_of);
+    }
+    // the same reading as `load`, keeping the joints without evidence
+    let file = path.display().to_string();
+    match load_parts(path, o, file.clone()) {
+        Err(PipelineError::Cad {
+            source: dhx_cad::CadError::NoEvidence { .. },
+            ..
+        }) => {}
+        other => return other.map(found_of),
+    }
+    let cad = |source| PipelineError::Cad {
+        file: file.clone(),
+        source,
+    };
+    let asm = if path.is_dir() {
+        dhx_cad::load_folder(path, o.units)
+    } else {
+        dhx_cad::load_gltf_assembly(path, o.units)
+    }
+    .map_err(cad)?;
+    let found = dhx_cad::found_axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default())
+        .map_err(cad)?;
+    let mut notes = found.warnings;
+    let mut axes = Vec::new();
+    let mut diagnostics = Vec::new();
+    for (i, j) in found.joints.into_iter().enumerate() {
+        match j {
+            Ok((a, e)) => {
+                axes.push(dhx_formats::FoundAxis {
+                    name: a.name,
+                    kind: a.kind,
+                    line: Some((a.point, a.direction)),
+                });
+                diagnostics.push(dhx_formats::AxisDiagnostics {
+                    radius: Some(e.radius),
+                    fit_rms: Some(e.rms),
+                    evidence: Some(e.pairs as u64),
+                });
+            }
+            Err(e) => {
+                notes.push(format!("{e}: its axis is written null"));
+                axes.push(dhx_formats::FoundAxis {
+                    name: asm
+                        .manifest
+                        .joints
+                        .as_ref()
+                        .and_then(|j| j.get(i))
+                        .and_then(|j| match j {
+                            dhx_cad::ManifestJoint::Name(n) => Some(n.clone()),
+                            dhx_cad::ManifestJoint::Spec(s) => s.name.clone(),
+                        })
+                        .unwrap_or_else(|| format!("J{}", i + 1)),
+                    kind: dhx_extract::JointKind::Revolute,
+                    line: None,
+                });
+                diagnostics.push(dhx_formats::AxisDiagnostics::default());
+            }
+        }
+    }
+    let robot = path
+        .file_stem()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "assembly".into());
+    Ok(FoundAxes {
+        robot,
+        axes,
+        diagnostics,
+        tool: found.tool,
+        notes,
+    })
+}
+
+fn found_of(l: Loaded) -> FoundAxes {
+    FoundAxes {
+        robot: l.robot,
+        axes: l
+            .axes
+            .axes
+            .iter()
+            .map(|a| dhx_formats::FoundAxis {
+                name: a.name.clone(),
+                kind: a.kind,
+                line: Some((a.point, a.direction)),
+            })
+            .collect(),
+        diagnostics: l.diagnostics,
+        tool: l.axes.tool,
+        notes: l.notes,
+    }
+}

@@ -19,4 +19,7 @@ pub use check::{
 };
 pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
-pub use input::{InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, read_text};
+pub use input::{
+    FoundAxes, InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found,
+    read_text,
+};
