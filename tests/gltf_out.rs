@@ -357,3 +357,49 @@ fn bad_outputs_and_inputs_leave_no_file() {
     assert!(r.stderr.contains("nodes[2].vendorField"), "{}", r.stderr);
     assert!(!out.exists());
 }
+
+/// A `.gltf` whose buffer is an external file (in a folder with a space in its name),
+/// annotated into another folder as `.glb` and as `.gltf`: the buffer stays external, its URI
+/// rebased, and every mesh keeps its vertices.
+#[test]
+fn external_buffers_are_kept_and_rebased() {
+    // kept beside the outputs: the validator in .ci/run follows their URIs to it
+    let src_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("annotated-input/in dir");
+    std::fs::create_dir_all(&src_dir).unwrap();
+    let glb_bytes = std::fs::read(root().join("assets/assemblies/puma560.glb")).unwrap();
+    let glb = gltf::binary::Glb::from_slice(&glb_bytes).unwrap();
+    let mut v: serde_json::Value = serde_json::from_slice(&glb.json).unwrap();
+    v["buffers"][0]["uri"] = serde_json::json!("my%20data.bin");
+    let len = v["buffers"][0]["byteLength"].as_u64().unwrap() as usize;
+    std::fs::write(
+        src_dir.join("my data.bin"),
+        &glb.bin.as_ref().unwrap()[..len],
+    )
+    .unwrap();
+    let input = src_dir.join("puma.gltf");
+    std::fs::write(&input, serde_json::to_string(&v).unwrap()).unwrap();
+    let (orig, orig_buffers, _) = gltf::import(&input).unwrap();
+    for name in ["external.glb", "external.gltf"] {
+        let out = out_dir().join(name);
+        let (doc, buffers) = check_frames(input.to_str().unwrap(), &[], &out);
+        for m in 0..orig.meshes().count() {
+            assert_eq!(
+                positions(&orig, &orig_buffers, m),
+                positions(&doc, &buffers, m)
+            );
+        }
+        // the original buffer is referenced, not copied
+        let uris: Vec<String> = doc
+            .buffers()
+            .filter_map(|b| match b.source() {
+                gltf::buffer::Source::Uri(u) => Some(u.to_string()),
+                gltf::buffer::Source::Bin => None,
+            })
+            .collect();
+        assert!(
+            uris.iter()
+                .any(|u| u.ends_with("my%20data.bin") && u.contains("..")),
+            "{uris:?}"
+        );
+    }
+}

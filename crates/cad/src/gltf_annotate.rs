@@ -114,14 +114,25 @@ pub fn annotated_gltf(
             (0, b)
         }
         None => {
-            root.buffers.push(json::Buffer {
+            let ours = json::Buffer {
                 byte_length: USize64(0),
                 name: Some("dhx annotation".into()),
                 uri: None,
                 extensions: None,
                 extras: None,
-            });
-            (root.buffers.len() - 1, Vec::new())
+            };
+            if binary {
+                // a GLB's binary chunk is buffer 0: ours goes first, the others move up one
+                let SceneSource::Gltf(path) = source else {
+                    unreachable!("new documents have a binary chunk")
+                };
+                shift_buffers(&mut root).map_err(|why| fail(path, why))?;
+                root.buffers.insert(0, ours);
+                (0, Vec::new())
+            } else {
+                root.buffers.push(ours);
+                (root.buffers.len() - 1, Vec::new())
+            }
         }
     };
     let mut w = Writer {
@@ -164,6 +175,59 @@ pub fn annotated_gltf(
         bin: in_chunk.then(|| bin.into()),
     };
     glb.to_vec().map_err(|e| fail(out, e.to_string()))
+}
+
+/// Extensions known to refer to no buffer by index, and the one (meshopt) whose references
+/// are renumbered: with these, buffers can move.
+const BUFFER_FREE: &[&str] = &[
+    "KHR_materials_unlit",
+    "KHR_materials_pbrSpecularGlossiness",
+    "KHR_materials_clearcoat",
+    "KHR_materials_transmission",
+    "KHR_materials_volume",
+    "KHR_materials_ior",
+    "KHR_materials_specular",
+    "KHR_materials_sheen",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_iridescence",
+    "KHR_materials_anisotropy",
+    "KHR_materials_dispersion",
+    "KHR_materials_variants",
+    "KHR_texture_transform",
+    "KHR_texture_basisu",
+    "KHR_lights_punctual",
+    "KHR_mesh_quantization",
+    "KHR_draco_mesh_compression",
+    "KHR_xmp_json_ld",
+    "EXT_texture_webp",
+    "EXT_mesh_gpu_instancing",
+    "EXT_meshopt_compression",
+];
+
+/// Moves every buffer reference up by one, to make room for a new buffer 0.
+fn shift_buffers(root: &mut json::Root) -> Result<(), String> {
+    let unknown: Vec<&str> = root
+        .extensions_used
+        .iter()
+        .map(String::as_str)
+        .filter(|e| !BUFFER_FREE.contains(e))
+        .collect();
+    if !unknown.is_empty() {
+        return Err(format!(
+            "a .glb needs the annotation in buffer 0, and buffers cannot be renumbered safely under the extensions {} (write a .gltf instead)",
+            unknown.join(", ")
+        ));
+    }
+    for v in &mut root.buffer_views {
+        v.buffer = json::Index::new(v.buffer.value() as u32 + 1);
+        if let Some(ext) = &mut v.extensions
+            && let Some(meshopt) = ext.others.get_mut("EXT_meshopt_compression")
+            && let Some(b) = meshopt.get("buffer").and_then(Value::as_u64)
+        {
+            meshopt["buffer"] = Value::from(b + 1);
+        }
+    }
+    Ok(())
 }
 
 fn new_root() -> json::Root {
