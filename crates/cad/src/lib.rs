@@ -66,4 +66,6 @@ pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};
 pub use urdf_io::{read_urdf, write_urdf};
 pub use urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
-pub use urdf_visuals::{VisualScene, chain_bodies, resolve_mesh, visual_parts};
+pub use urdf_visuals::{
+    VisualScene, chain_bodies, chain_body_of, resolve_mesh, visual_parts, visual_parts_of,
+};

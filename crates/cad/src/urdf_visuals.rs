@@ -31,8 +31,20 @@ pub fn visual_parts(
     urdf: &Path,
     package_path: &[PathBuf],
 ) -> VisualScene {
+    visual_parts_of(model, base, urdf, package_path, |_| true)
+}
+
+/// [`visual_parts`] for the links `wanted` accepts only (meshes of other links are not read).
+pub fn visual_parts_of(
+    model: &UrdfModel,
+    base: &str,
+    urdf: &Path,
+    package_path: &[PathBuf],
+    wanted: impl Fn(&str) -> bool,
+) -> VisualScene {
     let dir = urdf.parent().unwrap_or(Path::new("."));
-    let poses = model.home_poses(base);
+    let mut poses = model.home_poses(base);
+    poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
     if let Some(why) = model.visuals_dropped() {
         out.notes
@@ -107,11 +119,9 @@ pub fn visual_parts(
     out
 }
 
-/// The chain's rigid bodies as parts, base to tip: body k holds the visuals of every link
-/// that joint k's child link (or, for k = 0, the base) reaches through fixed joints, up or
-/// down the tree; links behind a movable joint outside the chain (grippers' fingers) belong
-/// to no body. Each part is named after its links, joined by `+`.
-pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Vec<Part> {
+/// The body (0 = base, k = moved by movable joint k) of every link that belongs to one, as
+/// [`chain_bodies`] groups them.
+pub fn chain_body_of(model: &UrdfModel, chain: &Chain) -> HashMap<String, usize> {
     let movable: Vec<&str> = chain.movable().map(|j| j.child.as_str()).collect();
     // the body of each chain link: the number of movable chain joints above it
     let mut body_of: HashMap<String, usize> = HashMap::new();
@@ -148,6 +158,16 @@ pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Ve
             }
         }
     }
+    body_of
+}
+
+/// The chain's rigid bodies as parts, base to tip: body k holds the visuals of every link
+/// that joint k's child link (or, for k = 0, the base) reaches through fixed joints, up or
+/// down the tree; links behind a movable joint outside the chain (grippers' fingers) belong
+/// to no body. Each part is named after its links, joined by `+`.
+pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Vec<Part> {
+    let body_of = chain_body_of(model, chain);
+    let k = chain.movable().count();
     let mut bodies: Vec<(Vec<String>, Vec<Mesh>)> = vec![(Vec::new(), Vec::new()); k + 1];
     for part in &scene.parts {
         if let Some(&b) = body_of.get(&part.name) {

@@ -136,7 +136,11 @@ pub fn mesh_evidence(
     let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
     let chain = dhx_cad::select_chain(&model, options.base.as_deref(), options.tip.as_deref())
         .map_err(urdf_err)?;
-    let scene = dhx_cad::visual_parts(&model, &chain.base, path, package_path);
+    // only the chain's bodies are read: a whole robot's other meshes would be wasted work
+    let body_of = dhx_cad::chain_body_of(&model, &chain);
+    let scene = dhx_cad::visual_parts_of(&model, &chain.base, path, package_path, |l| {
+        body_of.contains_key(l)
+    });
     let bodies = dhx_cad::chain_bodies(&model, &chain, &scene);
     if bodies.iter().all(|b| b.meshes.is_empty()) {
         return Err(PipelineError::Options {
