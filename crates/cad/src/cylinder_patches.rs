@@ -140,7 +140,8 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
     by_height.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = Vec::new();
     for ring in by_height.chunk_by(|a, b| b.0 - a.0 <= tol) {
-        if ring.len() < 3 {
+        // a ring of a few stray vertices fixes no circle: as many as a circle edge needs
+        if ring.len() < cfg.min_points {
             continue;
         }
         let h = ring.iter().map(|r| r.0).sum::<f64>() / ring.len() as f64;

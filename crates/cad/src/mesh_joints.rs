@@ -7,7 +7,7 @@
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges};
 use crate::cylinder_patches::cylinder_patches;
 use crate::mesh::Part;
-use dhx_geom::fit_coaxial_circles;
+use dhx_geom::fit_coaxial_circles_weighted;
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
@@ -339,27 +339,41 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
         .collect()
 }
 
-/// One geometric fit of the axis to the edge points of a family's circles (the largest
-/// eight: the fit is capped), started from their radius-weighted mean normal and centroid.
+/// One geometric fit of the axis to the edge points of a family's circles, each weighted by
+/// what it can tell (1/σ², σ its fit residual, at least 1e-6 of its radius; surface rings,
+/// which only support, at half weight), started from their radius-weighted mean normal and
+/// centroid.
 fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>, f64) {
-    let mut by_size: Vec<&CircleEdge> = used.iter().map(|u| u.0).collect();
-    by_size.sort_by(|a, b| (b.radius * b.coverage).total_cmp(&(a.radius * a.coverage)));
-    by_size.truncate(8);
-    let n0 = by_size[0].normal;
-    let dir = by_size
+    let feats: Vec<&CircleEdge> = used.iter().map(|u| u.0).collect();
+    let n0 = feats[0].normal;
+    let dir = feats
         .iter()
         .fold(Vector3::zeros(), |s, c| {
             s + c.normal * c.normal.dot(&n0).signum() * c.radius
         })
         .normalize();
     let center = Point3::from(
-        by_size
+        feats
             .iter()
             .fold(Vector3::zeros(), |s, c| s + c.center.coords)
-            / by_size.len() as f64,
+            / feats.len() as f64,
     );
-    let points: Vec<Vec<Point3<f64>>> = by_size.iter().map(|c| c.edge_points.clone()).collect();
-    match fit_coaxial_circles(&points, center, dir) {
+    let points: Vec<Vec<Point3<f64>>> = feats.iter().map(|c| c.edge_points.clone()).collect();
+    let weights: Vec<f64> = feats
+        .iter()
+        .map(|c| {
+            let sigma = c.rms.max(1e-6 * c.radius);
+            let support = if c.kind == FeatureKind::Surface {
+                0.5
+            } else {
+                1.0
+            };
+            // a partial arc pins its plane and centre worse than a whole circle
+            let arc = (c.coverage / std::f64::consts::TAU).min(1.0);
+            support * arc * arc / (sigma * sigma)
+        })
+        .collect();
+    match fit_coaxial_circles_weighted(&points, &weights, center, dir) {
         Ok(f) if f.rms.is_finite() => {
             let d = if f.direction.dot(&dir) < 0.0 {
                 -f.direction
@@ -370,7 +384,7 @@ fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>,
         }
         _ => {
             let rms =
-                (by_size.iter().map(|c| c.rms * c.rms).sum::<f64>() / by_size.len() as f64).sqrt();
+                (feats.iter().map(|c| c.rms * c.rms).sum::<f64>() / feats.len() as f64).sqrt();
             (center, dir, rms)
         }
     }

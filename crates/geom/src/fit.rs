@@ -396,11 +396,36 @@ pub fn fit_coaxial_circles(
     point: Point3<f64>,
     direction: Vector3<f64>,
 ) -> Result<CoaxialFit, FitError> {
+    fit_coaxial_circles_weighted(circles, &[], point, direction)
+}
+
+/// [`fit_coaxial_circles`] with a weight per circle (1/σ² of its points: a coarse or noisy
+/// circle then counts for what it can tell; missing weights are 1). The RMS returned is
+/// unweighted.
+///
+/// # Errors
+/// No circle with at least 3 points.
+pub fn fit_coaxial_circles_weighted(
+    circles: &[Vec<Point3<f64>>],
+    weights: &[f64],
+    point: Point3<f64>,
+    direction: Vector3<f64>,
+) -> Result<CoaxialFit, FitError> {
     use nalgebra::{DMatrix, DVector};
-    // the circles with the most points carry the fit; beyond 8 more add cost, not accuracy
-    let mut circles: Vec<&Vec<Point3<f64>>> = circles.iter().filter(|c| c.len() >= 3).collect();
-    circles.sort_by_key(|c| std::cmp::Reverse(c.len()));
-    circles.truncate(8);
+    // the circles that tell the most (weight times points) carry the fit; beyond 8 more add
+    // cost, not accuracy
+    let mut weighted: Vec<(&Vec<Point3<f64>>, f64)> = circles
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c, weights.get(i).copied().unwrap_or(1.0)))
+        .filter(|(c, w)| c.len() >= 3 && w.is_finite() && *w > 0.0)
+        .collect();
+    weighted.sort_by(|a, b| (b.1 * b.0.len() as f64).total_cmp(&(a.1 * a.0.len() as f64)));
+    weighted.truncate(8);
+    // weights relative to the largest, so that the cost keeps the scale of squared lengths
+    let top = weighted.iter().map(|c| c.1).fold(0.0, f64::max);
+    let weight: Vec<f64> = weighted.iter().map(|c| c.1 / top).collect();
+    let circles: Vec<&Vec<Point3<f64>>> = weighted.iter().map(|c| c.0).collect();
     let k = circles.len();
     if k == 0 {
         return Err(FitError::TooFewPoints {
@@ -426,19 +451,25 @@ pub fn fit_coaxial_circles(
             (z / pts.len() as f64, r / pts.len() as f64)
         })
         .collect();
-    let cost_of = |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)]| -> f64 {
-        circles
-            .iter()
-            .zip(zr)
-            .flat_map(|(pts, &(z, r))| {
-                pts.iter().map(move |x| {
-                    let d = x - p;
-                    let t = d.dot(n);
-                    let rho = (d - n * t).norm();
-                    (t - z).powi(2) + (rho - r).powi(2)
+    let cost_with =
+        |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)], wt: &dyn Fn(usize) -> f64| -> f64 {
+            circles
+                .iter()
+                .zip(zr)
+                .enumerate()
+                .flat_map(|(ci, (pts, &(z, r)))| {
+                    let w = wt(ci);
+                    pts.iter().map(move |x| {
+                        let d = x - p;
+                        let t = d.dot(n);
+                        let rho = (d - n * t).norm();
+                        w * ((t - z).powi(2) + (rho - r).powi(2))
+                    })
                 })
-            })
-            .sum()
+                .sum()
+        };
+    let cost_of = |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)]| {
+        cost_with(p, n, zr, &|ci| weight[ci])
     };
     let mut cost = cost_of(&p, &n, &zr);
     let mut lambda = 1e-3;
@@ -473,12 +504,13 @@ pub fn fit_coaxial_circles(
                         rho - r,
                     ),
                 ];
+                let wc = weight[ci];
                 for (v, own, res) in rows {
                     let idx = [0, 1, 2, 3, own];
                     for (a, &ia) in idx.iter().enumerate() {
-                        jtr[ia] += v[a] * res;
+                        jtr[ia] += wc * v[a] * res;
                         for (b, &ib) in idx.iter().enumerate() {
-                            jtj[(ia, ib)] += v[a] * v[b];
+                            jtj[(ia, ib)] += wc * v[a] * v[b];
                         }
                     }
                 }
@@ -519,11 +551,13 @@ pub fn fit_coaxial_circles(
         }
     }
     let count: usize = circles.iter().map(|c| c.len()).sum();
+    let _ = cost;
+    let unweighted = cost_with(&p, &n, &zr, &|_| 1.0);
     Ok(CoaxialFit {
         point: p,
         direction: n,
         circles: zr,
-        rms: (cost / count as f64).sqrt(),
+        rms: (unweighted / count as f64).sqrt(),
     })
 }
 
