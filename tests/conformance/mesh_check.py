@@ -36,8 +36,8 @@ ANGLE, OFFSET = 1e-3, 5e-4
 SMOOTH = "smooth-shaded housings: no sharp circular edges shared by the two bodies"
 ARMS = [
     ("ur_description/urdf/ur3_robot.urdf", "tool0", {
-        "wrist_2_joint": ("disagrees", 1.948e-3, "the wrist_1/wrist_2 meshes' bearing is 1.95 mm off the URDF axis (all 8 features agree within 0.1 mm)"),
-        "wrist_3_joint": ("disagrees", 2.220e-3, "the wrist_2/wrist_3 meshes' bearing is 2.22 mm off the URDF axis"),
+        "wrist_2_joint": ("disagrees", 1.945e-3, "the wrist_1/wrist_2 meshes' bearing is 1.95 mm off the URDF axis (all 8 features agree within 0.1 mm)"),
+        "wrist_3_joint": ("disagrees", 2.224e-3, "the wrist_2/wrist_3 meshes' bearing is 2.22 mm off the URDF axis"),
     }),
     ("ur_description/urdf/ur5_robot.urdf", "tool0", {
         "wrist_1_joint": ("no evidence", SMOOTH),
@@ -45,7 +45,7 @@ ARMS = [
     ("ur_description/urdf/ur10_robot.urdf", "tool0", {
         "shoulder_pan_joint": ("no evidence", SMOOTH),
         "shoulder_lift_joint": ("no evidence", SMOOTH),
-        "elbow_joint": ("disagrees", 1.256e-3, "the upper arm/forearm meshes' bearing is 1.26 mm off the URDF axis"),
+        "elbow_joint": ("disagrees", 1.252e-3, "the upper arm/forearm meshes' bearing is 1.25 mm off the URDF axis"),
         "wrist_1_joint": ("no evidence", SMOOTH),
         "wrist_3_joint": ("no evidence", SMOOTH),
     }),

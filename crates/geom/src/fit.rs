@@ -647,6 +647,48 @@ mod tests {
         }
     }
 
+    /// Two precise circles and one noisy one on the same axis: weighting by 1/σ² keeps the
+    /// noisy circle from tilting the axis, as the unweighted fit lets it.
+    #[test]
+    fn weights_let_precise_circles_carry_the_axis() {
+        let n = Vector3::new(0.2, -0.3, 0.9).normalize();
+        let o = Point3::new(0.1, 0.2, -0.3);
+        let precise = [
+            arc(o, n, 0.05, 0.0, 6.0, 40),
+            arc(o + n * 0.01, n, 0.06, 0.0, 6.0, 40),
+        ];
+        // a half arc far along the axis, its points off by up to 2 mm (a fixed pattern)
+        let noisy: Vec<Point3<f64>> = arc(o + n * 0.3, n, 0.08, 0.0, 3.0, 40)
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let i = i as f64;
+                p + Vector3::new((7.0 * i).sin(), (11.0 * i).cos(), (13.0 * i).sin()) * 2e-3
+            })
+            .collect();
+        let all = vec![precise[0].clone(), precise[1].clone(), noisy];
+        let start = (
+            o + Vector3::new(1e-3, 0.0, 0.0),
+            (n + Vector3::new(0.01, 0.0, 0.0)).normalize(),
+        );
+        let plain = fit_coaxial_circles(&all, start.0, start.1).unwrap();
+        let weighted =
+            fit_coaxial_circles_weighted(&all, &[1e12, 1e12, 1.0 / 4e-6], start.0, start.1)
+                .unwrap();
+        let tilt = |f: &CoaxialFit| f.direction.cross(&n).norm();
+        assert!(tilt(&weighted) < 1e-6, "{:e}", tilt(&weighted));
+        assert!(
+            tilt(&plain) > 10.0 * tilt(&weighted),
+            "{:e} vs {:e}",
+            tilt(&plain),
+            tilt(&weighted)
+        );
+        assert!((weighted.point - o).cross(&n).norm() < 1e-6);
+        // unit weights are the unweighted fit
+        let ones = fit_coaxial_circles_weighted(&all, &[1.0; 3], start.0, start.1).unwrap();
+        assert_eq!(ones, plain);
+    }
+
     #[test]
     fn degenerate_points_are_refused() {
         let line: Vec<_> = (0..5).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
