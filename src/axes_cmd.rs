@@ -31,8 +31,9 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
 }
 
 /// `--from-meshes`: the axes a URDF's visual meshes show, joint by joint; a joint without
-/// evidence is written null. The sense of each axis (which meshes cannot show) is the
-/// URDF's, its point the mating point of the features, and the tool frame the URDF's tip.
+/// evidence is written null. The URDF's axis picks which coaxial family is the joint's (within
+/// 0.1 rad and 0.1 of the body size); the sense of each axis (which meshes cannot show) is
+/// the URDF's, its point the mating point of the features, and the tool frame the URDF's tip.
 fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
     let ev = dhx_pipeline::mesh_evidence(
         &a.input,
@@ -47,10 +48,12 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
     let mut found = Vec::new();
     let mut diagnostics = Vec::new();
     for (k, (u, m)) in urdf.axes.iter().zip(&ev.joints).enumerate() {
-        let line = match (u.kind, m.axis, m.contact) {
-            (JointKind::Revolute, Some((_, d)), Some(c)) => {
-                Some((Some(c), if d.dot(&u.direction) < 0.0 { -d } else { d }))
-            }
+        // a slide's line has no position of its own: its direction alone
+        let line = match (m.axis, m.contact) {
+            (Some((_, d)), Some(c)) => Some((
+                (u.kind == JointKind::Revolute).then_some(c),
+                if d.dot(&u.direction) < 0.0 { -d } else { d },
+            )),
             _ => None,
         };
         if line.is_none() {
@@ -62,7 +65,7 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
                 ev.bodies[k + 1].name,
                 m.circles.1,
                 if u.kind == JointKind::Prismatic {
-                    " (a prismatic joint shows no circles)"
+                    " (a slide shows circles only where a tube telescopes)"
                 } else {
                     ""
                 }

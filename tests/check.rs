@@ -96,3 +96,57 @@ fn a_urdf_without_visuals_cannot_be_checked() {
     assert_eq!(r.code, 3, "{}", r.stderr);
     assert!(r.stderr.contains("no visual geometry"), "{}", r.stderr);
 }
+
+/// Links of cylinder primitives stacked in line, joined by pitch joints: their end circles
+/// share the links' long axis as a bearing would share a joint's. That family is not the
+/// pitch joints' evidence, and no joint is said to disagree.
+#[test]
+fn in_line_links_are_not_taken_for_a_joint() {
+    let urdf = r#"<robot name="stack">
+  <link name="l0"><visual><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual></link>
+  <link name="l1"><visual><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual></link>
+  <link name="l2"><visual><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="l0"/><child link="l1"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let (_dir, path) = crate::harness::temp_file("stack.urdf", urdf);
+    let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    for j in v["joints"].as_array().unwrap() {
+        assert_eq!(j["verdict"], "no evidence", "{j}");
+    }
+    let axes = run(&["axes", path.to_str().unwrap(), "--from-meshes"]);
+    assert_eq!(axes.code, 0, "{}", axes.stderr);
+    assert!(!axes.stdout.contains("\"direction\": ["), "{}", axes.stdout);
+}
+
+/// A URDF given by a relative path from its own folder still finds `package://` meshes in
+/// the folders above it.
+#[test]
+fn package_paths_resolve_from_a_relative_urdf_path() {
+    let tmp = tempfile::tempdir().unwrap();
+    let pkg = tmp.path().join("arm_pkg");
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    let src = crate::harness::root().join("assets/check/mated_arm");
+    std::fs::create_dir_all(pkg.join("meshes")).unwrap();
+    for e in std::fs::read_dir(src.join("meshes")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, pkg.join("meshes").join(p.file_name().unwrap())).unwrap();
+    }
+    let text = std::fs::read_to_string(src.join("mated_arm.urdf"))
+        .unwrap()
+        .replace("filename=\"meshes/", "filename=\"package://arm_pkg/meshes/");
+    std::fs::write(pkg.join("urdf/arm.urdf"), text).unwrap();
+    let out = crate::harness::dhx()
+        .current_dir(pkg.join("urdf"))
+        .args(["check", "arm.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -403,3 +403,136 @@ fn external_buffers_are_kept_and_rebased() {
         );
     }
 }
+
+/// An annotated file read again is the same assembly (its `DH frames` are no part), and
+/// annotating it again replaces its frames; a `.gltf` with a data-URI buffer becomes a GLB
+/// whose binary chunk holds those bytes; `"extras": null` is carried.
+#[test]
+fn annotated_files_round_trip() {
+    let first = out_dir().join("again-1.glb");
+    let r = run(&[
+        "extract",
+        "assets/assemblies/puma560.glb",
+        "-f",
+        "json",
+        "--gltf-out",
+        first.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let again = run(&["extract", first.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(again.code, 0, "{}", again.stderr);
+    let a = dhx_formats::read_dh(&r.stdout).unwrap().table().unwrap();
+    let b = dhx_formats::read_dh(&again.stdout)
+        .unwrap()
+        .table()
+        .unwrap();
+    assert_eq!(a.rows.len(), b.rows.len());
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        assert!(
+            (x.d - y.d).abs() < 1e-9 && (x.a - y.a).abs() < 1e-9,
+            "{}",
+            x.name
+        );
+    }
+    let second = out_dir().join("again-2.glb");
+    check_frames(first.to_str().unwrap(), &[], &second);
+    let (doc, _, _) = gltf::import(&second).unwrap();
+    let scene = doc.default_scene().unwrap();
+    let frames = scene
+        .nodes()
+        .filter(|n| n.name() == Some("DH frames"))
+        .count();
+    assert_eq!(frames, 1, "the frames are replaced, not added");
+    // a data-URI buffer (our own .gltf output), written as GLB, with null extras on a node
+    let text_out = out_dir().join("datauri-src.gltf");
+    let r = run(&[
+        "extract",
+        "assets/assemblies/puma560.glb",
+        "--gltf-out",
+        text_out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&text_out).unwrap()).unwrap();
+    v["nodes"][0]["extras"] = serde_json::Value::Null;
+    std::fs::write(&text_out, serde_json::to_string(&v).unwrap()).unwrap();
+    let (orig, orig_buffers, _) = gltf::import(&text_out).unwrap();
+    let glb = out_dir().join("from-datauri.glb");
+    let (doc, buffers) = check_frames(text_out.to_str().unwrap(), &[], &glb);
+    for m in 0..orig.meshes().count() {
+        assert_eq!(
+            positions(&orig, &orig_buffers, m),
+            positions(&doc, &buffers, m)
+        );
+    }
+    assert!(
+        doc.buffers()
+            .all(|b| matches!(b.source(), gltf::buffer::Source::Bin)),
+        "every buffer is in the binary chunk"
+    );
+}
+
+/// A visual with a non-finite origin is skipped with a warning (never NaN in the file), and a
+/// mirroring scale keeps its faces outward (its winding turned with it).
+#[test]
+fn bad_and_mirrored_visuals() {
+    let tmp = tempfile::tempdir().unwrap();
+    let part = dhx_cad::Part {
+        name: "boss".into(),
+        meshes: vec![dhx_cad::fixture::cylinder(
+            Point3::new(0.0, 0.05, 0.0),
+            Point3::new(0.0, 0.05, 0.1),
+            0.03,
+            32,
+        )],
+    };
+    std::fs::write(
+        tmp.path().join("boss.stl"),
+        dhx_cad::fixture::to_stl(&part, 1.0),
+    )
+    .unwrap();
+    let urdf = r#"<robot name="m">
+  <link name="a"><visual><origin xyz="nan 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
+  <link name="b"><visual><geometry><mesh filename="boss.stl" scale="1 -1 1"/></geometry></visual></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let path = tmp.path().join("m.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    let out = out_dir().join("mirrored.glb");
+    let r = run(&[
+        "extract",
+        path.to_str().unwrap(),
+        "--gltf-out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("\"a\"") && r.stderr.contains("not finite"),
+        "{}",
+        r.stderr
+    );
+    let (doc, buffers, _) = gltf::import(&out).unwrap();
+    assert!(
+        doc.nodes().all(|n| n.name() != Some("a")),
+        "the bad visual is not shown"
+    );
+    let b = doc.nodes().find(|n| n.name() == Some("b")).unwrap();
+    let prim = b.mesh().unwrap().primitives().next().unwrap();
+    let reader = prim.reader(|x| Some(&buffers[x.index()].0[..]));
+    let pos: Vec<nalgebra::Vector3<f64>> = reader
+        .read_positions()
+        .unwrap()
+        .map(|p| nalgebra::Vector3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])))
+        .collect();
+    let idx: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+    let volume: f64 = idx
+        .chunks_exact(3)
+        .map(|t| pos[t[0] as usize].dot(&pos[t[1] as usize].cross(&pos[t[2] as usize])) / 6.0)
+        .sum();
+    let expected = std::f64::consts::PI * 0.03 * 0.03 * 0.1;
+    assert!(
+        (volume / expected - 1.0).abs() < 0.01,
+        "signed volume {volume:e}"
+    );
+    assert!(pos.iter().all(|p| p.y < 0.0), "mirrored into -y");
+}

@@ -35,8 +35,9 @@ pub enum CadError {
         /// What is wrong.
         why: String,
     },
-    /// The annotated glTF cannot be written from this input.
-    #[error("{file}: {why}")]
+    /// The annotated glTF cannot be written from this input (the message names the output
+    /// when the output is at fault; the caller names the input).
+    #[error("{why}")]
     Annotate {
         /// The file concerned (the input, or the output's name).
         file: String,

@@ -92,11 +92,19 @@ pub fn annotated_gltf(
     {
         Some("glb") => true,
         Some("gltf") => false,
-        _ => return Err(fail(out, "the output must be named .glb or .gltf".into())),
+        _ => {
+            return Err(fail(
+                out,
+                format!("{}: the output must be named .glb or .gltf", out.display()),
+            ));
+        }
     };
-    let (mut root, blob) = match source {
-        SceneSource::Gltf(path) => carried(path, out).map_err(|why| fail(path, why))?,
-        SceneSource::Parts(_) | SceneSource::Empty => (new_root(), Some(Vec::new())),
+    let (mut root, blob, original) = match source {
+        SceneSource::Gltf(path) => {
+            let (r, b, o) = carried(path, out).map_err(|why| fail(path, why))?;
+            (r, b, Some(o))
+        }
+        SceneSource::Parts(_) | SceneSource::Empty => (new_root(), Some(Vec::new()), None),
     };
     // where the new bytes go: after the binary chunk, or in a buffer of their own
     let (buffer, mut bin) = match blob {
@@ -147,9 +155,27 @@ pub fn annotated_gltf(
     }
     let frames = w.frames(annotation);
     let scene = w.scene();
+    // annotating an annotated file replaces its frames (the old nodes stay, unused)
+    let old: Vec<usize> = w.root.scenes[scene]
+        .nodes
+        .iter()
+        .filter(|n| {
+            w.root
+                .nodes
+                .get(n.value())
+                .is_some_and(|node| node.name.as_deref() == Some(FRAMES_NODE))
+        })
+        .map(|n| n.value())
+        .collect();
+    w.root.scenes[scene]
+        .nodes
+        .retain(|n| !old.contains(&n.value()));
     w.root.scenes[scene].nodes.push(frames);
     if !root.extensions_used.iter().any(|e| e == UNLIT) {
         root.extensions_used.push(UNLIT.into());
+    }
+    if binary && let SceneSource::Gltf(path) = source {
+        embed_data_uris(&mut root, &mut bin).map_err(|why| fail(path, why))?;
     }
     pad4(&mut bin);
     root.buffers[buffer].byte_length = USize64(bin.len() as u64);
@@ -161,7 +187,12 @@ pub fn annotated_gltf(
             base64::engine::general_purpose::STANDARD.encode(&bin)
         ));
     }
-    let json = json::serialize::to_vec(&root).map_err(|e| fail(out, e.to_string()))?;
+    // gltf-json holds node transforms and factors as f32: the file's own digits are put back
+    let mut value = serde_json::to_value(&root).map_err(|e| fail(out, e.to_string()))?;
+    if let Some(original) = &original {
+        restore_precision(original, &mut value);
+    }
+    let json = serde_json::to_vec(&value).map_err(|e| fail(out, e.to_string()))?;
     if !binary {
         return Ok(json);
     }
@@ -206,18 +237,7 @@ const BUFFER_FREE: &[&str] = &[
 
 /// Moves every buffer reference up by one, to make room for a new buffer 0.
 fn shift_buffers(root: &mut json::Root) -> Result<(), String> {
-    let unknown: Vec<&str> = root
-        .extensions_used
-        .iter()
-        .map(String::as_str)
-        .filter(|e| !BUFFER_FREE.contains(e))
-        .collect();
-    if !unknown.is_empty() {
-        return Err(format!(
-            "a .glb needs the annotation in buffer 0, and buffers cannot be renumbered safely under the extensions {} (write a .gltf instead)",
-            unknown.join(", ")
-        ));
-    }
+    shift_check(root)?;
     for v in &mut root.buffer_views {
         v.buffer = json::Index::new(v.buffer.value() as u32 + 1);
         if let Some(ext) = &mut v.extensions
@@ -247,7 +267,7 @@ fn pad4(b: &mut Vec<u8>) {
 
 /// The input's document and binary chunk, checked to carry through whole, with relative
 /// URIs rebased onto the output's folder.
-fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>), String> {
+fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>, Value), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("not a valid glTF file: {e}"))?;
     let original: Value = if bytes.starts_with(b"glTF") {
@@ -282,7 +302,150 @@ fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>), Str
             *uri = rebase(uri, from, to)?;
         }
     }
-    Ok((root, blob))
+    Ok((root, blob, original))
+}
+
+/// Puts back the original's numbers wherever the carried document holds them rounded (to
+/// f32): a number within 1e-6 of its original, relatively, is the original. Numbers dhx
+/// changed on purpose (lengths, indices) differ by far more.
+fn restore_precision(original: &Value, kept: &mut Value) {
+    match (original, kept) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, v) in a {
+                if let Some(w) = b.get_mut(k) {
+                    restore_precision(v, w);
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            for (v, w) in a.iter().zip(b.iter_mut()) {
+                restore_precision(v, w);
+            }
+        }
+        (Value::Number(a), w @ Value::Number(_)) => {
+            if let (Some(x), Some(y)) = (a.as_f64(), w.as_f64())
+                && x != y
+                && (x - y).abs() <= 1e-6 * x.abs().max(y.abs())
+            {
+                *w = Value::Number(a.clone());
+            }
+        }
+        _ => {}
+    }
+}
+
+/// For a GLB: buffers and images held as data URIs move into the binary chunk (a GLB may not
+/// carry data URIs), their bytes unchanged; the views that used them follow.
+fn embed_data_uris(root: &mut json::Root, bin: &mut Vec<u8>) -> Result<(), String> {
+    let decode = |uri: &str| -> Option<(String, Vec<u8>)> {
+        let rest = uri.strip_prefix("data:")?;
+        let (head, data) = rest.split_once(',')?;
+        let mime = head.strip_suffix(";base64")?;
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .ok()?;
+        Some((mime.to_string(), bytes))
+    };
+    // buffers (never buffer 0: the chunk itself)
+    let moving: Vec<usize> = (1..root.buffers.len())
+        .filter(|&j| {
+            root.buffers[j]
+                .uri
+                .as_deref()
+                .is_some_and(|u| u.starts_with("data:"))
+        })
+        .collect();
+    if !moving.is_empty() {
+        shift_check(root)?;
+    }
+    let mut base_of = std::collections::HashMap::new();
+    for &j in &moving {
+        let uri = root.buffers[j].uri.clone().unwrap_or_default();
+        let (_, bytes) =
+            decode(&uri).ok_or_else(|| format!("buffers[{j}]: a data URI that is not base64"))?;
+        // 16: every accessor's alignment holds at the new offset
+        bin.resize(bin.len().div_ceil(16) * 16, 0);
+        base_of.insert(j, bin.len() as u64);
+        bin.extend_from_slice(&bytes);
+    }
+    let new_index = |old: usize| -> usize {
+        if base_of.contains_key(&old) {
+            0
+        } else {
+            old - moving.iter().filter(|&&m| m < old).count()
+        }
+    };
+    for v in &mut root.buffer_views {
+        let old = v.buffer.value();
+        if let Some(base) = base_of.get(&old) {
+            v.byte_offset = Some(USize64(v.byte_offset.map_or(0, |o| o.0) + base));
+        }
+        v.buffer = json::Index::new(new_index(old) as u32);
+        if let Some(ext) = &mut v.extensions
+            && let Some(meshopt) = ext.others.get_mut("EXT_meshopt_compression")
+            && let Some(b) = meshopt.get("buffer").and_then(Value::as_u64)
+        {
+            let b = b as usize;
+            if let Some(base) = base_of.get(&b) {
+                let off = meshopt
+                    .get("byteOffset")
+                    .and_then(Value::as_u64)
+                    .unwrap_or(0);
+                meshopt["byteOffset"] = Value::from(off + base);
+            }
+            meshopt["buffer"] = Value::from(new_index(b) as u64);
+        }
+    }
+    for &j in moving.iter().rev() {
+        root.buffers.remove(j);
+    }
+    // images
+    for i in 0..root.images.len() {
+        let Some(uri) = root.images[i]
+            .uri
+            .clone()
+            .filter(|u| u.starts_with("data:"))
+        else {
+            continue;
+        };
+        let (mime, bytes) =
+            decode(&uri).ok_or_else(|| format!("images[{i}]: a data URI that is not base64"))?;
+        pad4(bin);
+        let offset = bin.len() as u64;
+        bin.extend_from_slice(&bytes);
+        let view = root.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64(bytes.len() as u64),
+            byte_offset: Some(USize64(offset)),
+            byte_stride: None,
+            name: None,
+            target: None,
+            extensions: None,
+            extras: None,
+        });
+        root.images[i].uri = None;
+        root.images[i].buffer_view = Some(view);
+        root.images[i].mime_type = Some(json::image::MimeType(mime));
+    }
+    Ok(())
+}
+
+/// Whether buffers may be renumbered: only under extensions known to index none but meshopt.
+fn shift_check(root: &json::Root) -> Result<(), String> {
+    let unknown: Vec<&str> = root
+        .extensions_used
+        .iter()
+        .map(String::as_str)
+        .filter(|e| !BUFFER_FREE.contains(e))
+        .collect();
+    if unknown.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "a .glb holds one binary chunk, and buffers cannot be renumbered safely under the extensions {} (write a .gltf instead)",
+            unknown.join(", ")
+        ))
+    }
 }
 
 /// Whether `value` is the glTF 2.0 default of property `key`, which a writer may leave out.
@@ -320,6 +483,7 @@ fn lost_properties(original: &Value, kept: &Value, at: &str, out: &mut Vec<Strin
     let empty = |v: &Value| match v {
         Value::Array(a) => a.is_empty(),
         Value::Object(o) => o.is_empty(),
+        Value::Null => true,
         _ => false,
     };
     match (original, kept) {

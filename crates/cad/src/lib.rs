@@ -61,7 +61,9 @@ pub use gltf_annotate::{Annotation, FRAMES_NODE, FrameMark, SceneSource, annotat
 pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
-pub use mesh_joints::{EvidenceConfig, Feature, MeshJoint, Side, mesh_joints};
+pub use mesh_joints::{
+    EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, mesh_joints, mesh_joints_near,
+};
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};
 pub use urdf_io::{read_urdf, write_urdf};

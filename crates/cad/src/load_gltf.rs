@@ -37,9 +37,42 @@ fn local(node: &gltf::Node) -> Matrix4<f64> {
 /// Appends the triangle meshes of `node` and its subtree, in world coordinates. `path` holds
 /// the nodes above: a node that is its own ancestor (the format forbids it, files do it) is an
 /// error, not an endless descent.
+/// A node's local transform from the file's own JSON numbers (f64: gltf-json keeps f32,
+/// which is millimetres off for a model placed kilometres from its origin), or `None` when
+/// the JSON does not hold it plainly.
+fn local_exact(json: &serde_json::Value, index: usize) -> Option<Matrix4<f64>> {
+    let node = json.get("nodes")?.get(index)?;
+    let nums = |key: &str, n: usize| -> Option<Option<Vec<f64>>> {
+        match node.get(key) {
+            None => Some(None),
+            Some(v) => {
+                let a: Vec<f64> = v
+                    .as_array()?
+                    .iter()
+                    .map(serde_json::Value::as_f64)
+                    .collect::<Option<_>>()?;
+                (a.len() == n).then_some(Some(a))
+            }
+        }
+    };
+    if let Some(m) = nums("matrix", 16)? {
+        return Some(Matrix4::from_column_slice(&m));
+    }
+    let t = nums("translation", 3)?.unwrap_or(vec![0.0; 3]);
+    let q = nums("rotation", 4)?.unwrap_or(vec![0.0, 0.0, 0.0, 1.0]);
+    let s = nums("scale", 3)?.unwrap_or(vec![1.0; 3]);
+    let rot = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]));
+    Some(
+        Translation3::new(t[0], t[1], t[2]).to_homogeneous()
+            * rot.to_homogeneous()
+            * Matrix4::new_nonuniform_scaling(&Vector3::new(s[0], s[1], s[2])),
+    )
+}
+
 fn collect(
     node: &gltf::Node,
     parent: &Matrix4<f64>,
+    exact: &[Option<Matrix4<f64>>],
     buffers: &[gltf::buffer::Data],
     out: &mut Vec<Mesh>,
     path: &mut Vec<usize>,
@@ -51,7 +84,12 @@ fn collect(
         ));
     }
     path.push(node.index());
-    let world = parent * local(node);
+    let world = parent
+        * exact
+            .get(node.index())
+            .copied()
+            .flatten()
+            .unwrap_or_else(|| local(node));
     if let Some(mesh) = node.mesh() {
         for prim in mesh.primitives() {
             if prim.mode() != gltf::mesh::Mode::Triangles {
@@ -87,7 +125,7 @@ fn collect(
         }
     }
     for child in node.children() {
-        collect(&child, &world, buffers, out, path)?;
+        collect(&child, &world, exact, buffers, out, path)?;
     }
     path.pop();
     Ok(())
@@ -112,6 +150,19 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
     let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
     let gltf =
         gltf::Gltf::from_slice(&bytes).map_err(|e| err(format!("not a valid glTF file: {e}")))?;
+    let json_bytes: Option<Vec<u8>> = if bytes.starts_with(b"glTF") {
+        gltf::binary::Glb::from_slice(&bytes)
+            .ok()
+            .map(|g| g.json.into_owned())
+    } else {
+        Some(bytes.clone())
+    };
+    let raw: serde_json::Value = json_bytes
+        .and_then(|b| serde_json::from_slice(&b).ok())
+        .unwrap_or_default();
+    let exact: Vec<Option<Matrix4<f64>>> = (0..gltf.document.nodes().len())
+        .map(|i| local_exact(&raw, i))
+        .collect();
     let required: Vec<&str> = gltf.document.extensions_required().collect();
     if !required.is_empty() {
         return Err(err(format!(
@@ -126,26 +177,31 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
         .default_scene()
         .or_else(|| gltf.document.scenes().next())
         .ok_or_else(|| err("the file has no scene".into()))?;
-    let roots: Vec<gltf::Node> = scene.nodes().collect();
+    // the DH frames dhx itself inserted (docs/gltf.md) are no part of the assembly
+    let roots: Vec<gltf::Node> = scene
+        .nodes()
+        .filter(|n| n.name() != Some(crate::gltf_annotate::FRAMES_NODE))
+        .collect();
     let identity = Matrix4::identity();
     if !as_parts {
         let mut meshes = Vec::new();
         for n in &roots {
-            collect(n, &identity, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
+            collect(n, &identity, &exact, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
         }
         return Ok(vec![Part { name, meshes }]);
     }
     // a single root without a mesh of its own groups the parts: descend into it
     let (parts_nodes, base): (Vec<gltf::Node>, Matrix4<f64>) = match roots.as_slice() {
-        [one] if one.mesh().is_none() && one.children().len() >= 2 => {
-            (one.children().collect(), local(one))
-        }
+        [one] if one.mesh().is_none() && one.children().len() >= 2 => (
+            one.children().collect(),
+            exact[one.index()].unwrap_or_else(|| local(one)),
+        ),
         _ => (roots.clone(), identity),
     };
     let mut parts = Vec::new();
     for n in &parts_nodes {
         let mut meshes = Vec::new();
-        collect(n, &base, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
+        collect(n, &base, &exact, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
         // cameras, lights and empty helper nodes are not parts
         if meshes.iter().any(|m| !m.triangles.is_empty()) {
             parts.push(Part {

@@ -29,6 +29,12 @@ pub struct EvidenceConfig {
     /// Families whose two parts' features are farther apart along the axis than this
     /// fraction of the median part size do not touch: they are not a joint. Default 0.25.
     pub max_gap: f64,
+    /// With an expected axis ([`mesh_joints_near`]): the largest angle (rad) of a family from
+    /// it. Default 0.1 (a drawing error, not another feature).
+    pub hint_angle: f64,
+    /// With an expected axis: the largest distance of a family's centre from its line, as a
+    /// fraction of the median part size. Default 0.1.
+    pub hint_distance: f64,
 }
 
 impl Default for EvidenceConfig {
@@ -40,9 +46,15 @@ impl Default for EvidenceConfig {
             equal_radius: 0.02,
             contact: 0.05,
             max_gap: 0.25,
+            hint_angle: 0.1,
+            hint_distance: 0.1,
         }
     }
 }
+
+/// An expected axis: a point of its line (none for a slide, whose line has no position) and
+/// its direction.
+pub type ExpectedAxis = (Option<Point3<f64>>, Vector3<f64>);
 
 /// Which side of a joint a feature is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,6 +116,8 @@ struct Family {
     score: f64,
     gap: f64,
     equal_pairs: usize,
+    /// A first estimate of its axis: the mean of its circles' centres and normals.
+    axis: (Point3<f64>, Vector3<f64>),
 }
 
 fn coaxial(a: &CircleEdge, b: &CircleEdge, angle: f64, distance: f64) -> bool {
@@ -186,7 +200,22 @@ fn families(
             };
             let support = side(&p, parent).min(side(&c, child));
             let bonus = if equal_pairs > 0 { 2.0 } else { 1.0 };
+            let members = p
+                .iter()
+                .map(|&i| &parent[i])
+                .chain(c.iter().map(|&j| &child[j]));
+            let (sum_c, sum_n, count) = members.fold(
+                (Vector3::zeros(), Vector3::zeros(), 0.0),
+                |(sc, sn, k), e| {
+                    (
+                        sc + e.center.coords,
+                        sn + e.normal * e.normal.dot(&n).signum(),
+                        k + 1.0,
+                    )
+                },
+            );
             Family {
+                axis: (Point3::from(sum_c / count), sum_n.normalize()),
                 score: support * bonus / (1.0 + gap / contact),
                 parent: p,
                 child: c,
@@ -208,6 +237,20 @@ fn median_size(parts: &[Part]) -> f64 {
 
 /// The axis of each joint between consecutive `parts` (base to tip), from their meshes.
 pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
+    mesh_joints_near(parts, cfg, &[])
+}
+
+/// [`mesh_joints`] where each joint may come with an expected axis (a URDF's): only feature
+/// families within [`EvidenceConfig::hint_angle`] of its direction and
+/// [`EvidenceConfig::hint_distance`] of its line (when it has a point; a slide's line has
+/// none) are its evidence. Two in-line links' end circles share the links' long axis as
+/// convincingly as a bearing shares a joint's; the expected axis tells them apart, and the
+/// axis itself still comes from the meshes alone.
+pub fn mesh_joints_near(
+    parts: &[Part],
+    cfg: &EvidenceConfig,
+    hints: &[Option<ExpectedAxis>],
+) -> Vec<MeshJoint> {
     let size = median_size(parts);
     let distance = cfg.relative * size;
     let contact = cfg.contact * size;
@@ -231,6 +274,15 @@ pub fn mesh_joints(parts: &[Part], cfg: &EvidenceConfig) -> Vec<MeshJoint> {
         .map(|k| {
             let mut f = families(&circles[k], &circles[k + 1], cfg, distance, contact);
             f.retain(|f| f.gap <= cfg.max_gap * size);
+            if let Some(Some((point, direction))) = hints.get(k) {
+                let d = direction.normalize();
+                f.retain(|f| {
+                    let (p, n) = f.axis;
+                    let near_line =
+                        point.is_none_or(|q| (p - q).cross(&d).norm() <= cfg.hint_distance * size);
+                    n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle && near_line
+                });
+            }
             f
         })
         .collect();

@@ -42,7 +42,15 @@ pub fn visual_parts_of(
     package_path: &[PathBuf],
     wanted: impl Fn(&str) -> bool,
 ) -> VisualScene {
+    // absolute, so that the folders above a URDF given by a relative path are searched too
     let dir = urdf.parent().unwrap_or(Path::new("."));
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    let dir = dir.as_path();
     let mut poses = model.home_poses(base);
     poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
@@ -99,13 +107,29 @@ pub fn visual_parts_of(
             }
         };
         let pose = link_pose * v.origin;
+        let finite_pose = pose.to_homogeneous().iter().all(|x| x.is_finite());
+        if !finite_pose || scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
+            out.notes.push(format!(
+                "link {:?}: a visual skipped: its {} not finite{}",
+                v.link,
+                if finite_pose { "scale is" } else { "origin is" },
+                if finite_pose { " and non-zero" } else { "" }
+            ));
+            continue;
+        }
+        // a mirroring scale turns the faces inside out unless their winding turns too
+        let mirrored = scale[0] * scale[1] * scale[2] < 0.0;
         let placed = meshes.into_iter().map(|m| Mesh {
             positions: m
                 .positions
                 .iter()
                 .map(|p| pose * Point3::new(p.x * scale[0], p.y * scale[1], p.z * scale[2]))
                 .collect(),
-            triangles: m.triangles,
+            triangles: if mirrored {
+                m.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect()
+            } else {
+                m.triangles
+            },
         });
         match by_link.iter_mut().find(|(l, _)| *l == v.link) {
             Some((_, list)) => list.extend(placed),
@@ -180,7 +204,7 @@ pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Ve
         .enumerate()
         .map(|(b, (links, meshes))| Part {
             name: if links.is_empty() {
-                format!("body {b} (no visuals)")
+                format!("body {b} (no visual geometry shown)")
             } else {
                 links.join("+")
             },
@@ -228,6 +252,8 @@ pub fn resolve_mesh(
     };
     if path.is_file() {
         Ok(path)
+    } else if path.exists() {
+        Err(format!("{} is not a file", path.display()))
     } else {
         Err(format!("{} does not exist", path.display()))
     }

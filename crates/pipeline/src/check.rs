@@ -5,6 +5,7 @@
 use crate::PipelineError;
 use crate::input::{SourceOptions, read_text};
 use dhx_cad::{Chain, EvidenceConfig, MeshJoint};
+use dhx_extract::JointKind;
 use nalgebra::{Point3, Vector3};
 use std::path::{Path, PathBuf};
 
@@ -157,7 +158,18 @@ pub fn mesh_evidence(
             ),
         });
     }
-    let joints = dhx_cad::mesh_joints(&bodies, &EvidenceConfig::default());
+    // the URDF's axes tell which coaxial family is each joint's (in-line links share their
+    // long axis as well as a bearing shares its joint's); the axes come from the meshes
+    let hints: Vec<_> = chain
+        .axes()
+        .axes
+        .iter()
+        .map(|a| {
+            let point = (a.kind == JointKind::Revolute).then_some(a.point).flatten();
+            Some((point, a.direction))
+        })
+        .collect();
+    let joints = dhx_cad::mesh_joints_near(&bodies, &EvidenceConfig::default(), &hints);
     Ok(MeshEvidence {
         chain,
         bodies,
@@ -193,25 +205,32 @@ pub fn check_urdf(
                 a.point.unwrap_or_else(Point3::origin),
                 a.direction.normalize(),
             );
+            // a slide's line has no position: only its direction is compared
+            let slide = a.kind == JointKind::Prismatic;
             let (angle, offset) = match (mesh.axis, mesh.contact) {
                 (Some((_, d)), Some(c)) => (
                     d.cross(&urdf.1).norm().atan2(d.dot(&urdf.1).abs()),
-                    (c - urdf.0).cross(&urdf.1).norm(),
+                    if slide {
+                        f64::NAN
+                    } else {
+                        (c - urdf.0).cross(&urdf.1).norm()
+                    },
                 ),
                 _ => (f64::NAN, f64::NAN),
             };
             // a fit is only as good as its features: a coarse or noisy circle of radius r
             // and residual s fixes the axis to about s and its direction to about s / r
-            let allowed_offset = tol.offset.max(5.0 * mesh.rms);
+            // (to no more than 4 times what was asked: beyond, the meshes cannot check it)
+            let allowed_offset = tol.offset.max(5.0 * mesh.rms).min(4.0 * tol.offset);
             let radius = mesh.features.iter().map(|f| f.radius).fold(0.0, f64::max);
             let allowed_angle = if radius > 0.0 {
-                tol.angle.max(5.0 * mesh.rms / radius)
+                tol.angle.max(5.0 * mesh.rms / radius).min(4.0 * tol.angle)
             } else {
                 tol.angle
             };
             let verdict = if mesh.axis.is_none() {
                 JointVerdict::NoEvidence
-            } else if angle <= allowed_angle && offset <= allowed_offset {
+            } else if angle <= allowed_angle && (slide || offset <= allowed_offset) {
                 JointVerdict::Agrees
             } else if mesh.confidence < AMBIGUOUS {
                 JointVerdict::Ambiguous
