@@ -22,6 +22,12 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     for n in &report.notes {
         eprintln!("dhx: warning: {n}");
     }
+    if report.checked() == 0 {
+        eprintln!(
+            "dhx: warning: {}: no joint has mesh evidence: nothing was checked",
+            report.file
+        );
+    }
     let text = match a.format {
         CheckFormatArg::Table => table(&report, &tol),
         CheckFormatArg::Json => {
@@ -62,6 +68,16 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
         s,
         "{:<24} {:<12} {:>10} {:>10} {:>6} {:>8} {:>9}  evidence",
         "joint", "verdict", "angle/mrad", "offset/mm", "conf", "gap/mm", "rms/µm"
+    );
+    let count = |v: JointVerdict| r.joints.iter().filter(|j| j.verdict == v).count();
+    let summary = format!(
+        "{} of {} joints checked against the meshes: {} agree, {} disagree, {} ambiguous; {} without evidence\n",
+        r.checked(),
+        r.joints.len(),
+        count(JointVerdict::Agrees),
+        count(JointVerdict::Disagrees),
+        count(JointVerdict::Ambiguous),
+        count(JointVerdict::NoEvidence)
     );
     for j in &r.joints {
         let m = &j.mesh;
@@ -112,5 +128,6 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
             evidence
         );
     }
+    s.push_str(&summary);
     s
 }

@@ -26,11 +26,14 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
         Ok(r) => r,
         // geometry the kinematics do not need (a <texture/> without a file, an odd mesh
         // element) should not cost the robot: retry without visuals and collisions
-        Err(first) => match without_geometry(text).map(|t| urdf_rs::read_from_string(&t)) {
-            Some(Ok(r)) => {
+        Err(first) => match without_textures(text)
+            .map(|t| urdf_rs::read_from_string(&t))
+            .filter(Result::is_ok)
+            .or_else(|| {
                 dropped = Some(format!("urdf-rs cannot read its geometry: {first}"));
-                r
-            }
+                without_geometry(text).map(|t| urdf_rs::read_from_string(&t))
+            }) {
+            Some(Ok(r)) => r,
             _ if text.contains("<xacro:") || unexpanded(text) => return Err(xacro()),
             _ => {
                 return Err(UrdfError::Parse {
@@ -188,15 +191,25 @@ pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
 /// `text` without its `<visual>`, `<collision>` and robot-level `<material>` elements (found
 /// by an XML parser, cut out by byte range), or `None` if it is not well-formed XML.
 fn without_geometry(text: &str) -> Option<String> {
+    without(text, |n| {
+        matches!(n.tag_name().name(), "visual" | "collision")
+            || (n.tag_name().name() == "material"
+                && n.parent().is_some_and(|p| p.tag_name().name() == "robot"))
+    })
+}
+
+/// `text` without its `<texture>` elements: what urdf-rs refuses most often in geometry
+/// (a texture without a file), and nothing the shapes need.
+fn without_textures(text: &str) -> Option<String> {
+    without(text, |n| n.tag_name().name() == "texture")
+}
+
+/// `text` without the elements `cut` picks.
+fn without(text: &str, cut: impl Fn(&roxmltree::Node) -> bool) -> Option<String> {
     let doc = roxmltree::Document::parse(text).ok()?;
     let mut cuts: Vec<std::ops::Range<usize>> = doc
         .descendants()
-        .filter(|n| {
-            n.is_element()
-                && (matches!(n.tag_name().name(), "visual" | "collision")
-                    || (n.tag_name().name() == "material"
-                        && n.parent().is_some_and(|p| p.tag_name().name() == "robot")))
-        })
+        .filter(|n| n.is_element() && cut(n))
         .map(|n| n.range())
         .collect();
     cuts.sort_by_key(|r| r.start);

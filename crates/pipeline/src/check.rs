@@ -98,6 +98,14 @@ pub struct CheckReport {
 }
 
 impl CheckReport {
+    /// How many joints had mesh evidence to be checked against.
+    pub fn checked(&self) -> usize {
+        self.joints
+            .iter()
+            .filter(|j| j.verdict != JointVerdict::NoEvidence)
+            .count()
+    }
+
     /// Whether any joint disagrees.
     pub fn disagrees(&self) -> bool {
         self.joints
@@ -270,6 +278,7 @@ pub fn check_json(r: &CheckReport) -> serde_json::Value {
         "base": r.chain.0,
         "tip": r.chain.1,
         "passed": !r.disagrees(),
+        "checked": r.checked(),
         "joints": r.joints.iter().map(|j| json!({
             "name": j.name,
             "verdict": j.verdict.as_str(),
