@@ -39,9 +39,7 @@ ARMS = [
         "wrist_2_joint": ("disagrees", 1.945e-3, "the wrist_1/wrist_2 meshes' bearing is 1.95 mm off the URDF axis (all 8 features agree within 0.1 mm)"),
         "wrist_3_joint": ("disagrees", 2.224e-3, "the wrist_2/wrist_3 meshes' bearing is 2.22 mm off the URDF axis"),
     }),
-    ("ur_description/urdf/ur5_robot.urdf", "tool0", {
-        "wrist_1_joint": ("no evidence", SMOOTH),
-    }),
+    ("ur_description/urdf/ur5_robot.urdf", "tool0", {}),
     ("ur_description/urdf/ur10_robot.urdf", "tool0", {
         "shoulder_pan_joint": ("no evidence", SMOOTH),
         "shoulder_lift_joint": ("no evidence", SMOOTH),
@@ -53,14 +51,8 @@ ARMS = [
         "panda_joint4": ("no evidence", SMOOTH),
         "panda_joint6": ("no evidence", SMOOTH),
     }),
-    ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", {
-        "j2s6s200_joint_2": ("no evidence", SMOOTH),
-        "j2s6s200_joint_5": ("no evidence", SMOOTH),
-        "j2s6s200_joint_6": ("no evidence", SMOOTH),
-    }),
-    ("xarm_description/urdf/xarm7.urdf", None, {
-        "joint5": ("no evidence", SMOOTH),
-    }),
+    ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", {}),
+    ("xarm_description/urdf/xarm7.urdf", None, {}),
     ("z1_description/urdf/z1.urdf", None, {
         "joint5": ("no evidence", SMOOTH),
         "jointGripper": ("no evidence", "the gripper's moving jaw has no circular edges"),

@@ -19,7 +19,9 @@ pub struct EvidenceConfig {
     /// Largest angle (rad) between coaxial circles' normals. Default 2e-3.
     pub angle: f64,
     /// Largest distance of a circle's centre from another's axis, as a fraction of the
-    /// median part size. Default 5e-4 (0.25 mm on a 0.5 m link).
+    /// median part size. Default 1e-3 (0.3 mm on a 0.3 m link): the mating features of two
+    /// real exports sit a few tenths of a millimetre apart (a UR5's forearm and wrist 1 bodies
+    /// 0.18 mm), well inside what a check of the joint tolerates.
     pub relative: f64,
     /// Radii within this fraction count as equal (a mating shaft and bore). Default 0.02.
     pub equal_radius: f64,
@@ -42,7 +44,7 @@ impl Default for EvidenceConfig {
         Self {
             edges: EdgeConfig::default(),
             angle: 2e-3,
-            relative: 5e-4,
+            relative: 1e-3,
             equal_radius: 0.02,
             contact: 0.05,
             max_gap: 0.25,
