@@ -36,10 +36,10 @@ pub struct CheckArgs {
     #[arg(long, value_name = "DIR")]
     pub package_path: Vec<PathBuf>,
     /// Largest angle between a URDF axis and the meshes' axis
-    #[arg(long, value_name = "RAD", default_value_t = 2e-3, value_parser = non_negative)]
+    #[arg(long, value_name = "RAD", default_value_t = 2e-3, value_parser = positive)]
     pub tol_angle: f64,
     /// Largest distance between them at the mating features (raised to 5x the fit residual)
-    #[arg(long, value_name = "M", default_value_t = 5e-4, value_parser = non_negative)]
+    #[arg(long, value_name = "M", default_value_t = 5e-4, value_parser = positive)]
     pub tol_offset: f64,
     /// Output format
     #[arg(long, short = 'f', value_enum, default_value = "table")]
@@ -279,6 +279,16 @@ fn non_negative(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("must be a finite number >= 0, got {s}"))
+    }
+}
+
+/// A finite number > 0 (a tolerance of zero flags rounding).
+fn positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number > 0, got {s}"))
     }
 }
 

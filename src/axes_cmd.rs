@@ -47,7 +47,7 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
     let urdf = ev.chain.axes();
     let mut found = Vec::new();
     let mut diagnostics = Vec::new();
-    for (k, (u, m)) in urdf.axes.iter().zip(&ev.joints).enumerate() {
+    for (k, ((u, m), free)) in urdf.axes.iter().zip(&ev.joints).zip(&ev.free).enumerate() {
         // a slide's line has no position of its own: its direction alone
         let line = match (m.axis, m.contact) {
             (Some((_, d)), Some(c)) => Some((
@@ -56,7 +56,22 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
             )),
             _ => None,
         };
-        if line.is_none() {
+        if line.is_none()
+            && let Some((p, d)) = free.axis
+        {
+            eprintln!(
+                "dhx: warning: joint {}: nothing near the URDF axis in the meshes of {} and {}, but they share a coaxial family through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} (a wrong URDF axis, or links in line?); its axis is written null",
+                u.name,
+                ev.bodies[k].name,
+                ev.bodies[k + 1].name,
+                p.x,
+                p.y,
+                p.z,
+                d.x,
+                d.y,
+                d.z
+            );
+        } else if line.is_none() {
             eprintln!(
                 "dhx: warning: joint {}: no evidence in the meshes of {} ({} circles) and {} ({} circles){}; its axis is written null",
                 u.name,

@@ -41,7 +41,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         let bad: Vec<&str> = report
             .joints
             .iter()
-            .filter(|j| j.verdict == JointVerdict::Disagrees)
+            .filter(|j| matches!(j.verdict, JointVerdict::Disagrees | JointVerdict::Conflicts))
             .map(|j| j.name.as_str())
             .collect();
         return Err(Failure::verification(anyhow!(
@@ -71,11 +71,11 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
     );
     let count = |v: JointVerdict| r.joints.iter().filter(|j| j.verdict == v).count();
     let summary = format!(
-        "{} of {} joints checked against the meshes: {} agree, {} disagree, {} ambiguous; {} without evidence\n",
+        "{} of {} joints checked against the meshes: {} agree, {} disagree (or conflict), {} ambiguous; {} without evidence\n",
         r.checked(),
         r.joints.len(),
         count(JointVerdict::Agrees),
-        count(JointVerdict::Disagrees),
+        count(JointVerdict::Disagrees) + count(JointVerdict::Conflicts),
         count(JointVerdict::Ambiguous),
         count(JointVerdict::NoEvidence)
     );
@@ -96,7 +96,12 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
                     .join(" ")
             };
             format!(
-                "{} [{}] ~ {} [{}] mm{}",
+                "{}{} [{}] ~ {} [{}] mm{}",
+                if j.verdict == JointVerdict::Conflicts {
+                    "nothing near the URDF axis; the bodies' only family lies elsewhere (a wrong axis, or links in line?): "
+                } else {
+                    ""
+                },
                 j.parent,
                 radii(dhx_cad::Side::Parent),
                 j.child,

@@ -98,10 +98,12 @@ fn a_urdf_without_visuals_cannot_be_checked() {
 }
 
 /// Links of cylinder primitives stacked in line, joined by pitch joints: their end circles
-/// share the links' long axis as a bearing would share a joint's. That family is not the
-/// pitch joints' evidence, and no joint is said to disagree.
+/// share the links' long axis as a bearing would share a joint's. The meshes cannot tell
+/// that from a URDF axis 90° off, so the joint is reported as a conflict (failing the check,
+/// with the reason), never as agreeing or as a measured disagreement; `--from-meshes`
+/// writes it null rather than take the links' axis for the joint's.
 #[test]
-fn in_line_links_are_not_taken_for_a_joint() {
+fn in_line_links_conflict_and_are_never_taken_for_the_joint() {
     let urdf = r#"<robot name="stack">
   <link name="l0"><visual><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual></link>
   <link name="l1"><visual><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual></link>
@@ -111,14 +113,42 @@ fn in_line_links_are_not_taken_for_a_joint() {
 </robot>"#;
     let (_dir, path) = crate::harness::temp_file("stack.urdf", urdf);
     let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.code, 4, "{}", r.stderr);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     for j in v["joints"].as_array().unwrap() {
-        assert_eq!(j["verdict"], "no evidence", "{j}");
+        let verdict = j["verdict"].as_str().unwrap();
+        assert!(verdict == "conflicts" || verdict == "no evidence", "{j}");
     }
     let axes = run(&["axes", path.to_str().unwrap(), "--from-meshes"]);
     assert_eq!(axes.code, 0, "{}", axes.stderr);
     assert!(!axes.stdout.contains("\"direction\": ["), "{}", axes.stdout);
+    assert!(axes.stderr.contains("links in line"), "{}", axes.stderr);
+}
+
+/// A URDF axis turned 90° off its bearing (the fixture's j3 along X) fails the check.
+#[test]
+fn an_axis_turned_off_its_bearing_fails() {
+    let text = std::fs::read_to_string(crate::harness::root().join(ARM)).unwrap();
+    let j3 = text
+        .lines()
+        .find(|l| l.contains("joint name=\"j3\""))
+        .unwrap();
+    let turned = text.replace(
+        j3,
+        &j3.replace("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"1 0 0\"/>"),
+    );
+    assert_ne!(turned, text);
+    let dir = crate::harness::root().join("assets/check/mated_arm");
+    // beside the original, so that its relative mesh paths resolve
+    let path = dir.join(format!(".turned-{}.urdf", std::process::id()));
+    std::fs::write(&path, turned).unwrap();
+    let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(r.code, 4, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let j = &v["joints"][2];
+    assert_eq!(j["verdict"], "conflicts", "{j}");
+    assert!((j["angle"].as_f64().unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
 }
 
 /// A URDF given by a relative path from its own folder still finds `package://` meshes in

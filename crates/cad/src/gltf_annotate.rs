@@ -22,6 +22,20 @@ use std::path::{Path, PathBuf};
 /// The name of the node that holds the DH frames.
 pub const FRAMES_NODE: &str = "DH frames";
 
+/// Whether a node is the `DH frames` node dhx inserted: its name, and `extras` whose
+/// `generator` is dhx (a user's own node of that name is left alone).
+pub fn is_frames_node(name: Option<&str>, extras: Option<&str>) -> bool {
+    name == Some(FRAMES_NODE)
+        && extras
+            .and_then(|e| serde_json::from_str::<Value>(e).ok())
+            .and_then(|v| {
+                v.get("generator")
+                    .and_then(Value::as_str)
+                    .map(|g| g.starts_with("dhx"))
+            })
+            .unwrap_or(false)
+}
+
 /// One frame to insert: its world pose at the home position, and what to attach.
 #[derive(Debug, Clone)]
 pub struct FrameMark {
@@ -160,10 +174,12 @@ pub fn annotated_gltf(
         .nodes
         .iter()
         .filter(|n| {
-            w.root
-                .nodes
-                .get(n.value())
-                .is_some_and(|node| node.name.as_deref() == Some(FRAMES_NODE))
+            w.root.nodes.get(n.value()).is_some_and(|node| {
+                is_frames_node(
+                    node.name.as_deref(),
+                    node.extras.as_deref().map(|r| r.get()),
+                )
+            })
         })
         .map(|n| n.value())
         .collect();

@@ -62,7 +62,8 @@ pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
 pub use mesh_joints::{
-    EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, mesh_joints, mesh_joints_near,
+    BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, body_features,
+    joints_from_features, mesh_joints, mesh_joints_near,
 };
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 pub use urdf_chain::{Chain, select_chain, tree_text};

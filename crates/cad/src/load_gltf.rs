@@ -115,11 +115,19 @@ fn collect(
                 Some(ix) => ix.into_u32().collect(),
                 None => (0..positions.len() as u32).collect(),
             };
+            // a mirroring transform turns faces inside out unless their winding turns too
+            let mirrored = world.fixed_view::<3, 3>(0, 0).determinant() < 0.0;
             out.push(Mesh {
                 positions,
                 triangles: indices
                     .chunks_exact(3)
-                    .map(|c| [c[0], c[1], c[2]])
+                    .map(|c| {
+                        if mirrored {
+                            [c[0], c[2], c[1]]
+                        } else {
+                            [c[0], c[1], c[2]]
+                        }
+                    })
                     .collect(),
             });
         }
@@ -180,7 +188,9 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
     // the DH frames dhx itself inserted (docs/gltf.md) are no part of the assembly
     let roots: Vec<gltf::Node> = scene
         .nodes()
-        .filter(|n| n.name() != Some(crate::gltf_annotate::FRAMES_NODE))
+        .filter(|n| {
+            !crate::gltf_annotate::is_frames_node(n.name(), n.extras().as_deref().map(|r| r.get()))
+        })
         .collect();
     let identity = Matrix4::identity();
     if !as_parts {

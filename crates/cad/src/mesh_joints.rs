@@ -253,11 +253,22 @@ pub fn mesh_joints_near(
     cfg: &EvidenceConfig,
     hints: &[Option<ExpectedAxis>],
 ) -> Vec<MeshJoint> {
+    joints_from_features(&body_features(parts, cfg), parts, cfg, hints)
+}
+
+/// The circle features of each part (edge loops and surface rings), found once for any
+/// number of joint searches.
+#[derive(Debug, Clone)]
+pub struct BodyFeatures {
+    circles: Vec<Vec<CircleEdge>>,
+    size: f64,
+}
+
+/// Finds every part's features (welded by position first, 1e-5 of the median part size).
+pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
     let size = median_size(parts);
-    let distance = cfg.relative * size;
-    let contact = cfg.contact * size;
     let weld = 1e-5 * size;
-    let circles: Vec<Vec<CircleEdge>> = parts
+    let circles = parts
         .par_iter()
         .map(|p| {
             p.meshes
@@ -270,6 +281,19 @@ pub fn mesh_joints_near(
                 .collect()
         })
         .collect();
+    BodyFeatures { circles, size }
+}
+
+/// [`mesh_joints_near`] on features already found.
+pub fn joints_from_features(
+    features: &BodyFeatures,
+    parts: &[Part],
+    cfg: &EvidenceConfig,
+    hints: &[Option<ExpectedAxis>],
+) -> Vec<MeshJoint> {
+    let (circles, size) = (&features.circles, features.size);
+    let distance = cfg.relative * size;
+    let contact = cfg.contact * size;
     let n = parts.len().saturating_sub(1);
     let mut candidates: Vec<Vec<Family>> = (0..n)
         .into_par_iter()

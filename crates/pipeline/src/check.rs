@@ -41,6 +41,10 @@ pub enum JointVerdict {
     Disagrees,
     /// The meshes show no coaxial features for this joint: nothing to check against.
     NoEvidence,
+    /// Nothing near the URDF axis, but the two bodies share a coaxial family elsewhere (more
+    /// than 0.1 rad or 0.1 of the body size away): either the URDF axis is grossly wrong, or
+    /// that family is not the joint (links in line). Fails the check.
+    Conflicts,
     /// The URDF axis is off the family taken, but a rival family has nearly as much support
     /// (confidence below 0.6): the meshes cannot say which is the joint.
     Ambiguous,
@@ -54,6 +58,7 @@ impl JointVerdict {
             JointVerdict::Disagrees => "disagrees",
             JointVerdict::NoEvidence => "no evidence",
             JointVerdict::Ambiguous => "ambiguous",
+            JointVerdict::Conflicts => "conflicts",
         }
     }
 }
@@ -106,11 +111,11 @@ impl CheckReport {
             .count()
     }
 
-    /// Whether any joint disagrees.
+    /// Whether any joint disagrees (or conflicts) with the meshes.
     pub fn disagrees(&self) -> bool {
         self.joints
             .iter()
-            .any(|j| j.verdict == JointVerdict::Disagrees)
+            .any(|j| matches!(j.verdict, JointVerdict::Disagrees | JointVerdict::Conflicts))
     }
 }
 
@@ -121,8 +126,11 @@ pub struct MeshEvidence {
     pub chain: Chain,
     /// Its rigid bodies (links joined by fixed joints), base to tip, at the home pose.
     pub bodies: Vec<dhx_cad::Part>,
-    /// Per movable joint, what the meshes show.
+    /// Per movable joint, what the meshes show near the URDF's axis.
     pub joints: Vec<MeshJoint>,
+    /// Per movable joint, what the meshes show wherever it is (no URDF axis to pick the
+    /// family): where this has an axis and `joints` has none, the meshes contradict the URDF.
+    pub free: Vec<MeshJoint>,
     /// Visuals skipped.
     pub notes: Vec<String>,
 }
@@ -177,11 +185,15 @@ pub fn mesh_evidence(
             Some((point, a.direction))
         })
         .collect();
-    let joints = dhx_cad::mesh_joints_near(&bodies, &EvidenceConfig::default(), &hints);
+    let cfg = EvidenceConfig::default();
+    let features = dhx_cad::body_features(&bodies, &cfg);
+    let joints = dhx_cad::joints_from_features(&features, &bodies, &cfg, &hints);
+    let free = dhx_cad::joints_from_features(&features, &bodies, &cfg, &[]);
     Ok(MeshEvidence {
         chain,
         bodies,
         joints,
+        free,
         notes: scene.notes,
     })
 }
@@ -200,15 +212,19 @@ pub fn check_urdf(
         chain,
         bodies,
         joints: meshes,
+        free,
         notes,
     } = mesh_evidence(path, options, package_path)?;
     let axes = chain.axes();
     let joints = axes
         .axes
         .iter()
-        .zip(meshes)
+        .zip(meshes.into_iter().zip(free))
         .enumerate()
-        .map(|(k, (a, mesh))| {
+        .map(|(k, (a, (near, elsewhere)))| {
+            // nothing near the URDF axis, but a family elsewhere: the meshes contradict it
+            let conflict = near.axis.is_none() && elsewhere.axis.is_some();
+            let mesh = if conflict { elsewhere } else { near };
             let urdf = (
                 a.point.unwrap_or_else(Point3::origin),
                 a.direction.normalize(),
@@ -238,6 +254,8 @@ pub fn check_urdf(
             };
             let verdict = if mesh.axis.is_none() {
                 JointVerdict::NoEvidence
+            } else if conflict {
+                JointVerdict::Conflicts
             } else if angle <= allowed_angle && (slide || offset <= allowed_offset) {
                 JointVerdict::Agrees
             } else if mesh.confidence < AMBIGUOUS {
