@@ -56,7 +56,23 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
             )),
             _ => None,
         };
-        if line.is_none()
+        if let (None, Some(s)) = (line, &m.split) {
+            eprintln!(
+                "dhx: warning: joint {}: the mating circles of {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) and {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) face each other but are {:.2} mm apart across the axis: the meshes do not mate, so no axis can be taken from them; it is written null",
+                u.name,
+                ev.bodies[k].name,
+                s.parent.radius * 1e3,
+                s.parent.center.x,
+                s.parent.center.y,
+                s.parent.center.z,
+                ev.bodies[k + 1].name,
+                s.child.radius * 1e3,
+                s.child.center.x,
+                s.child.center.y,
+                s.child.center.z,
+                s.offset * 1e3
+            );
+        } else if line.is_none()
             && let Some((p, d)) = free.axis
         {
             eprintln!(

@@ -41,7 +41,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         let bad: Vec<&str> = report
             .joints
             .iter()
-            .filter(|j| matches!(j.verdict, JointVerdict::Disagrees | JointVerdict::Conflicts))
+            .filter(|j| j.verdict.fails())
             .map(|j| j.name.as_str())
             .collect();
         return Err(Failure::verification(anyhow!(
@@ -71,17 +71,31 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
     );
     let count = |v: JointVerdict| r.joints.iter().filter(|j| j.verdict == v).count();
     let summary = format!(
-        "{} of {} joints checked against the meshes: {} agree, {} disagree (or conflict), {} ambiguous; {} without evidence\n",
+        "{} of {} joints checked against the meshes: {} agree, {} disagree (or conflict, or are misaligned), {} ambiguous; {} without evidence\n",
         r.checked(),
         r.joints.len(),
         count(JointVerdict::Agrees),
-        count(JointVerdict::Disagrees) + count(JointVerdict::Conflicts),
+        r.joints.iter().filter(|j| j.verdict.fails()).count(),
         count(JointVerdict::Ambiguous),
         count(JointVerdict::NoEvidence)
     );
     for j in &r.joints {
         let m = &j.mesh;
-        let evidence = if m.axis.is_none() {
+        let evidence = if let (None, Some(sp)) = (m.axis, &m.split) {
+            let (_, po) = dhx_pipeline::feature_offset(&j.urdf, &sp.parent);
+            let (_, co) = dhx_pipeline::feature_offset(&j.urdf, &sp.child);
+            format!(
+                "mating circles not coaxial: {} r{:.2} and {} r{:.2} mm face each other {:.2} mm apart across the axis ({:.2} mm along it); the URDF axis is {:.3} and {:.3} mm from them",
+                j.parent,
+                sp.parent.radius * 1e3,
+                j.child,
+                sp.child.radius * 1e3,
+                sp.offset * 1e3,
+                sp.gap * 1e3,
+                po * 1e3,
+                co * 1e3
+            )
+        } else if m.axis.is_none() {
             format!(
                 "no coaxial features on {} ({} circles) and {} ({} circles)",
                 j.parent, m.circles.0, j.child, m.circles.1

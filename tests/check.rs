@@ -180,3 +180,51 @@ fn package_paths_resolve_from_a_relative_urdf_path() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// A turntable on a drum of its own radius, drawn 1 mm off the joint's axis: the visuals do
+/// not mate where the URDF turns them. `dhx check` fails it as misaligned, with both circles'
+/// distances from the URDF axis; `--from-meshes` writes the axis null, saying why. Drawn on
+/// the axis, the same joint agrees.
+#[test]
+fn mating_circles_drawn_apart_fail_as_misaligned() {
+    let urdf = |shift: f64| {
+        format!(
+            r#"<robot name="turntable">
+  <link name="drum"><visual><origin xyz="0 0 0.05"/><geometry><cylinder radius="0.04" length="0.1"/></geometry></visual></link>
+  <link name="table"><visual><origin xyz="{shift} 0 0.05"/><geometry><cylinder radius="0.04" length="0.1"/></geometry></visual></link>
+  <joint name="turn" type="revolute"><parent link="drum"/><child link="table"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"#
+        )
+    };
+    let (_dir, path) = crate::harness::temp_file("apart.urdf", &urdf(1e-3));
+    let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 4, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let j = &v["joints"][0];
+    assert_eq!(j["verdict"], "misaligned", "{j}");
+    assert!(j["mesh_axis"].is_null(), "{j}");
+    let split = |k: &str| j["split"][k].as_f64().unwrap();
+    assert!((split("offset") - 1e-3).abs() < 1e-7, "{j}");
+    // the URDF axis is on the drum's circle, 1 mm off the table's
+    assert!((j["offset"].as_f64().unwrap() - 1e-3).abs() < 1e-7, "{j}");
+    let table = run(&["check", path.to_str().unwrap()]);
+    assert!(
+        table.stdout.contains("mating circles not coaxial") && table.stderr.contains("turn"),
+        "{}{}",
+        table.stdout,
+        table.stderr
+    );
+    let axes = run(&["axes", path.to_str().unwrap(), "--from-meshes"]);
+    assert_eq!(axes.code, 0, "{}", axes.stderr);
+    assert!(
+        axes.stdout.contains("\"direction\": null"),
+        "{}",
+        axes.stdout
+    );
+    assert!(axes.stderr.contains("do not mate"), "{}", axes.stderr);
+
+    let (_dir, path) = crate::harness::temp_file("on.urdf", &urdf(0.0));
+    let (code, v) = report(path.to_str().unwrap());
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["joints"][0]["verdict"], "agrees", "{v}");
+}

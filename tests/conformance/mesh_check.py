@@ -9,7 +9,10 @@ axis its two bodies' meshes show. The outcome of every joint is pinned here, wit
 - "no evidence": the two bodies share no coaxial circular edges (smooth-shaded housings
   whose only sharp edges are elsewhere, covers that hide the joint, a gripper's slide): the
   check says so and writes no axis, rather than guess one;
-- "disagrees": the meshes and the URDF really differ; the offset measured is pinned to 0.1 mm.
+- "disagrees": the meshes and the URDF really differ; the offset measured is pinned to 0.1 mm;
+- "misaligned": the two bodies' mating circles (equal radii, facing each other, touching) are
+  not coaxial, so the visuals do not mate where the URDF turns them; the URDF axis's offset
+  from the farther circle and the circles' distance from each other are pinned to 0.1 mm.
 
 Then the tool is put to its purpose: in a copy of a URDF, one joint's axis is moved 2 mm
 sideways (its origin shifted, the child link's geometry and the next joints' origins shifted
@@ -41,11 +44,11 @@ ARMS = [
     }),
     ("ur_description/urdf/ur5_robot.urdf", "tool0", {}),
     ("ur_description/urdf/ur10_robot.urdf", "tool0", {
-        "shoulder_pan_joint": ("no evidence", SMOOTH),
-        "shoulder_lift_joint": ("no evidence", SMOOTH),
+        "shoulder_pan_joint": ("no evidence", "the 2000-triangle base shows no circle of the shoulder's bearing"),
+        "shoulder_lift_joint": ("misaligned", 1.001e-3, 1.42e-3, "the shoulder's and upper arm's r75 bearing circles touch but are 1.42 mm apart across the axis"),
         "elbow_joint": ("disagrees", 1.252e-3, "the upper arm/forearm meshes' bearing is 1.25 mm off the URDF axis"),
-        "wrist_1_joint": ("no evidence", SMOOTH),
-        "wrist_3_joint": ("no evidence", SMOOTH),
+        "wrist_1_joint": ("misaligned", 1.000e-3, 1.04e-3, "the forearm's and wrist 1's r45 circles touch but are 1.04 mm apart"),
+        "wrist_3_joint": ("misaligned", 1.000e-3, 0.70e-3, "the wrist 2's and wrist 3's r45 circles touch but are 0.70 mm apart"),
     }),
     ("panda_description/urdf/panda.urdf", "panda_hand", {
         "panda_joint4": ("no evidence", SMOOTH),
@@ -170,7 +173,9 @@ def main() -> int:
                 failures.append(f"{rel} {name}: agrees but {j['angle']:.2e} rad, {j['offset']:.2e} m")
             elif verdict == "disagrees" and abs(j["offset"] - want[1]) > 1e-4:
                 failures.append(f"{rel} {name}: disagrees by {j['offset']:.4e} m, pinned at {want[1]:.4e}")
-            elif verdict == "no evidence" and (j["mesh_axis"] is not None or j["features"]):
+            elif verdict == "misaligned" and (abs(j["offset"] - want[1]) > 1e-4 or abs(j["split"]["offset"] - want[2]) > 1e-4):
+                failures.append(f"{rel} {name}: misaligned by {j['offset']:.4e} m (circles {j['split']['offset']:.4e} m apart), pinned at {want[1]:.4e} ({want[2]:.4e})")
+            elif verdict == "no evidence" and (j["mesh_axis"] is not None or j["features"] or j["split"]):
                 failures.append(f"{rel} {name}: no evidence, yet an axis or features are reported")
         missing = set(expected) - seen
         if missing:

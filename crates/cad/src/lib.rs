@@ -62,7 +62,7 @@ pub use load_gltf::load_gltf;
 pub use load_mesh::load_part;
 pub use mesh::{Mesh, Part};
 pub use mesh_joints::{
-    BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, body_features,
+    BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, Split, body_features,
     joints_from_features, mesh_joints, mesh_joints_near,
 };
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};

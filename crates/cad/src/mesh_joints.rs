@@ -84,6 +84,41 @@ pub struct Feature {
     pub coverage: f64,
     /// An edge loop, or a ring of a cylindrical surface patch.
     pub kind: FeatureKind,
+    /// The unit normal of its plane: the axis it shows.
+    pub normal: Vector3<f64>,
+}
+
+impl Feature {
+    fn of(c: &CircleEdge, side: Side, part: &str) -> Self {
+        Feature {
+            part: part.to_string(),
+            side,
+            center: c.center,
+            radius: c.radius,
+            rms: c.rms,
+            coverage: c.coverage,
+            kind: c.kind,
+            normal: c.normal,
+        }
+    }
+}
+
+/// Two equal circular edges, one on each part, facing each other where the joint is (parallel,
+/// touching along the axis, overlapping) but not coaxial: the parts' meshes do not mate. A
+/// shaft and its bore drawn a millimetre apart are no evidence of where the joint is (which
+/// of the two is right?), but they are a finding: reported, never hidden as "no evidence".
+#[derive(Debug, Clone, PartialEq)]
+pub struct Split {
+    /// The parent's circle.
+    pub parent: Feature,
+    /// The child's circle.
+    pub child: Feature,
+    /// Distance between the two circles' axes, at the child's circle (m).
+    pub offset: f64,
+    /// Angle between their normals (rad).
+    pub angle: f64,
+    /// Their distance along the axis (m).
+    pub gap: f64,
 }
 
 /// A joint's axis as the meshes show it, with its evidence.
@@ -108,6 +143,9 @@ pub struct MeshJoint {
     pub rivals: usize,
     /// Circles found on the parent and the child.
     pub circles: (usize, usize),
+    /// Without a family: the parts' mating circles, when they face each other but are not
+    /// coaxial (see [`Split`]).
+    pub split: Option<Split>,
 }
 
 /// A candidate family of one joint.
@@ -349,6 +387,13 @@ pub fn joints_from_features(
                     features: Vec::new(),
                     rivals: 0,
                     circles: (pc.len(), cc.len()),
+                    split: split_mate(
+                        (pc, cc),
+                        (&parts[k], &parts[k + 1]),
+                        cfg,
+                        size,
+                        hints.get(k).copied().flatten(),
+                    ),
                 };
             };
             let all: Vec<(&CircleEdge, Side, &str)> = f
@@ -400,21 +445,93 @@ pub fn joints_from_features(
                 equal_pairs: f.equal_pairs,
                 features: used
                     .iter()
-                    .map(|(c, side, part)| Feature {
-                        part: part.to_string(),
-                        side: *side,
-                        center: c.center,
-                        radius: c.radius,
-                        rms: c.rms,
-                        coverage: c.coverage,
-                        kind: c.kind,
-                    })
+                    .map(|(c, side, part)| Feature::of(c, *side, part))
                     .collect(),
                 rivals: rivals[k],
                 circles: (pc.len(), cc.len()),
+                split: None,
             }
         })
         .collect()
+}
+
+/// The largest misalignment of a split mate, as a fraction of the circles' radius: beyond,
+/// two equal circles do not overlap enough to be one shaft and its bore.
+const SPLIT_OVERLAP: f64 = 0.1;
+
+/// The smallest radius of a split mate's circles, as a fraction of the smaller part's size: a
+/// joint's bearing spans its link's cross-section; screw holes and fillets do not.
+const SPLIT_RADIUS: f64 = 0.1;
+
+/// The parts' mating circles when no coaxial family joins them ([`Split`]): whole (at least
+/// half) sharp-edged circles of equal radius on either side, parallel, touching along the
+/// axis and overlapping across it, farther apart than a family tolerates, and near the
+/// expected axis when there is one. A slide's axis has no line for them to be near: none.
+fn split_mate(
+    (pc, cc): (&[CircleEdge], &[CircleEdge]),
+    (parent, child): (&Part, &Part),
+    cfg: &EvidenceConfig,
+    size: f64,
+    hint: Option<ExpectedAxis>,
+) -> Option<Split> {
+    if matches!(hint, Some((None, _))) {
+        return None;
+    }
+    let min_radius = SPLIT_RADIUS * parent.size().min(child.size());
+    let near_hint = |c: &CircleEdge| match hint {
+        Some((Some(q), d)) => {
+            let d = d.normalize();
+            c.normal.cross(&d).norm().atan2(c.normal.dot(&d).abs()) <= cfg.hint_angle
+                && (c.center - q).cross(&d).norm() <= cfg.hint_distance * size
+        }
+        _ => true,
+    };
+    let usable = |c: &&CircleEdge| {
+        c.kind == FeatureKind::Edge
+            && c.coverage >= std::f64::consts::PI
+            && c.radius >= min_radius
+            && near_hint(c)
+    };
+    let mut best: Option<(f64, Split)> = None;
+    for a in pc.iter().filter(usable) {
+        for b in cc.iter().filter(usable) {
+            let r = a.radius.max(b.radius);
+            if (a.radius - b.radius).abs() > cfg.equal_radius * r {
+                continue;
+            }
+            let angle = a
+                .normal
+                .cross(&b.normal)
+                .norm()
+                .atan2(a.normal.dot(&b.normal).abs());
+            if angle > 5.0 * cfg.angle.max(3.0 * (a.rms / a.radius + b.rms / b.radius)) {
+                continue;
+            }
+            let v = b.center - a.center;
+            let gap = v.dot(&a.normal).abs();
+            let offset = v.cross(&a.normal).norm();
+            // coaxial pairs are a family's business (or were taken by a neighbour's)
+            let coaxial = offset <= (cfg.relative * size).max(3.0 * (a.rms + b.rms));
+            if coaxial || offset > SPLIT_OVERLAP * r || gap > cfg.contact * size {
+                continue;
+            }
+            // the largest circles, then the nearest
+            let rank = r / (1.0 + gap / (cfg.contact * size));
+            if best.as_ref().is_none_or(|(s, _)| rank > *s) {
+                best = Some((
+                    rank,
+                    Split {
+                        parent: Feature::of(a, Side::Parent, &parent.name),
+                        child: Feature::of(b, Side::Child, &child.name),
+                        offset,
+                        angle,
+                        gap,
+                    },
+                ));
+            }
+        }
+    }
+    best.map(|(_, s)| s)
 }
 
 /// One geometric fit of the axis to the edge points of a family's circles, each weighted by

@@ -164,3 +164,75 @@ fn part_folders_that_mate_by_other_radii_give_their_axes() {
         found.warnings
     );
 }
+
+/// Two parts whose equal bearing circles touch along the axis, the child's `shift` (m)
+/// across it: a base drum (r 40 mm) and a turret drum on top of it.
+fn drums(shift: f64) -> Vec<Part> {
+    use dhx_cad::fixture::cylinder;
+    let r = 0.04;
+    let base = cylinder(
+        Point3::new(0.0, 0.0, 0.0),
+        Point3::new(0.0, 0.0, 0.1),
+        r,
+        64,
+    );
+    let x = Vector3::x() * shift;
+    let top = cylinder(
+        Point3::new(0.0, 0.0, 0.1) + x,
+        Point3::new(0.0, 0.0, 0.2) + x,
+        r,
+        64,
+    );
+    vec![
+        Part {
+            name: "base".into(),
+            meshes: vec![base],
+        },
+        Part {
+            name: "turret".into(),
+            meshes: vec![top],
+        },
+    ]
+}
+
+/// A shaft and its bore drawn a millimetre apart are a finding, not "no evidence" and not an
+/// axis: the split is reported with its distance; closer than a family tolerates they are
+/// one family, and farther than a tenth of the radius they are no mate at all.
+#[test]
+fn mating_circles_that_miss_each_other_are_reported_as_a_split() {
+    let cfg = EvidenceConfig::default();
+    let z = Some((Some(Point3::new(0.0, 0.0, 0.1)), Vector3::z()));
+    let split = dhx_cad::mesh_joints_near(&drums(1e-3), &cfg, &[z]);
+    assert!(split[0].axis.is_none(), "{:?}", split[0].axis);
+    let s = split[0].split.as_ref().expect("a split");
+    assert!((s.offset - 1e-3).abs() < 1e-9, "offset {}", s.offset);
+    assert!(
+        s.gap < 1e-9 && s.angle < 1e-9,
+        "gap {} angle {}",
+        s.gap,
+        s.angle
+    );
+    assert!((s.parent.radius - 0.04).abs() < 1e-6 && (s.child.radius - 0.04).abs() < 1e-6);
+    assert_eq!(
+        (s.parent.part.as_str(), s.child.part.as_str()),
+        ("base", "turret")
+    );
+    // the child's circle is the shifted one
+    assert!((s.child.center.x - 1e-3).abs() < 1e-9 && s.parent.center.x.abs() < 1e-9);
+
+    // a few hundredths of a millimetre: one family, with an axis between them
+    let close = dhx_cad::mesh_joints_near(&drums(2e-5), &cfg, &[z]);
+    assert!(close[0].axis.is_some() && close[0].split.is_none());
+
+    // 10 mm on a 40 mm radius (more than a tenth of it): not one shaft and its bore
+    let apart = dhx_cad::mesh_joints_near(&drums(1e-2), &cfg, &[z]);
+    assert!(apart[0].axis.is_none() && apart[0].split.is_none());
+
+    // an expected axis 50 mm away (beyond 0.1 of the parts' size) is not this mate's
+    let far = Some((Some(Point3::new(0.05, 0.0, 0.1)), Vector3::z()));
+    let elsewhere = dhx_cad::mesh_joints_near(&drums(1e-3), &cfg, &[far]);
+    assert!(elsewhere[0].split.is_none());
+    // nor is a slide's direction, which has no line for the circles to be near
+    let slide = dhx_cad::mesh_joints_near(&drums(1e-3), &cfg, &[Some((None, Vector3::z()))]);
+    assert!(slide[0].split.is_none());
+}

@@ -48,10 +48,23 @@ pub enum JointVerdict {
     /// The URDF axis is off the family taken, but a rival family has nearly as much support
     /// (confidence below 0.6): the meshes cannot say which is the joint.
     Ambiguous,
+    /// The two bodies' mating circles face each other at the joint but are not coaxial
+    /// ([`dhx_cad::Split`]), and the URDF axis is off at least one of them: the visuals do not
+    /// mate where the URDF turns them. Fails the check.
+    Misaligned,
 }
 
 impl JointVerdict {
-    /// `"agrees"`, `"disagrees"`, `"no evidence"`.
+    /// Whether this verdict fails the check.
+    pub fn fails(self) -> bool {
+        matches!(
+            self,
+            JointVerdict::Disagrees | JointVerdict::Conflicts | JointVerdict::Misaligned
+        )
+    }
+
+    /// `"agrees"`, `"disagrees"`, `"no evidence"`, `"ambiguous"`, `"conflicts"`,
+    /// `"misaligned"`.
     pub fn as_str(self) -> &'static str {
         match self {
             JointVerdict::Agrees => "agrees",
@@ -59,6 +72,7 @@ impl JointVerdict {
             JointVerdict::NoEvidence => "no evidence",
             JointVerdict::Ambiguous => "ambiguous",
             JointVerdict::Conflicts => "conflicts",
+            JointVerdict::Misaligned => "misaligned",
         }
     }
 }
@@ -111,11 +125,9 @@ impl CheckReport {
             .count()
     }
 
-    /// Whether any joint disagrees (or conflicts) with the meshes.
+    /// Whether any joint disagrees with the meshes (or conflicts, or is misaligned).
     pub fn disagrees(&self) -> bool {
-        self.joints
-            .iter()
-            .any(|j| matches!(j.verdict, JointVerdict::Disagrees | JointVerdict::Conflicts))
+        self.joints.iter().any(|j| j.verdict.fails())
     }
 }
 
@@ -222,8 +234,10 @@ pub fn check_urdf(
         .zip(meshes.into_iter().zip(free))
         .enumerate()
         .map(|(k, (a, (near, elsewhere)))| {
-            // nothing near the URDF axis, but a family elsewhere: the meshes contradict it
-            let conflict = near.axis.is_none() && elsewhere.axis.is_some();
+            // nothing near the URDF axis, not even mating circles that miss each other, but
+            // a family elsewhere: the meshes contradict it
+            let split = near.axis.is_none() && near.split.is_some();
+            let conflict = near.axis.is_none() && !split && elsewhere.axis.is_some();
             let mesh = if conflict { elsewhere } else { near };
             let urdf = (
                 a.point.unwrap_or_else(Point3::origin),
@@ -231,28 +245,49 @@ pub fn check_urdf(
             );
             // a slide's line has no position: only its direction is compared
             let slide = a.kind == JointKind::Prismatic;
-            let (angle, offset) = match (mesh.axis, mesh.contact) {
-                (Some((_, d)), Some(c)) => (
-                    d.cross(&urdf.1).norm().atan2(d.dot(&urdf.1).abs()),
+            let (angle, offset) = match (mesh.axis, mesh.contact, &mesh.split) {
+                (Some((_, d)), Some(c), _) => (
+                    angle_between(&d, &urdf.1),
                     if slide {
                         f64::NAN
                     } else {
                         (c - urdf.0).cross(&urdf.1).norm()
                     },
                 ),
+                // mating circles that miss each other: the URDF axis against the farther
+                (None, _, Some(s)) => {
+                    let (pa, po) = feature_offset(&urdf, &s.parent);
+                    let (ca, co) = feature_offset(&urdf, &s.child);
+                    (pa.max(ca), po.max(co))
+                }
                 _ => (f64::NAN, f64::NAN),
             };
             // a fit is only as good as its features: a coarse or noisy circle of radius r
             // and residual s fixes the axis to about s and its direction to about s / r
             // (to no more than 4 times what was asked: beyond, the meshes cannot check it)
-            let allowed_offset = tol.offset.max(5.0 * mesh.rms).min(4.0 * tol.offset);
-            let radius = mesh.features.iter().map(|f| f.radius).fold(0.0, f64::max);
+            let (rms, radius) = match &mesh.split {
+                Some(s) if split => (
+                    s.parent.rms.max(s.child.rms),
+                    s.parent.radius.max(s.child.radius),
+                ),
+                _ => (
+                    mesh.rms,
+                    mesh.features.iter().map(|f| f.radius).fold(0.0, f64::max),
+                ),
+            };
+            let allowed_offset = tol.offset.max(5.0 * rms).min(4.0 * tol.offset);
             let allowed_angle = if radius > 0.0 {
-                tol.angle.max(5.0 * mesh.rms / radius).min(4.0 * tol.angle)
+                tol.angle.max(5.0 * rms / radius).min(4.0 * tol.angle)
             } else {
                 tol.angle
             };
-            let verdict = if mesh.axis.is_none() {
+            let verdict = if split {
+                if angle <= allowed_angle && offset <= allowed_offset {
+                    JointVerdict::Agrees
+                } else {
+                    JointVerdict::Misaligned
+                }
+            } else if mesh.axis.is_none() {
                 JointVerdict::NoEvidence
             } else if conflict {
                 JointVerdict::Conflicts
@@ -285,12 +320,38 @@ pub fn check_urdf(
     })
 }
 
+/// The angle between two lines' directions (rad, 0 to π/2: a line has no sense).
+fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.cross(b).norm().atan2(a.dot(b).abs())
+}
+
+/// A circular feature's axis against a line (point, unit direction): the angle between them
+/// and the distance of the feature's centre from the line.
+pub fn feature_offset(line: &(Point3<f64>, Vector3<f64>), f: &dhx_cad::Feature) -> (f64, f64) {
+    (
+        angle_between(&f.normal, &line.1),
+        (f.center - line.0).cross(&line.1).norm(),
+    )
+}
+
 /// The report as JSON (SI units; `docs/check.md`).
 pub fn check_json(r: &CheckReport) -> serde_json::Value {
     use serde_json::json;
     let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
     let p3 = |p: &Point3<f64>| json!([p.x, p.y, p.z]);
     let v3 = |v: &Vector3<f64>| json!([v.x, v.y, v.z]);
+    let feature = |f: &dhx_cad::Feature| {
+        json!({
+            "part": f.part,
+            "side": match f.side { dhx_cad::Side::Parent => "parent", dhx_cad::Side::Child => "child" },
+            "center": p3(&f.center),
+            "normal": v3(&f.normal),
+            "radius": f.radius,
+            "rms": f.rms,
+            "coverage": f.coverage,
+            "kind": match f.kind { dhx_cad::FeatureKind::Edge => "edge", dhx_cad::FeatureKind::Surface => "surface" },
+        })
+    };
     json!({
         "file": r.file,
         "base": r.chain.0,
@@ -315,15 +376,14 @@ pub fn check_json(r: &CheckReport) -> serde_json::Value {
             "equal_radius_pairs": j.mesh.equal_pairs,
             "rival_families": j.mesh.rivals,
             "circles": {"parent": j.mesh.circles.0, "child": j.mesh.circles.1},
-            "features": j.mesh.features.iter().map(|f| json!({
-                "part": f.part,
-                "side": match f.side { dhx_cad::Side::Parent => "parent", dhx_cad::Side::Child => "child" },
-                "center": p3(&f.center),
-                "radius": f.radius,
-                "rms": f.rms,
-                "coverage": f.coverage,
-                "kind": match f.kind { dhx_cad::FeatureKind::Edge => "edge", dhx_cad::FeatureKind::Surface => "surface" },
-            })).collect::<Vec<_>>(),
+            "features": j.mesh.features.iter().map(feature).collect::<Vec<_>>(),
+            "split": j.mesh.split.as_ref().map(|s| json!({
+                "parent": feature(&s.parent),
+                "child": feature(&s.child),
+                "offset": s.offset,
+                "angle": s.angle,
+                "gap": s.gap,
+            })),
         })).collect::<Vec<_>>(),
         "notes": r.notes,
     })

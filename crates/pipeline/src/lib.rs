@@ -15,7 +15,7 @@ mod input;
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
 pub use check::{
     CheckReport, CheckTolerance, JointCheck, JointVerdict, MeshEvidence, check_json, check_urdf,
-    mesh_evidence,
+    feature_offset, mesh_evidence,
 };
 pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
