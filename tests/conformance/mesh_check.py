@@ -65,7 +65,7 @@ ARMS = [
         "elbow_flex": ("no evidence", "the servo horns' circles are not shared by the two bodies"),
     }),
     ("baxter_description/urdf/baxter.urdf", "right_hand_link", {
-        "right_w2": ("no evidence", SMOOTH),
+        "right_w2": ("ambiguous", "8.3 mrad off, but its half arcs' 0.33 mm residual on r56 mm lets the fit tell no better than 30 mrad"),
     }),
     ("tiago_description/robots/tiago_no_hand.urdf", "wrist_ft_tool_link", {
         "torso_lift_joint": ("no evidence", "a prismatic lift shows no circles"),

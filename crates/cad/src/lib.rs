@@ -35,6 +35,7 @@ mod dh_urdf;
 mod error;
 pub mod fixture;
 mod gltf_annotate;
+mod load_collada;
 mod load_gltf;
 mod load_mesh;
 mod mesh;

@@ -1,5 +1,6 @@
-//! Reading part files: STL (stl_io), OBJ (tobj), glTF (gltf) and COLLADA (mesh-loader, which
-//! applies the file's `<unit meter>`). Lengths are scaled to metres here.
+//! Reading part files: STL (stl_io), OBJ (tobj), glTF (gltf) and COLLADA (dae-parser, its
+//! scene graph and `<unit meter>` applied in `load_collada`). Lengths are scaled to metres
+//! here.
 
 use crate::CadError;
 use crate::mesh::{Mesh, Part};
@@ -81,27 +82,7 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
                 triangles: m.triangles,
             })
             .collect(),
-        "dae" => {
-            // COLLADA's <unit> is applied by the reader; its up_axis is not (as in ROS tools)
-            let scene = mesh_loader::Loader::default()
-                .merge_meshes(false)
-                .load_collada(path)
-                .map_err(|e| read_err(format!("not a readable COLLADA file: {e}")))?;
-            scene
-                .meshes
-                .iter()
-                .map(|m| Mesh {
-                    positions: m
-                        .vertices
-                        .iter()
-                        .map(|v| {
-                            Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])) * scale
-                        })
-                        .collect(),
-                    triangles: m.faces.clone(),
-                })
-                .collect()
-        }
+        "dae" => crate::load_collada::load_collada(path, scale).map_err(read_err)?,
         other => {
             return Err(read_err(format!(
                 "cannot read .{other} parts (STL, OBJ, glTF, GLB and COLLADA are read)"
@@ -168,6 +149,76 @@ mod tests {
   </library_visual_scenes>
   <scene><instance_visual_scene url="#scene"/></scene>
 </COLLADA>"##;
+
+    /// A Blender-like file in inches: a node 3 mm-scale offset (0.1 in, which a reader that
+    /// drops "near identity" transforms loses), a mirroring node, and an `<instance_node>`
+    /// of a library node turned 90° about Z.
+    const NODES_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><created>2026-01-01T00:00:00Z</created><modified>2026-01-01T00:00:00Z</modified>
+    <unit name="inch" meter="0.0254"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="pos">
+        <float_array id="pos-array" count="9">0 0 0 1 0 0 0 2 0</float_array>
+        <technique_common><accessor source="#pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="verts"><input semantic="POSITION" source="#pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#verts" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_nodes>
+    <node id="turned"><rotate>0 0 1 90</rotate><instance_geometry url="#tri"/></node>
+  </library_nodes>
+  <library_visual_scenes>
+    <visual_scene id="scene">
+      <node id="shifted"><matrix>1 0 0 0.1 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url="#tri"/></node>
+      <node id="mirror"><scale>1 1 -1</scale><translate>0 0 1</translate><instance_geometry url="#tri"/></node>
+      <node id="ref"><translate>0 0 5</translate><instance_node url="#turned"/></node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>"##;
+
+    #[test]
+    fn collada_nodes_place_every_instance_in_metres() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("nodes.dae");
+        std::fs::write(&path, NODES_DAE).unwrap();
+        let part = load_part(&path, 1.0).unwrap();
+        assert_eq!(part.meshes.len(), 3);
+        let inch = 0.0254;
+        // dae-parser reads f32: the unit 0.0254 and cos 90° carry 1e-9 of a 0.1 m part
+        let near = |p: &Point3<f64>, q: [f64; 3]| (p - Point3::from(q)).norm() < 1e-8;
+        // the 0.1 in offset is kept, in metres
+        let a = &part.meshes[0].positions;
+        assert!(
+            near(&a[0], [0.1 * inch, 0.0, 0.0]) && near(&a[1], [1.1 * inch, 0.0, 0.0]),
+            "{a:?}"
+        );
+        // scale (1, 1, -1) after translate (0, 0, 1): z = -1 in; faces keep their outward side
+        let b = &part.meshes[1];
+        assert!(
+            near(&b.positions[0], [0.0, 0.0, -inch]),
+            "{:?}",
+            b.positions
+        );
+        let normal = |m: &crate::mesh::Mesh| {
+            let [i, j, k] = m.triangles[0].map(|v| m.positions[v as usize]);
+            (j - i).cross(&(k - i)).normalize()
+        };
+        assert!((normal(&part.meshes[0]).z - 1.0).abs() < 1e-9);
+        assert!(
+            (normal(b).z + 1.0).abs() < 1e-9,
+            "a mirrored face flips its normal with it"
+        );
+        // the library node, turned 90° about Z and lifted 5 in
+        let c = &part.meshes[2].positions;
+        assert!(near(&c[1], [0.0, inch, 5.0 * inch]), "{c:?}");
+        assert!(near(&c[2], [-2.0 * inch, 0.0, 5.0 * inch]), "{c:?}");
+    }
 
     #[test]
     fn collada_units_are_honoured() {

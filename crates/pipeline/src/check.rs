@@ -293,7 +293,9 @@ pub fn check_urdf(
                 JointVerdict::Conflicts
             } else if angle <= allowed_angle && (slide || offset <= allowed_offset) {
                 JointVerdict::Agrees
-            } else if mesh.confidence < AMBIGUOUS {
+            } else if mesh.confidence < AMBIGUOUS
+                || within_own_precision(angle, offset, slide, rms, radius)
+            {
                 JointVerdict::Ambiguous
             } else {
                 JointVerdict::Disagrees
@@ -318,6 +320,13 @@ pub fn check_urdf(
         joints,
         notes,
     })
+}
+
+/// Whether a deviation beyond the (capped) tolerance is still within what the fit itself can
+/// tell (5 times its residual, over the radius for the angle): a mesh that coarse can neither
+/// confirm nor refute the joint.
+fn within_own_precision(angle: f64, offset: f64, slide: bool, rms: f64, radius: f64) -> bool {
+    radius > 0.0 && angle <= 5.0 * rms / radius && (slide || offset <= 5.0 * rms)
 }
 
 /// The angle between two lines' directions (rad, 0 to π/2: a line has no sense).

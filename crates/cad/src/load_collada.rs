@@ -1,0 +1,322 @@
+//! COLLADA (`.dae`) parts: dae-parser reads the document; the scene graph is walked here, so
+//! that every instance of a geometry is placed by the whole chain of node transforms above it
+//! (`<matrix>`, `<translate>`, `<rotate>`, `<scale>`, through `<instance_node>` references
+//! too), in f64, and the file's `<unit meter>` scales positions and translations alike. A
+//! reader that drops a transform it deems "near identity" moves a link by millimetres: the
+//! Franka Panda's `link4.dae` carries a 3 mm node offset.
+
+use crate::mesh::Mesh;
+use dae_parser::{
+    Document, Geometry, GeometryElement, LocalMap, Node, Primitive, Semantic, Source,
+};
+use nalgebra::{Matrix4, Point3};
+use std::path::Path;
+
+/// Every element of a kind by its id; of elements sharing an id (exporters repeat ids such as
+/// `Camera_001`, which the schema forbids), the first, as other readers do. (dae-parser's own
+/// maps refuse such files, and its traversal trait is sealed: one expansion per kind.)
+macro_rules! first_by_id {
+    ($doc:expr, $ty:ty) => {{
+        let mut map: LocalMap<'_, $ty> = LocalMap::default();
+        $doc.for_each(|e: &$ty| {
+            if let Some(k) = e.id.as_deref() {
+                map.0.entry(k).or_insert(e);
+            }
+        });
+        map
+    }};
+}
+
+/// Deepest node nesting followed (an `<instance_node>` cycle would never end).
+const MAX_DEPTH: usize = 256;
+
+/// The meshes of a COLLADA file's visual scene, in metres times `scale`, each placed by its
+/// nodes; mirroring nodes keep their faces outward.
+///
+/// # Errors
+/// A description of what is wrong (unreadable XML, a reference to a missing element, an index
+/// out of range, a cycle of node references), for the caller to name the file.
+pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
+    // dae-parser holds files to the schema; many real exports break it in their metadata
+    // (MeshLab writes <up_axis> before <created>, old Blender exporters say version 1.4.0):
+    // those are read by mesh-loader, which places nodes itself (see `lenient`)
+    let Ok(doc) = Document::from_file(path) else {
+        return lenient(path, scale);
+    };
+    let unit = f64::from(doc.asset.unit.meter);
+    if !(unit.is_finite() && unit > 0.0) {
+        return Err(format!("<unit meter=\"{unit}\"> is not a positive length"));
+    }
+    let maps = Maps {
+        geometries: first_by_id!(doc, Geometry),
+        nodes: first_by_id!(doc, Node),
+        sources: first_by_id!(doc, Source),
+    };
+    let scene = doc
+        .get_visual_scene()
+        .ok_or("no <scene> with an <instance_visual_scene> that exists")?;
+    let mut meshes = Vec::new();
+    let root = Matrix4::new_scaling(unit * scale);
+    for node in &scene.nodes {
+        walk(node, &root, 0, &maps, &mut meshes)?;
+    }
+    Ok(meshes)
+}
+
+/// A COLLADA file the schema-bound reader refuses, read by mesh-loader: geometry and
+/// `<unit>` alike, but its placement of nodes is its own (it leaves out node transforms
+/// within 1 % of identity, and `<instance_node>`). MeshLab and old Blender exports, which it
+/// is here for, carry identity nodes.
+fn lenient(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
+    let scene = mesh_loader::Loader::default()
+        .merge_meshes(false)
+        .load_collada(path)
+        .map_err(|e| format!("not a readable COLLADA file: {e}"))?;
+    Ok(scene
+        .meshes
+        .iter()
+        .map(|m| Mesh {
+            positions: m
+                .vertices
+                .iter()
+                .map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])) * scale)
+                .collect(),
+            triangles: m.faces.clone(),
+        })
+        .collect())
+}
+
+struct Maps<'a> {
+    geometries: LocalMap<'a, Geometry>,
+    nodes: LocalMap<'a, Node>,
+    sources: LocalMap<'a, Source>,
+}
+
+fn walk(
+    node: &Node,
+    parent: &Matrix4<f64>,
+    depth: usize,
+    maps: &Maps<'_>,
+    out: &mut Vec<Mesh>,
+) -> Result<(), String> {
+    let name = || node.id.as_deref().or(node.name.as_deref()).unwrap_or("?");
+    if depth > MAX_DEPTH {
+        return Err(format!(
+            "node {} is nested deeper than {MAX_DEPTH} (a cycle of <instance_node>?)",
+            name()
+        ));
+    }
+    // COLLADA's transform elements post-multiply, in document order
+    let mut m = *parent;
+    for t in &node.transforms {
+        // dae-parser's nalgebra is its own version: element by element
+        let a = t.as_matrix();
+        m *= Matrix4::from_fn(|r, c| f64::from(a[(r, c)]));
+    }
+    if !m.iter().all(|v| v.is_finite()) {
+        return Err(format!("node {}: its transform is not finite", name()));
+    }
+    for g in &node.instance_geometry {
+        let geometry = maps.geometries.get(&g.url).ok_or_else(|| {
+            format!(
+                "node {}: <instance_geometry url=\"{}\"> names no geometry",
+                name(),
+                g.url
+            )
+        })?;
+        out.extend(geometry_meshes(geometry, &m, &maps.sources)?);
+    }
+    for n in &node.instance_node {
+        let child = maps.nodes.get(&n.url).ok_or_else(|| {
+            format!(
+                "node {}: <instance_node url=\"{}\"> names no node",
+                name(),
+                n.url
+            )
+        })?;
+        walk(child, &m, depth + 1, maps, out)?;
+    }
+    for child in &node.children {
+        walk(child, &m, depth + 1, maps, out)?;
+    }
+    Ok(())
+}
+
+/// One mesh per triangle-bearing primitive of a geometry, placed by `m`. Lines carry no
+/// surface and are left out.
+fn geometry_meshes(
+    g: &Geometry,
+    m: &Matrix4<f64>,
+    sources: &LocalMap<'_, Source>,
+) -> Result<Vec<Mesh>, String> {
+    let id = g.id.as_deref().unwrap_or("?");
+    let GeometryElement::Mesh(mesh) = &g.element else {
+        return Ok(Vec::new());
+    };
+    let bad = |why: String| format!("geometry {id}: {why}");
+    let vertices = mesh
+        .vertices
+        .as_ref()
+        .ok_or_else(|| bad("no <vertices>".into()))?;
+    let input = vertices
+        .inputs
+        .iter()
+        .find(|i| i.semantic == Semantic::Position)
+        .ok_or_else(|| bad("<vertices> has no POSITION input".into()))?;
+    let source = sources.get_raw(&input.source).ok_or_else(|| {
+        bad(format!(
+            "POSITION names {}, which is no <source>",
+            input.source
+        ))
+    })?;
+    let Some(dae_parser::ArrayElement::Float(array)) = &source.array else {
+        return Err(bad("its positions are not a <float_array>".into()));
+    };
+    let acc = &source.accessor;
+    let stride = acc.stride.max(3);
+    let values = &array.val;
+    let count = acc.count;
+    if acc.offset + count.saturating_sub(1) * stride + 3 > values.len() && count > 0 {
+        return Err(bad(format!(
+            "its accessor reads {count} positions of stride {stride} from {} numbers",
+            values.len()
+        )));
+    }
+    let positions: Vec<Point3<f64>> = (0..count)
+        .map(|i| {
+            let k = acc.offset + i * stride;
+            let p = Point3::new(
+                f64::from(values[k]),
+                f64::from(values[k + 1]),
+                f64::from(values[k + 2]),
+            );
+            m.transform_point(&p)
+        })
+        .collect();
+    // a mirroring placement turns faces inside out unless their winding is reversed
+    let mirrored = m.fixed_view::<3, 3>(0, 0).determinant() < 0.0;
+    let mut out = Vec::new();
+    for prim in &mesh.elements {
+        let (inputs, polygons): (&dae_parser::InputList, Vec<Vec<&[u32]>>) = match prim {
+            Primitive::Triangles(t) => (
+                &t.inputs,
+                t.data.prim.iter().map(|p| vec![&p[..]]).collect(),
+            ),
+            Primitive::PolyList(p) => (&p.inputs, vec![vec![&p.data.prim[..]]]),
+            Primitive::Polygons(p) => (
+                &p.inputs,
+                vec![p.data.0.iter().map(|h| &h.verts[..]).collect()],
+            ),
+            Primitive::TriFans(t) => (
+                &t.inputs,
+                vec![t.data.prim.iter().map(|p| &p[..]).collect()],
+            ),
+            Primitive::TriStrips(t) => (
+                &t.inputs,
+                vec![t.data.prim.iter().map(|p| &p[..]).collect()],
+            ),
+            Primitive::Lines(_) | Primitive::LineStrips(_) => continue,
+        };
+        let step = inputs.stride.max(1);
+        let offset = inputs
+            .iter()
+            .find(|i| i.input.semantic == Semantic::Vertex)
+            .ok_or_else(|| bad("a primitive has no VERTEX input".into()))?
+            .offset as usize;
+        // the position index of each vertex of an index list
+        let index = |list: &[u32]| -> Result<Vec<u32>, String> {
+            if !list.len().is_multiple_of(step) {
+                return Err(bad(format!(
+                    "an index list of {} is no multiple of its {step} inputs",
+                    list.len()
+                )));
+            }
+            list.chunks_exact(step)
+                .map(|c| {
+                    let i = c[offset.min(step - 1)];
+                    if (i as usize) < positions.len() {
+                        Ok(i)
+                    } else {
+                        Err(bad(format!(
+                            "a primitive refers to position {i} of {}",
+                            positions.len()
+                        )))
+                    }
+                })
+                .collect()
+        };
+        let mut triangles: Vec<[u32; 3]> = Vec::new();
+        match prim {
+            Primitive::Triangles(_) => {
+                for list in polygons.iter().flatten() {
+                    let ids = index(list)?;
+                    triangles.extend(ids.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+                }
+            }
+            Primitive::PolyList(p) => {
+                let ids = index(&p.data.prim)?;
+                let mut at = 0usize;
+                for &n in p.data.vcount.iter() {
+                    let n = n as usize;
+                    let Some(poly) = ids.get(at..at + n) else {
+                        return Err(bad("<vcount> counts more vertices than <p> has".into()));
+                    };
+                    fan(poly, &mut triangles);
+                    at += n;
+                }
+            }
+            Primitive::Polygons(_) | Primitive::TriFans(_) => {
+                for list in polygons.iter().flatten() {
+                    fan(&index(list)?, &mut triangles);
+                }
+            }
+            Primitive::TriStrips(_) => {
+                for list in polygons.iter().flatten() {
+                    let ids = index(list)?;
+                    for (k, w) in ids.windows(3).enumerate() {
+                        triangles.push(if k % 2 == 0 {
+                            [w[0], w[1], w[2]]
+                        } else {
+                            [w[1], w[0], w[2]]
+                        });
+                    }
+                }
+            }
+            Primitive::Lines(_) | Primitive::LineStrips(_) => {}
+        }
+        if mirrored {
+            for t in &mut triangles {
+                t.swap(1, 2);
+            }
+        }
+        if triangles.is_empty() {
+            continue;
+        }
+        // only the positions this primitive uses: a source may hold others (of lines, of
+        // another primitive), which are no surface of it
+        let mut remap = vec![u32::MAX; positions.len()];
+        let mut used = Vec::new();
+        for t in &mut triangles {
+            for i in t.iter_mut() {
+                let r = &mut remap[*i as usize];
+                if *r == u32::MAX {
+                    *r = used.len() as u32;
+                    used.push(positions[*i as usize]);
+                }
+                *i = *r;
+            }
+        }
+        out.push(Mesh {
+            positions: used,
+            triangles,
+        });
+    }
+    Ok(out)
+}
+
+/// A convex polygon's triangles, fanned from its first vertex.
+fn fan(poly: &[u32], out: &mut Vec<[u32; 3]>) {
+    for k in 1..poly.len().saturating_sub(1) {
+        out.push([poly[0], poly[k], poly[k + 1]]);
+    }
+}
