@@ -202,9 +202,11 @@ pub struct EngineArgs {
     /// The DH convention of the table.
     #[arg(long, value_enum, default_value = "standard")]
     pub convention: ConventionArg,
-    /// Axes closer than this to parallel (rad) are treated as parallel.
-    #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = non_negative)]
-    pub angular_tol: f64,
+    /// Axes closer than this to parallel (rad) are treated as parallel [default: 1e-9, or a
+    /// URDF's rounded right angles (1.5708 for pi/2) and CAD fits' precision where larger].
+    /// Given, it is used as it is for a URDF's rounded right angles.
+    #[arg(long, value_name = "RAD", value_parser = non_negative)]
+    pub angular_tol: Option<f64>,
     /// Distances below this fraction of the model size count as zero.
     #[arg(long, value_name = "FRACTION", default_value_t = 1e-9, value_parser = non_negative)]
     pub rel_tol: f64,

@@ -67,6 +67,7 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
     }
     let opts = BatchOptions {
         config: config(&a.engine),
+        written_angles: a.engine.angular_tol.is_some(),
         expect: a.expect.clone(),
         update_expect: a.update_expect,
         tolerances: Tolerances {

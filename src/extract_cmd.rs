@@ -27,12 +27,21 @@ pub fn config(a: &EngineArgs) -> Config {
             NearParallel::Warn
         },
         tolerance: ToleranceConfig {
-            angular: a.angular_tol,
+            angular: a.angular_tol.unwrap_or(ToleranceConfig::default().angular),
             relative: a.rel_tol,
             absolute: a.linear_tol,
             near_parallel: a.near_parallel.to_radians(),
         },
         verify_samples: a.samples.max(1),
+    }
+}
+
+/// How the input is read, from the arguments, with the engine's: an angular tolerance given
+/// is used as given, for a URDF's rounded right angles too.
+pub fn extract_source_options(s: &SourceArgs, e: &EngineArgs) -> SourceOptions {
+    SourceOptions {
+        written_angles: e.angular_tol.is_some(),
+        ..source_options(s)
     }
 }
 
@@ -44,6 +53,7 @@ pub fn source_options(s: &SourceArgs) -> SourceOptions {
         snap: s.snap.then_some((s.snap_angle, s.snap_length)),
         units: s.units.map(|u| u.metres()),
         prismatic: s.prismatic.clone(),
+        written_angles: false,
     }
 }
 
@@ -63,23 +73,26 @@ pub fn input_failure(e: PipelineError) -> Failure {
 
 pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     let cfg = config(&a.engine);
-    let (mut outcome, failure): (Outcome, Option<Failure>) =
-        match dhx_pipeline::extract_file(&a.input, &source_options(&a.source), &cfg) {
-            Ok(o) => (o, None),
-            Err(PipelineError::Verification {
+    let (mut outcome, failure): (Outcome, Option<Failure>) = match dhx_pipeline::extract_file(
+        &a.input,
+        &extract_source_options(&a.source, &a.engine),
+        &cfg,
+    ) {
+        Ok(o) => (o, None),
+        Err(PipelineError::Verification {
+            file,
+            summary,
+            outcome,
+        }) => {
+            let e = PipelineError::Verification {
                 file,
                 summary,
-                outcome,
-            }) => {
-                let e = PipelineError::Verification {
-                    file,
-                    summary,
-                    outcome: outcome.clone(),
-                };
-                (*outcome, Some(Failure::verification(anyhow!(e))))
-            }
-            Err(e) => return Err(input_failure(e)),
-        };
+                outcome: outcome.clone(),
+            };
+            (*outcome, Some(Failure::verification(anyhow!(e))))
+        }
+        Err(e) => return Err(input_failure(e)),
+    };
     if let Some(path) = &a.nominal {
         outcome.document.nominal =
             Some(dhx_pipeline::compare_nominal(path, &outcome.extraction).map_err(input_failure)?);

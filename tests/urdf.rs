@@ -39,7 +39,12 @@ fn chain(name: &str, tip: Option<&str>) -> dhx_cad::Chain {
 fn every_bundled_robot_verifies_against_its_urdf_in_both_conventions() {
     for &(name, tip) in ROBOTS {
         for convention in ["standard", "modified"] {
-            let doc = extract_json(name, tip, &["--convention", convention]);
+            // as written (rounded.urdf's right angles too): exactness is what this tests
+            let doc = extract_json(
+                name,
+                tip,
+                &["--convention", convention, "--angular-tol", "1e-9"],
+            );
             let v = doc.verification.clone().unwrap();
             assert!(v.passed, "{name} {convention}");
             assert_eq!(
@@ -122,6 +127,8 @@ fn the_written_urdf_moves_as_the_original() {
                 "urdf",
                 "--convention",
                 convention,
+                "--angular-tol",
+                "1e-9",
             ];
             if let Some(t) = tip {
                 args.extend(["--tip", t]);
@@ -162,11 +169,43 @@ fn an_ambiguous_tip_lists_the_candidates_and_chains_shows_the_tree() {
     assert!(doc.warnings.iter().any(|w| w.contains("mimics")));
 }
 
+/// `rounded.urdf` writes π/2 as 1.5708: its axes 2 and 3 are 3.7e-6 rad apart only by that
+/// rounding. By default they are parallel to the file's precision, and the table's kinematics
+/// equal the file's to what the rounding moves (checked against the URDF chain's own FK);
+/// an angular tolerance given takes the file as written (skew, the common normal 100 km
+/// away, warned); `--snap` makes the angles exact and reports the change.
 #[test]
-fn snap_rounds_the_source_and_reports_the_change() {
+fn rounded_right_angles_are_parallel_to_the_files_precision_and_snap_reports_the_change() {
     let plain = extract_json("rounded", None, &[]);
-    assert!(plain.warnings.iter().any(|w| w.contains("from parallel")));
-    assert_eq!(plain.joints[1].relation, "skew");
+    assert!(
+        plain
+            .warnings
+            .iter()
+            .any(|w| w.contains("right angles are rounded")),
+        "{:?}",
+        plain.warnings
+    );
+    assert_eq!(plain.joints[1].relation, "parallel");
+    assert!(
+        plain.joints.iter().all(|j| j.d.abs() < 1.0),
+        "no kilometre d"
+    );
+    let table = plain.table().unwrap();
+    let source = chain("rounded", None);
+    let mut worst = 0.0f64;
+    for q in joint_samples(3, 50, 11) {
+        let gap = (table.fk(&q).to_homogeneous() - source.fk(&q).to_homogeneous())
+            .abs()
+            .max();
+        worst = worst.max(gap);
+    }
+    // 3.7e-6 rad over the arm's 0.75 m reach, and not hidden as exact
+    assert!(worst > 1e-7 && worst < 1e-5, "FK differs by {worst:e}");
+    assert!(plain.verification.as_ref().is_some_and(|v| v.passed));
+
+    let exact = extract_json("rounded", None, &["--angular-tol", "1e-9"]);
+    assert!(exact.warnings.iter().any(|w| w.contains("from parallel")));
+    assert_eq!(exact.joints[1].relation, "skew");
     let snapped = extract_json("rounded", None, &["--snap"]);
     assert_eq!(snapped.joints[1].relation, "parallel");
     assert_eq!(snapped.joints[1].alpha, 0.0);

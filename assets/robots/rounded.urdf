@@ -1,8 +1,10 @@
 <?xml version="1.0"?>
 <!-- Rounding as real URDFs carry it: joint_2 is turned by rpy 1.5708 (not pi/2), joint_3's
      frame turns back by -1.5708 and gives its axis in base terms, so axes 2 and 3, parallel
-     by design, are 3.7e-6 rad apart. Without the snap option dhx warns (their common normal is about
-     100 km away); with it they are parallel and the rounding's effect is reported. -->
+     by design, are 3.7e-6 rad apart (their common normal is about 100 km away). By default dhx
+     takes them as parallel to the file's precision and says so; with an angular tolerance given
+     it takes the file as written and warns; with the snap option the angles are made exact and
+     the rounding's effect is reported. -->
 <robot name="rounded">
   <link name="base_link"/>
   <link name="link1"/>

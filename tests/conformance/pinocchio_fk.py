@@ -164,7 +164,10 @@ def run_dhx(dhx, path, base, tip, fmt, extra=()):
 
 def check(dhx, root, rel, base, tip, convention):
     path = REPO / rel[5:] if rel.startswith("repo:") else root / rel
-    doc = json.loads(run_dhx(dhx, path, base, tip, "json", ["--convention", convention]))
+    # rounded.urdf as written (its 1.5708s, exactly): by default dhx takes its axes 2 and 3
+    # as parallel to the file's precision, which tests/urdf.rs checks
+    exact = ["--angular-tol", "1e-9"] if rel.endswith("rounded.urdf") else []
+    doc = json.loads(run_dhx(dhx, path, base, tip, "json", ["--convention", convention, *exact]))
     model = pin.buildModelFromUrdf(str(path))
     data = model.createData()
     # the base is the URDF's root link unless given: Pinocchio's first body frame
@@ -179,7 +182,7 @@ def check(dhx, root, rel, base, tip, convention):
     for q in qs:
         p, r = errors(dh_fk(doc, q), pin_fk(model, data, names, base_link, tip_link, q))
         worst_p, worst_r = max(worst_p, p), max(worst_r, r)
-    code = run_dhx(dhx, path, base, tip, "python", ["--convention", convention])
+    code = run_dhx(dhx, path, base, tip, "python", ["--convention", convention, *exact])
     scope = {}
     exec(compile(code, f"{rel}.py", "exec"), scope)
     robot = scope["robot"]

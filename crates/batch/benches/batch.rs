@@ -38,6 +38,7 @@ fn bench(c: &mut Criterion) {
             angle: 1e-9,
         },
         jobs,
+        written_angles: false,
     };
     // write the expectations once
     let first = BatchOptions {

@@ -23,6 +23,8 @@ pub struct BatchOptions {
     pub tolerances: Tolerances,
     /// Worker threads (0: one per core).
     pub jobs: usize,
+    /// Take URDFs' rounded right angles as written (the user gave an angular tolerance).
+    pub written_angles: bool,
 }
 
 /// The result of one robot.
@@ -153,7 +155,10 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         });
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());
     // an expected table of a URDF names its chain: extract the same one
-    let mut options = SourceOptions::default();
+    let mut options = SourceOptions {
+        written_angles: opts.written_angles,
+        ..SourceOptions::default()
+    };
     if let Some(Ok(doc)) = &expected
         && let Some(chain) = &doc.chain
     {

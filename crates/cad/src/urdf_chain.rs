@@ -224,6 +224,36 @@ impl Chain {
             .collect()
     }
 
+    /// How far its right angles are from exact: URDFs spell π/2 as `1.5708` or π as
+    /// `3.141592653`, which parse to numbers 4e-6 and 6e-10 rad off. Of every joint origin,
+    /// the sum of how far its rpy angles are from the multiple of π/2 they are to the digits
+    /// written (within two units of the last digit of their shortest decimal form, which
+    /// f64 keeps, so that truncated and sloppy last digits count); the largest such sum, or
+    /// `None` when every right angle is exact to f64 (or there is none). Consecutive axes
+    /// can be that far from parallel by the writing alone. A number more than 1 mrad off
+    /// (`1.6`) is no rounded right angle, whatever its digits.
+    pub fn right_angle_rounding(&self) -> Option<f64> {
+        let mut worst: Option<f64> = None;
+        for j in &self.joints {
+            let mut sum = 0.0;
+            for v in j.rpy {
+                let k = (v / FRAC_PI_2).round();
+                let off = (v - k * FRAC_PI_2).abs();
+                // within a few ulps of the multiple: exact as far as f64 goes
+                if off > 4.0 * f64::EPSILON * v.abs().max(1.0)
+                    && off <= 2.0 * written_unit(v)
+                    && off <= MAX_ROUNDING
+                {
+                    sum += off;
+                }
+            }
+            if sum > 0.0 {
+                worst = Some(worst.map_or(sum, |w: f64| w.max(sum)));
+            }
+        }
+        worst
+    }
+
     /// A copy whose rounded numbers are made exact: rpy angles within `angle` (rad) of a
     /// multiple of π/2 become that multiple, axes within `angle` of a coordinate axis become
     /// it, and origin coordinates smaller than `length` (m) become zero. Returns the copy and
@@ -268,5 +298,79 @@ impl Chain {
             },
             count,
         )
+    }
+}
+
+/// The most a written right angle may be off to count as one (rad): `1.57` is 0.8 mrad off.
+const MAX_ROUNDING: f64 = 1e-3;
+
+/// A unit of the last decimal digit of `v` as written (its shortest round-trip decimal
+/// form): 1e-4 for `1.5708`, 1e-9 for `3.141592653`.
+fn written_unit(v: f64) -> f64 {
+    let text = format!("{:e}", v.abs());
+    // d.ddddde±x: the digits after the point, less the exponent
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let decimals = mantissa.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    10f64.powi(exponent - decimals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // the rounded constants URDFs carry are what this tests
+    #[allow(clippy::approx_constant)]
+    #[test]
+    fn written_right_angles_are_measured_by_how_far_they_are_off() {
+        assert_eq!(written_unit(1.5708), 1e-4);
+        assert!((written_unit(3.141592653) - 1e-9).abs() < 1e-24);
+        assert!((written_unit(-0.000123) - 1e-6).abs() < 1e-21);
+        let chain = |rpys: &[[f64; 3]]| Chain {
+            base: "b".into(),
+            tip: "t".into(),
+            joints: rpys
+                .iter()
+                .map(|&rpy| UrdfJoint {
+                    name: "j".into(),
+                    kind: crate::UrdfJointKind::Revolute,
+                    parent: "b".into(),
+                    child: "t".into(),
+                    xyz: [0.0; 3],
+                    rpy,
+                    axis: [0.0, 0.0, 1.0],
+                    limits: None,
+                    mimic: None,
+                    line: None,
+                })
+                .collect(),
+        };
+        // exact right angles and angles that are no right angle: nothing
+        assert_eq!(
+            chain(&[[FRAC_PI_2, 0.0, -std::f64::consts::PI]]).right_angle_rounding(),
+            None
+        );
+        assert_eq!(chain(&[[0.5, 1.2345, 0.0]]).right_angle_rounding(), None);
+        // 1.5708 twice in one origin: the offsets add
+        let off = 1.5708 - FRAC_PI_2;
+        let r = chain(&[[1.5708, 0.0, 1.5708], [1.5708, 0.0, 0.0]]).right_angle_rounding();
+        assert!((r.unwrap() - 2.0 * off).abs() < 1e-15, "{r:?}");
+        // a truncated pi counts; 1.571 is pi/2 to its 3 decimals
+        assert!(
+            chain(&[[3.141592653, 0.0, 0.0]])
+                .right_angle_rounding()
+                .is_some()
+        );
+        assert!(chain(&[[1.571, 0.0, 0.0]]).right_angle_rounding().is_some());
+        // 1.57 is 0.8 mrad off and counts; 1.6 (29 mrad off) means 1.6; 1.5709 (1.0e-4
+        // off) is within two units of its last digit, 1.5711 (3.0e-4) is not
+        assert!(chain(&[[1.57, 0.0, 0.0]]).right_angle_rounding().is_some());
+        assert_eq!(chain(&[[1.6, 0.0, 0.0]]).right_angle_rounding(), None);
+        assert!(
+            chain(&[[1.5709, 0.0, 0.0]])
+                .right_angle_rounding()
+                .is_some()
+        );
+        assert_eq!(chain(&[[1.5711, 0.0, 0.0]]).right_angle_rounding(), None);
     }
 }

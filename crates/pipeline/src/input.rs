@@ -22,6 +22,9 @@ pub struct SourceOptions {
     pub units: Option<f64>,
     /// Traces: the prismatic joints.
     pub prismatic: Vec<String>,
+    /// URDF: take rounded right angles (1.5708 for π/2) as written, without raising the
+    /// angular tolerance to their rounding (the user gave one).
+    pub written_angles: bool,
 }
 
 /// An input, read.
@@ -301,6 +304,17 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             } else {
                 model.name().to_string()
             };
+            // right angles written as 1.5708 leave axes 4e-6 rad off parallel, whose common
+            // normal lies kilometres away: the file cannot say they are not parallel
+            let rounding = chain.right_angle_rounding().filter(|_| !o.written_angles);
+            let precision = rounding.map(|off| {
+                // two origins' worth: the axes on either side of a link
+                let angular = (2.0 * off).min(RIGHT_ANGLE_CAP);
+                notes.push(format!(
+                    "the URDF's right angles are rounded (e.g. 1.5708 for π/2), up to {off:.1e} rad per origin: axes within {angular:.1e} rad of parallel are taken as parallel (--snap makes them exact)"
+                ));
+                (angular, 0.0)
+            });
             Ok(Loaded {
                 file,
                 robot,
@@ -310,11 +324,15 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 snap,
                 measurement: None,
                 diagnostics: Vec::new(),
-                precision: None,
+                precision,
             })
         }
     }
 }
+
+/// The most a URDF's written right angles raise the angular tolerance (rad): `1.57` is
+/// 0.8 mrad off π/2; beyond 2 mrad (as `--snap`'s default) a number is no rounded right angle.
+const RIGHT_ANGLE_CAP: f64 = 2e-3;
 
 /// Axes as a source found them, some possibly missing: what `dhx axes` writes.
 #[derive(Debug, Clone)]
