@@ -318,3 +318,72 @@ fn bad_urdfs_are_named_errors() {
         &["no revolute or prismatic joint"],
     );
 }
+
+/// What real URDFs carry beyond the format: a macro file named `.urdf` is refused as xacro
+/// (not read as a robot of one link); Drake's undeclared `drake:` prefix is declared and
+/// named, the robot read; a colour of five numbers costs the materials, not the geometry.
+#[test]
+fn real_world_urdf_quirks_are_read_or_refused_by_name() {
+    let macro_file = r#"<robot name="fr3" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:include filename="$(find franka_description)/robots/common/franka_robot.xacro"/>
+  <xacro:franka_robot arm_id="fr3"/>
+</robot>"#;
+    let (_d1, path) = temp_file("fr3.urdf", macro_file);
+    let r = run(&["extract", path.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("xacro") && r.stderr.contains("fr3.urdf"),
+        "{}",
+        r.stderr
+    );
+
+    let drake = urdf(&format!(
+        "{J1}\n<joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"0 1 0\"/>\n<limit drake:acceleration=\"2\" lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"
+    ));
+    let (_d2, path) = temp_file("drake.urdf", &drake);
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = read_dh(&r.stdout).unwrap();
+    assert_eq!(doc.joints.len(), 2);
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("\"drake:\"") && w.starts_with("line 7")),
+        "{:?}",
+        doc.warnings
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("box.stl"),
+        dhx_cad::fixture::to_stl(
+            &dhx_cad::Part {
+                name: "box".into(),
+                meshes: vec![dhx_cad::fixture::cylinder(
+                    nalgebra::Point3::new(0.0, 0.0, 0.0),
+                    nalgebra::Point3::new(0.0, 0.0, 0.1),
+                    0.04,
+                    48,
+                )],
+            },
+            1.0,
+        ),
+    )
+    .unwrap();
+    let colour = r#"<robot name="t"><material name="m"><color rgba="0.15 0.15 0.15 0 1"/></material>
+<link name="l0"><visual><geometry><mesh filename="box.stl"/></geometry></visual></link>
+<link name="l1"><visual><geometry><mesh filename="box.stl"/></geometry><material name="m"/></visual></link>
+<joint name="j" type="revolute"><parent link="l0"/><child link="l1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let path = dir.path().join("colour.urdf");
+    std::fs::write(&path, colour).unwrap();
+    let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("line 1: <color rgba=\"0.15 0.15 0.15 0 1\">"),
+        "{}",
+        r.stderr
+    );
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["joints"][0]["verdict"], "agrees", "{v}");
+}

@@ -20,15 +20,35 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
     if file.ends_with(".xacro") {
         return Err(xacro());
     }
+    // includes and macro definitions are gone from an expanded file; a file that still has
+    // them reads as a robot of one link, which is no robot of it
+    if text.contains("<xacro:include") || text.contains("<xacro:macro") {
+        return Err(xacro());
+    }
     let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
+    let (declared, mut notes) = declare_prefixes(text);
+    let text = declared.as_str();
     let mut dropped = None;
     let robot = match urdf_rs::read_from_string(text) {
         Ok(r) => r,
-        // geometry the kinematics do not need (a <texture/> without a file, an odd mesh
-        // element) should not cost the robot: retry without visuals and collisions
+        // what the shapes do not need (a <texture/> without a file, a colour of five
+        // numbers) should not cost the robot its geometry, nor geometry the kinematics: retry
+        // without textures, then without materials, then without visuals and collisions
         Err(first) => match without_textures(text)
             .map(|t| urdf_rs::read_from_string(&t))
             .filter(Result::is_ok)
+            .or_else(|| {
+                let r = without_materials(text)
+                    .map(|t| urdf_rs::read_from_string(&t))
+                    .filter(Result::is_ok);
+                if r.is_some() {
+                    let at = bad_colour(text).unwrap_or_default();
+                    notes.push(format!(
+                        "{at}its <material> elements are ignored: urdf-rs cannot read them ({first})"
+                    ));
+                }
+                r
+            })
             .or_else(|| {
                 dropped = Some(format!("urdf-rs cannot read its geometry: {first}"));
                 without_geometry(text).map(|t| urdf_rs::read_from_string(&t))
@@ -120,7 +140,9 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
             },
         })
         .collect();
-    Ok(UrdfModel::new(robot.name, links, joints, &link_lines)?.with_visuals(visuals, dropped))
+    Ok(UrdfModel::new(robot.name, links, joints, &link_lines)?
+        .with_visuals(visuals, dropped)
+        .with_notes(notes))
 }
 
 /// Writes a model as URDF text (links carry no geometry or inertia).
@@ -198,6 +220,80 @@ fn without_geometry(text: &str) -> Option<String> {
     })
 }
 
+/// `text` without its `<material>` elements (a link's colour, the robot's palette): nothing
+/// the shapes or the kinematics need.
+fn without_materials(text: &str) -> Option<String> {
+    without(text, |n| n.tag_name().name() == "material")
+}
+
+/// Where the first `<color rgba>` that is not four numbers is: `"line N: <color rgba=…> … "`.
+fn bad_colour(text: &str) -> Option<String> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    let n = doc.descendants().find(|n| {
+        n.tag_name().name() == "color"
+            && n.attribute("rgba").is_some_and(|v| {
+                let parts: Vec<&str> = v.split_whitespace().collect();
+                parts.len() != 4 || parts.iter().any(|p| p.parse::<f64>().is_err())
+            })
+    })?;
+    let pos = doc.text_pos_at(n.range().start);
+    Some(format!(
+        "line {}: <color rgba=\"{}\"> is not four numbers; ",
+        pos.row,
+        n.attribute("rgba").unwrap_or_default()
+    ))
+}
+
+/// Most undeclared prefixes declared before giving up.
+const MAX_PREFIXES: usize = 16;
+
+/// `text` with every namespace prefix it uses but does not declare (`drake:acceleration`
+/// in Drake's URDFs) declared on its root element, and a note for each, naming the prefix
+/// and the line it is first used on. URDF readers that resolve namespaces refuse such files;
+/// the prefix means nothing to URDF. Text that is not well-formed otherwise is left as it is,
+/// for the reader to report.
+fn declare_prefixes(text: &str) -> (String, Vec<String>) {
+    let mut out = text.to_string();
+    let mut notes = Vec::new();
+    for _ in 0..MAX_PREFIXES {
+        let Err(roxmltree::Error::UnknownNamespace(prefix, pos)) = roxmltree::Document::parse(&out)
+        else {
+            break;
+        };
+        // after the root element's name: `<robot` plus a space
+        let Some(root) = root_tag_end(&out) else {
+            break;
+        };
+        out.insert_str(
+            root,
+            &format!(" xmlns:{prefix}=\"urn:dhx:undeclared:{prefix}\""),
+        );
+        notes.push(format!(
+            "line {}: the XML namespace prefix \"{prefix}:\" is used without being declared; it was declared to read the file (URDF gives it no meaning)",
+            pos.row
+        ));
+    }
+    (out, notes)
+}
+
+/// The byte offset just after the root element's name.
+fn root_tag_end(text: &str) -> Option<usize> {
+    let mut at = 0;
+    loop {
+        let start = at + text[at..].find('<')?;
+        let rest = &text[start + 1..];
+        // skip the declaration, comments, doctypes and processing instructions
+        if rest.starts_with('?') || rest.starts_with('!') {
+            at = start + 1;
+            continue;
+        }
+        let name = rest
+            .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+            .unwrap_or(rest.len());
+        return Some(start + 1 + name);
+    }
+}
+
 /// `text` without its `<texture>` elements: what urdf-rs refuses most often in geometry
 /// (a texture without a file), and nothing the shapes need.
 fn without_textures(text: &str) -> Option<String> {
@@ -256,6 +352,21 @@ fn element_lines(text: &str, tag: &str) -> HashMap<String, usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn undeclared_prefixes_are_declared_and_named() {
+        let text = "<?xml version=\"1.0\"?>\n<!-- a -->\n<robot name=\"r\">\n<link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/>\n<limit drake:acceleration=\"1\"/></joint>\n<link name=\"b\"/>\n</robot>";
+        let (out, notes) = declare_prefixes(text);
+        assert!(roxmltree::Document::parse(&out).is_ok(), "{out}");
+        assert_eq!(notes.len(), 1);
+        assert!(
+            notes[0].contains("\"drake:\"") && notes[0].starts_with("line 6"),
+            "{notes:?}"
+        );
+        // declared prefixes and plain files are left alone
+        let plain = "<robot name=\"r\"><link name=\"a\"/></robot>";
+        assert_eq!(declare_prefixes(plain), (plain.to_string(), vec![]));
+    }
 
     #[test]
     fn element_lines_are_found() {

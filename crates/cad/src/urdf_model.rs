@@ -176,6 +176,7 @@ pub struct UrdfModel {
     visuals: Vec<UrdfVisual>,
     /// Why the visuals could not be read, when they could not.
     visuals_dropped: Option<String>,
+    reading_notes: Vec<String>,
 }
 
 impl UrdfModel {
@@ -258,6 +259,7 @@ impl UrdfModel {
             parent_joint,
             visuals: Vec::new(),
             visuals_dropped: None,
+            reading_notes: Vec::new(),
         };
         for link in &model.links {
             let mut at = link.as_str();
@@ -285,6 +287,18 @@ impl UrdfModel {
         self.visuals = visuals;
         self.visuals_dropped = dropped;
         self
+    }
+
+    /// The model with what reading it took (a namespace declared, materials ignored).
+    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Self {
+        self.reading_notes = notes;
+        self
+    }
+
+    /// What reading the file took beyond its text as written: undeclared namespace prefixes
+    /// declared, unreadable `<material>` elements ignored. Each names what and why.
+    pub fn reading_notes(&self) -> &[String] {
+        &self.reading_notes
     }
 
     /// Every `<visual>`, in file order.

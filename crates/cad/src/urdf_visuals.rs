@@ -54,6 +54,9 @@ pub fn visual_parts_of(
     let mut poses = model.home_poses(base);
     poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
+    for n in model.reading_notes() {
+        out.notes.push(format!("{}: {n}", urdf.display()));
+    }
     if let Some(why) = model.visuals_dropped() {
         out.notes
             .push(format!("{}: visuals not shown: {why}", urdf.display()));

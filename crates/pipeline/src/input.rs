@@ -272,7 +272,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
             let chain = dhx_cad::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
                 .map_err(urdf_err)?;
-            let mut notes = chain.mimic_notes();
+            let mut notes = model.reading_notes().to_vec();
+            notes.extend(chain.mimic_notes());
             let (chain, snap) = match o.snap {
                 Some((angle, length)) => {
                     let (snapped, changed) = chain.snapped(angle, length);
