@@ -37,6 +37,11 @@ pub struct EvidenceConfig {
     /// With an expected axis: the largest distance of a family's centre from its line, as a
     /// fraction of the median part size. Default 0.1.
     pub hint_distance: f64,
+    /// A family is a bearing only if each part's largest circle in it is at least this
+    /// fraction of the smaller part's size across. Default 0.03: a joint's bearing, shaft or
+    /// servo horn spans a good part of its link (a 5 mm horn on a 100 mm link is 0.05); the
+    /// 1–3 mm screw holes around it, which share their axes by chance, do not.
+    pub min_bearing: f64,
 }
 
 impl Default for EvidenceConfig {
@@ -50,6 +55,7 @@ impl Default for EvidenceConfig {
             max_gap: 0.25,
             hint_angle: 0.1,
             hint_distance: 0.1,
+            min_bearing: 0.03,
         }
     }
 }
@@ -338,6 +344,14 @@ pub fn joints_from_features(
         .map(|k| {
             let mut f = families(&circles[k], &circles[k + 1], cfg, distance, contact);
             f.retain(|f| f.gap <= cfg.max_gap * size);
+            let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
+            let largest = |ids: &[usize], cs: &[CircleEdge]| {
+                ids.iter().map(|&i| cs[i].radius).fold(0.0, f64::max)
+            };
+            f.retain(|f| {
+                largest(&f.parent, &circles[k]) >= bearing
+                    && largest(&f.child, &circles[k + 1]) >= bearing
+            });
             if let Some(Some((point, direction))) = hints.get(k) {
                 let d = direction.normalize();
                 f.retain(|f| {

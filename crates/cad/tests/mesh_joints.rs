@@ -236,3 +236,52 @@ fn mating_circles_that_miss_each_other_are_reported_as_a_split() {
     let slide = dhx_cad::mesh_joints_near(&drums(1e-3), &cfg, &[Some((None, Vector3::z()))]);
     assert!(slide[0].split.is_none());
 }
+
+/// Two links that share only a pin's axis: a screw hole's 2 mm circles on 0.2 m links are no
+/// bearing (they share their axis by chance as often as by design), a 10 mm shaft's are.
+#[test]
+fn screw_holes_are_no_bearing() {
+    use dhx_cad::fixture::cylinder;
+    let links = |r: f64| {
+        let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+        vec![
+            Part {
+                name: "upper".into(),
+                meshes: vec![
+                    cylinder(p(-0.1, 0.0, 0.0), p(0.1, 0.0, 0.0), 0.04, 64),
+                    cylinder(p(0.05, 0.0, 0.04), p(0.05, 0.0, 0.05), r, 32),
+                ],
+            },
+            Part {
+                name: "lower".into(),
+                meshes: vec![
+                    cylinder(p(0.05, 0.0, 0.05), p(0.05, 0.0, 0.06), r, 32),
+                    cylinder(p(-0.1, 0.3, 0.1), p(0.1, 0.3, 0.1), 0.04, 64),
+                ],
+            },
+        ]
+    };
+    let cfg = EvidenceConfig::default();
+    let hint = [Some((Some(Point3::new(0.05, 0.0, 0.05)), Vector3::z()))];
+    let screw = dhx_cad::mesh_joints_near(&links(0.002), &cfg, &hint);
+    assert!(screw[0].axis.is_none(), "a 2 mm hole taken for a bearing");
+    // it is the bearing size that refuses them: the holes are coaxial and touch
+    let any = EvidenceConfig {
+        min_bearing: 0.0,
+        ..cfg
+    };
+    assert!(
+        dhx_cad::mesh_joints_near(&links(0.002), &any, &hint)[0]
+            .axis
+            .is_some()
+    );
+    let shaft = dhx_cad::mesh_joints_near(&links(0.01), &cfg, &hint);
+    let (p, d) = shaft[0].axis.expect("a 10 mm shaft is a bearing");
+    assert!(d.cross(&Vector3::z()).norm() < 1e-9);
+    assert!(
+        (p - Point3::new(0.05, 0.0, 0.05))
+            .cross(&Vector3::z())
+            .norm()
+            < 1e-9
+    );
+}
