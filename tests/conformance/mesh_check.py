@@ -10,6 +10,8 @@ axis its two bodies' meshes show. The outcome of every joint is pinned here, wit
   whose only sharp edges are elsewhere, covers that hide the joint, a gripper's slide): the
   check says so and writes no axis, rather than guess one;
 - "disagrees": the meshes and the URDF really differ; the offset measured is pinned to 0.1 mm;
+- "ambiguous": the evidence cannot decide: a rival family nearly as strong, a deviation
+  within the fit's own precision, or smooth housing surfaces alone that are off the axis;
 - "misaligned": the two bodies' mating circles (equal radii, facing each other, touching) are
   not coaxial, so the visuals do not mate where the URDF turns them; the URDF axis's offset
   from the farther circle and the circles' distance from each other are pinned to 0.1 mm.
@@ -44,7 +46,6 @@ ARMS = [
     }),
     ("ur_description/urdf/ur5_robot.urdf", "tool0", {}),
     ("ur_description/urdf/ur10_robot.urdf", "tool0", {
-        "shoulder_pan_joint": ("no evidence", "the 2000-triangle base shows no circle of the shoulder's bearing"),
         "shoulder_lift_joint": ("misaligned", 1.001e-3, 1.42e-3, "the shoulder's and upper arm's r75 bearing circles touch but are 1.42 mm apart across the axis"),
         "elbow_joint": ("disagrees", 1.252e-3, "the upper arm/forearm meshes' bearing is 1.25 mm off the URDF axis"),
         "wrist_1_joint": ("misaligned", 1.000e-3, 1.04e-3, "the forearm's and wrist 1's r45 circles touch but are 1.04 mm apart"),
@@ -52,16 +53,13 @@ ARMS = [
     }),
     ("panda_description/urdf/panda.urdf", "panda_hand", {
         "panda_joint4": ("no evidence", SMOOTH),
-        "panda_joint6": ("no evidence", SMOOTH),
     }),
     ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector", {}),
     ("xarm_description/urdf/xarm7.urdf", None, {}),
     ("z1_description/urdf/z1.urdf", None, {
-        "joint5": ("no evidence", SMOOTH),
-        "jointGripper": ("no evidence", "the gripper's moving jaw has no circular edges"),
+        "joint5": ("ambiguous", "housing surfaces only, both bodies' tilted 17 mrad off the URDF axis: a shell need not be coaxial with its joint"),
     }),
     ("so_arm_description/urdf/so100.urdf", None, {
-        "shoulder_lift": ("no evidence", "the servo horns' circles are not shared by the two bodies"),
         "elbow_flex": ("no evidence", "the servo horns' circles are not shared by the two bodies"),
     }),
     ("baxter_description/urdf/baxter.urdf", "right_hand_link", {
@@ -69,8 +67,17 @@ ARMS = [
     }),
     ("tiago_description/robots/tiago_no_hand.urdf", "wrist_ft_tool_link", {
         "torso_lift_joint": ("no evidence", "a prismatic lift shows no circles"),
-        **{f"arm_{k}_joint": ("no evidence", SMOOTH) for k in (1, 2, 3, 4, 6)},
+        **{f"arm_{k}_joint": ("no evidence", SMOOTH) for k in (1, 3, 6)},
+        "arm_4_joint": ("ambiguous", "housing surfaces only, 2.1 mrad off: they cannot refute the axis"),
     }),
+]
+
+# URDF copies with one joint moved 2 mm off meshes that show it by smooth housings alone:
+# (file, tip, joint); the housings can neither confirm nor refute it, so the joint must be
+# reported ambiguous at the offset moved, never agree
+SHIFTED_HOUSINGS = [
+    ("panda_description/urdf/panda.urdf", "panda_hand", "panda_joint6"),
+    ("ur_description/urdf/ur10_robot.urdf", "tool0", "shoulder_pan_joint"),
 ]
 
 # URDF copies with one joint moved 2 mm off the meshes: (file, tip, joint)
@@ -153,6 +160,17 @@ def shifted_copy(src: pathlib.Path, joint: str, dest: pathlib.Path, amount=2e-3)
     tree.write(dest)
 
 
+def check_shifted(dhx: str, src: pathlib.Path, tip, joint: str):
+    """`dhx check` of a copy of `src` with `joint` moved 2 mm, written beside the original (so
+    that its package:// meshes resolve the same way) and removed after."""
+    dest = src.parent / f".dhx-shifted-{joint}-{src.name}"
+    try:
+        shifted_copy(src, joint, dest)
+        return check(dhx, dest, tip)
+    finally:
+        dest.unlink(missing_ok=True)
+
+
 def main() -> int:
     dhx = sys.argv[1]
     robots = robots_dir()
@@ -187,13 +205,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for rel, tip, joint in SHIFTED:
             src = robots / rel
-            # beside the original, so that its package:// meshes resolve the same way
-            dest = src.parent / f".dhx-shifted-{joint}-{src.name}"
-            try:
-                shifted_copy(src, joint, dest)
-                report = check(dhx, dest, tip)
-            finally:
-                dest.unlink(missing_ok=True)
+            report = check_shifted(dhx, src, tip, joint)
             cases += 1
             flagged = [j["name"] for j in report["joints"] if j["verdict"] == "disagrees"]
             original = [j["name"] for j in check(dhx, src, tip)["joints"] if j["verdict"] == "disagrees"]
@@ -202,13 +214,21 @@ def main() -> int:
             moved = next(j for j in report["joints"] if j["name"] == joint)
             print(f"  {rel} with {joint} moved 2 mm: flagged {flagged} (offset {moved['offset'] * 1e3:.3f} mm)")
 
+        for rel, tip, joint in SHIFTED_HOUSINGS:
+            report = check_shifted(dhx, robots / rel, tip, joint)
+            cases += 1
+            moved = next(j for j in report["joints"] if j["name"] == joint)
+            if moved["verdict"] != "ambiguous" or abs(moved["offset"] - 2e-3) > 1e-4:
+                failures.append(f"shifted {joint} in {rel} (housings only): {moved['verdict']} at {moved['offset']}")
+            print(f"  {rel} with {joint} moved 2 mm (housings only): {moved['verdict']} (offset {moved['offset'] * 1e3:.3f} mm)")
+
         # null axes for the joints without evidence, refused by name
         axes = pathlib.Path(tmp) / "panda.axes.json"
         run = subprocess.run([dhx, "axes", str(robots / "panda_description/urdf/panda.urdf"), "--tip", "panda_hand", "--from-meshes", "-o", str(axes)], capture_output=True, text=True)
         cases += 1
         doc = json.loads(axes.read_text())
         nulls = [a["name"] for a in doc["axes"] if a["direction"] is None]
-        if run.returncode != 0 or nulls != ["panda_joint4", "panda_joint6"] or any(a["evidence"] != 0 for a in doc["axes"] if a["direction"] is None):
+        if run.returncode != 0 or nulls != ["panda_joint4"] or any(a["evidence"] != 0 for a in doc["axes"] if a["direction"] is None):
             failures.append(f"dhx axes --from-meshes panda: exit {run.returncode}, null axes {nulls}")
         ext = subprocess.run([dhx, "extract", str(axes)], capture_output=True, text=True)
         if ext.returncode != 3 or "panda_joint4" not in ext.stderr:

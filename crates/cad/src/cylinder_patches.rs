@@ -74,20 +74,11 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
             scatter += n * n.transpose() / a;
         }
     }
-    let eig = SymmetricEigen::new(scatter);
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let (l0, l1, l2) = (
-        eig.eigenvalues[order[0]],
-        eig.eigenvalues[order[1]],
-        eig.eigenvalues[order[2]],
-    );
     // normals off the plane: not a cylinder (a sphere, a free-form); too narrow a fan of
     // normals: a plane or a sliver of surface that fixes no axis
-    if l2.is_nan() || l2 <= 0.0 || l0 > 1e-3 * l2 || l1 < 0.05 * l2 {
+    let Some(axis) = perpendicular_of(scatter, 1e-3) else {
         return Vec::new();
-    }
-    let axis: Vector3<f64> = eig.eigenvectors.column(order[0]).into_owned().normalize();
+    };
     let mut ids: Vec<u32> = faces
         .iter()
         .flat_map(|&f| m.triangles[f as usize])
@@ -95,44 +86,10 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
     ids.sort_unstable();
     ids.dedup();
     let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
-    // the section: every vertex projected onto one plane across the axis
     let o = pts[0];
-    let flat: Vec<Point3<f64>> = pts.iter().map(|p| p - axis * (p - o).dot(&axis)).collect();
-    let Ok(section) = fit_circle(&flat) else {
+    let Some((section, coverage)) = section(&pts, &axis, cfg) else {
         return Vec::new();
     };
-    if section.rms.is_nan()
-        || section.rms > cfg.max_rms * section.radius
-        || section.normal.dot(&axis).abs() < 0.999
-    {
-        return Vec::new();
-    }
-    // the arc the patch covers: 2π less the widest gap between its vertices' angles
-    let (e1, e2) = dhx_geom::orthonormal_basis(&axis);
-    let mut angles: Vec<f64> = flat
-        .iter()
-        .map(|p| {
-            let v = p - section.center;
-            v.dot(&e2).atan2(v.dot(&e1))
-        })
-        .collect();
-    angles.sort_by(f64::total_cmp);
-    // the rings of a patch repeat their angles: gaps between distinct angles only
-    angles.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-    let mut gaps: Vec<f64> = angles.windows(2).map(|w| w[1] - w[0]).collect();
-    gaps.push(angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]);
-    let widest = gaps.iter().copied().fold(0.0, f64::max);
-    gaps.sort_by(f64::total_cmp);
-    // a closed surface's widest gap is one facet, like its others
-    let typical = gaps[gaps.len() / 2];
-    let coverage = if widest <= 2.5 * typical {
-        std::f64::consts::TAU
-    } else {
-        std::f64::consts::TAU - widest
-    };
-    if coverage < cfg.min_arc {
-        return Vec::new();
-    }
     // rings: vertices grouped by their height along the axis
     let tol = 1e-3 * section.radius;
     let mut by_height: Vec<(f64, Point3<f64>)> =
@@ -153,6 +110,122 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
             points: ring.len(),
             coverage,
             edge_points: ring.iter().map(|r| r.1).collect(),
+            kind: FeatureKind::Surface,
+        });
+    }
+    out
+}
+
+/// The direction unit normals are all perpendicular to (the least eigenvector of their
+/// scatter), when they are: normals off every plane (a sphere, a free form) or too narrow a
+/// fan of them (a plane, a sliver) fix no axis. Looser than a whole smooth region's test
+/// (1 % of the scatter off the plane): faces picked around an expected axis may be coarse.
+pub(crate) fn common_perpendicular(normals: &[Vector3<f64>]) -> Option<Vector3<f64>> {
+    let scatter = normals
+        .iter()
+        .fold(Matrix3::zeros(), |s, n| s + n * n.transpose());
+    perpendicular_of(scatter, 1e-2)
+}
+
+/// The least eigenvector of a scatter of normals, when the normals span a plane: their
+/// scatter off it at most `off_plane` of the largest, and across it a fan (the middle
+/// eigenvalue at least 0.05 of the largest).
+fn perpendicular_of(scatter: Matrix3<f64>, off_plane: f64) -> Option<Vector3<f64>> {
+    let eig = SymmetricEigen::new(scatter);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let [l0, l1, l2] = order.map(|i| eig.eigenvalues[i]);
+    if l2.is_nan() || l2 <= 0.0 || l0 > off_plane * l2 || l1 < 0.05 * l2 {
+        return None;
+    }
+    eig.eigenvectors
+        .column(order[0])
+        .into_owned()
+        .try_normalize(0.0)
+}
+
+/// The section of points about an axis: their projections onto one plane across it, fitted
+/// as a circle, and the arc they cover (2π less the widest gap between their angles, or 2π
+/// when that gap is no wider than the others); none when it is no circle.
+pub(crate) fn section(
+    pts: &[Point3<f64>],
+    axis: &Vector3<f64>,
+    cfg: &EdgeConfig,
+) -> Option<(dhx_geom::Circle, f64)> {
+    let o = *pts.first()?;
+    let flat: Vec<Point3<f64>> = pts.iter().map(|p| p - axis * (p - o).dot(axis)).collect();
+    let section = fit_circle(&flat).ok()?;
+    if section.rms.is_nan()
+        || section.rms > cfg.max_rms * section.radius
+        || section.normal.dot(axis).abs() < 0.999
+    {
+        return None;
+    }
+    let (e1, e2) = dhx_geom::orthonormal_basis(axis);
+    let mut angles: Vec<f64> = flat
+        .iter()
+        .map(|p| {
+            let v = p - section.center;
+            v.dot(&e2).atan2(v.dot(&e1))
+        })
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    // the rings of a patch repeat their angles: gaps between distinct angles only
+    angles.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    if angles.len() < 3 {
+        return None;
+    }
+    let mut gaps: Vec<f64> = angles.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.push(angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]);
+    let widest = gaps.iter().copied().fold(0.0, f64::max);
+    gaps.sort_by(f64::total_cmp);
+    // a closed surface's widest gap is one facet, like its others
+    let typical = gaps[gaps.len() / 2];
+    let coverage = if widest <= 2.5 * typical {
+        std::f64::consts::TAU
+    } else {
+        std::f64::consts::TAU - widest
+    };
+    (coverage >= cfg.min_arc).then_some((section, coverage))
+}
+
+/// A band of cylindrical surface (its vertices, axis and section) as two circle features at
+/// its ends: each end's ring is the vertices in the band's last tenth along the axis, put in
+/// the end's plane along the fitted axis (a decimated surface has no vertex rings of its own).
+pub(crate) fn end_rings(
+    pts: &[Point3<f64>],
+    axis: &Vector3<f64>,
+    circle: &dhx_geom::Circle,
+    coverage: f64,
+    cfg: &EdgeConfig,
+) -> Vec<CircleEdge> {
+    let o = circle.center;
+    let heights: Vec<f64> = pts.iter().map(|p| (p - o).dot(axis)).collect();
+    let (lo, hi) = heights
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| {
+            (a.min(h), b.max(h))
+        });
+    let band = 0.1 * (hi - lo);
+    let mut out = Vec::new();
+    for end in [lo, hi] {
+        let ring: Vec<Point3<f64>> = pts
+            .iter()
+            .zip(&heights)
+            .filter(|(_, h)| (**h - end).abs() <= band)
+            .map(|(p, h)| p - axis * (h - end))
+            .collect();
+        if ring.len() < cfg.min_points {
+            continue;
+        }
+        out.push(CircleEdge {
+            center: o + axis * end,
+            normal: *axis,
+            radius: circle.radius,
+            rms: circle.rms,
+            points: ring.len(),
+            coverage,
+            edge_points: ring,
             kind: FeatureKind::Surface,
         });
     }

@@ -390,83 +390,219 @@ pub fn joints_from_features(
     (0..n)
         .map(|k| {
             let (pc, cc) = (&circles[k], &circles[k + 1]);
-            let Some(f) = &chosen[k] else {
-                return MeshJoint {
-                    axis: None,
-                    contact: None,
-                    gap: f64::NAN,
-                    rms: f64::NAN,
-                    confidence: 0.0,
-                    equal_pairs: 0,
-                    features: Vec::new(),
-                    rivals: 0,
-                    circles: (pc.len(), cc.len()),
-                    split: split_mate(
-                        (pc, cc),
-                        (&parts[k], &parts[k + 1]),
-                        cfg,
-                        size,
-                        hints.get(k).copied().flatten(),
-                    ),
-                };
-            };
-            let all: Vec<(&CircleEdge, Side, &str)> = f
-                .parent
-                .iter()
-                .map(|&i| (&pc[i], Side::Parent, parts[k].name.as_str()))
-                .chain(
-                    f.child
-                        .iter()
-                        .map(|&j| (&cc[j], Side::Child, parts[k + 1].name.as_str())),
-                )
-                .collect();
-            // the mating point: between the two sides' features nearest each other along
-            // the family's axis
-            let (p0, d0, _) = fit_family(&all);
-            let along = |c: &CircleEdge| (c.center - p0).dot(&d0);
-            let mut best = (f64::INFINITY, 0.0);
-            for &i in &f.parent {
-                for &j in &f.child {
-                    let (a, b) = (along(&pc[i]), along(&cc[j]));
-                    if (a - b).abs() < best.0 {
-                        best = ((a - b).abs(), (a + b) / 2.0);
-                    }
+            let names = (parts[k].name.as_str(), parts[k + 1].name.as_str());
+            if let Some(f) = &chosen[k] {
+                return joint_of(f, (pc, cc), names, contact, runner_up[k], rivals[k]);
+            }
+            let hint = hints.get(k).copied().flatten();
+            // sharp circles that miss each other say more than smooth surfaces can
+            let split = split_mate((pc, cc), (&parts[k], &parts[k + 1]), cfg, size, hint);
+            // smooth housings show no sharp circle: their cylindrical surfaces around the
+            // expected axis, fitted freely, may still share one
+            if let (None, Some((Some(q), d))) = (&split, hint) {
+                let (q, d): (Point3<f64>, Vector3<f64>) = (q, d);
+                let hp = housing_cylinders(&parts[k], (q, d), cfg, size);
+                let hc = housing_cylinders(&parts[k + 1], (q, d), cfg, size);
+                let mut f = families(&hp, &hc, cfg, distance, contact);
+                let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
+                f.retain(|f| {
+                    let (p, n) = f.axis;
+                    let d = d.normalize();
+                    f.gap <= cfg.max_gap * size
+                        && n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle
+                        && (p - q).cross(&d).norm() <= cfg.hint_distance * size
+                        && f.parent.iter().any(|&i| hp[i].radius >= bearing)
+                        && f.child.iter().any(|&j| hc[j].radius >= bearing)
+                });
+                if let Some(best) = f.first() {
+                    let runner = f.get(1).map_or(0.0, |r| r.score);
+                    let mut j = joint_of(best, (&hp, &hc), names, contact, runner, f.len() - 1);
+                    j.circles = (pc.len(), cc.len());
+                    return j;
                 }
             }
-            // the joint is where the parts mate: features far along the axis (a base's
-            // mounting flange, the far end of a link) share the line only as well as the
-            // parts were modelled, so the axis is fitted to the features near the contact
-            let window = contact.max(best.0);
-            let near: Vec<(&CircleEdge, Side, &str)> = all
-                .iter()
-                .copied()
-                .filter(|(c, ..)| (along(c) - best.1).abs() <= window)
-                .collect();
-            let sides = |side| near.iter().filter(|u| u.1 == side).count();
-            let used = if sides(Side::Parent) > 0 && sides(Side::Child) > 0 {
-                near
-            } else {
-                all
-            };
-            let (point, direction, rms) = fit_family(&used);
-            let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
             MeshJoint {
-                axis: Some((point, direction)),
-                contact: Some(point + direction * best.1),
-                gap: f.gap,
-                rms,
-                confidence: f.score / (f.score + runner_up[k]),
-                equal_pairs: f.equal_pairs,
-                features: used
-                    .iter()
-                    .map(|(c, side, part)| Feature::of(c, *side, part))
-                    .collect(),
-                rivals: rivals[k],
+                axis: None,
+                contact: None,
+                gap: f64::NAN,
+                rms: f64::NAN,
+                confidence: 0.0,
+                equal_pairs: 0,
+                features: Vec::new(),
+                rivals: 0,
                 circles: (pc.len(), cc.len()),
-                split: None,
+                split,
             }
         })
         .collect()
+}
+
+/// A joint from its chosen family: the axis fitted near the mating point, with its evidence.
+fn joint_of(
+    f: &Family,
+    (pc, cc): (&[CircleEdge], &[CircleEdge]),
+    (parent, child): (&str, &str),
+    contact: f64,
+    runner_up: f64,
+    rivals: usize,
+) -> MeshJoint {
+    let all: Vec<(&CircleEdge, Side, &str)> = f
+        .parent
+        .iter()
+        .map(|&i| (&pc[i], Side::Parent, parent))
+        .chain(f.child.iter().map(|&j| (&cc[j], Side::Child, child)))
+        .collect();
+    // the mating point: between the two sides' features nearest each other along the
+    // family's axis
+    let (p0, d0, _) = fit_family(&all);
+    let along = |c: &CircleEdge| (c.center - p0).dot(&d0);
+    let mut best = (f64::INFINITY, 0.0);
+    for &i in &f.parent {
+        for &j in &f.child {
+            let (a, b) = (along(&pc[i]), along(&cc[j]));
+            if (a - b).abs() < best.0 {
+                best = ((a - b).abs(), (a + b) / 2.0);
+            }
+        }
+    }
+    // the joint is where the parts mate: features far along the axis (a base's mounting
+    // flange, the far end of a link) share the line only as well as the parts were
+    // modelled, so the axis is fitted to the features near the contact
+    let window = contact.max(best.0);
+    let near: Vec<(&CircleEdge, Side, &str)> = all
+        .iter()
+        .copied()
+        .filter(|(c, ..)| (along(c) - best.1).abs() <= window)
+        .collect();
+    let sides = |side| near.iter().filter(|u| u.1 == side).count();
+    let used = if sides(Side::Parent) > 0 && sides(Side::Child) > 0 {
+        near
+    } else {
+        all
+    };
+    let (point, direction, rms) = fit_family(&used);
+    let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
+    MeshJoint {
+        axis: Some((point, direction)),
+        contact: Some(point + direction * best.1),
+        gap: f.gap,
+        rms,
+        confidence: f.score / (f.score + runner_up),
+        equal_pairs: f.equal_pairs,
+        features: used
+            .iter()
+            .map(|(c, side, part)| Feature::of(c, *side, part))
+            .collect(),
+        rivals,
+        circles: (pc.len(), cc.len()),
+        split: None,
+    }
+}
+
+/// A housing surface fitted: its axis direction, its section, the arc it covers, its vertices.
+type HousingFit = (Vector3<f64>, dhx_geom::Circle, f64, Vec<Point3<f64>>);
+
+/// How far (rad) a housing face's normal may lean off perpendicular to the expected axis,
+/// and off radial: decimated and coarse surfaces do not follow their cylinder exactly.
+const HOUSING_NORMAL: f64 = 0.05;
+
+/// How far (rad) from radial about the expected axis a face may point to be considered at
+/// all: the axis may be off by what the check is to find (2 mm on a 50 mm housing is 0.04).
+const HOUSING_SEARCH: f64 = 0.15;
+
+/// Fewest faces a housing surface needs.
+const HOUSING_FACES: usize = 24;
+
+/// The cylindrical surfaces of a part around an expected axis (point, direction): faces
+/// whose normals are perpendicular to it and point about radially from it, grouped by their
+/// distance from it (within 1 %), each group fitted freely as a cylinder (its axis the
+/// direction its normals are perpendicular to, its section by least squares) and refitted
+/// on the faces that fit agrees with; each such surface stands as two circle features at
+/// its ends (supporting evidence, half weight). The expected axis only picks the faces.
+fn housing_cylinders(
+    part: &Part,
+    (q, d): (Point3<f64>, Vector3<f64>),
+    cfg: &EvidenceConfig,
+    size: f64,
+) -> Vec<CircleEdge> {
+    let d = d.normalize();
+    let mut out = Vec::new();
+    for m in &part.meshes {
+        let m = m.welded(1e-5 * size);
+        // (unit normal, centroid, triangle) of every face with an area
+        let faces: Vec<(Vector3<f64>, Point3<f64>, usize)> = m
+            .triangles
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| {
+                let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                let n = (b - a).cross(&(c - a)).try_normalize(0.0)?;
+                Some((n, Point3::from((a.coords + b.coords + c.coords) / 3.0), i))
+            })
+            .collect();
+        let select = |(p, n): (Point3<f64>, Vector3<f64>), lean: f64, band: Option<(f64, f64)>| {
+            let (sin_l, cos_l) = (HOUSING_NORMAL.sin(), lean.cos());
+            (0..faces.len())
+                .filter(|&k| {
+                    let (fnorm, c, _) = faces[k];
+                    if fnorm.dot(&n).abs() > sin_l {
+                        return false;
+                    }
+                    let v = c - p;
+                    let radial = v - n * v.dot(&n);
+                    let rho = radial.norm();
+                    rho > 0.0
+                        && fnorm.dot(&radial).abs() >= cos_l * rho
+                        && band.is_none_or(|(r, tol)| (rho - r).abs() <= tol)
+                })
+                .collect::<Vec<usize>>()
+        };
+        let rho = |k: usize, (p, n): (Point3<f64>, Vector3<f64>)| {
+            let v = faces[k].1 - p;
+            (v - n * v.dot(&n)).norm()
+        };
+        let mut picked = select((q, d), HOUSING_SEARCH, None);
+        picked.sort_by(|&a, &b| rho(a, (q, d)).total_cmp(&rho(b, (q, d))));
+        // groups of faces at one distance from the axis
+        let groups: Vec<Vec<usize>> = picked
+            .chunk_by(|&a, &b| rho(b, (q, d)) - rho(a, (q, d)) <= 0.01 * rho(b, (q, d)))
+            .filter(|g| g.len() >= HOUSING_FACES)
+            .map(<[usize]>::to_vec)
+            .collect();
+        for g in groups {
+            let fit = |ids: &[usize]| -> Option<HousingFit> {
+                let normals: Vec<Vector3<f64>> = ids.iter().map(|&k| faces[k].0).collect();
+                let axis = crate::cylinder_patches::common_perpendicular(&normals)?;
+                let axis = if axis.dot(&d) < 0.0 { -axis } else { axis };
+                let mut vs: Vec<u32> = ids.iter().flat_map(|&k| m.triangles[faces[k].2]).collect();
+                vs.sort_unstable();
+                vs.dedup();
+                let pts: Vec<Point3<f64>> = vs.iter().map(|&v| m.positions[v as usize]).collect();
+                let (circle, coverage) = crate::cylinder_patches::section(&pts, &axis, &cfg.edges)?;
+                Some((axis, circle, coverage, pts))
+            };
+            let Some((axis, first, ..)) = fit(&g) else {
+                continue;
+            };
+            // faces' centroids lie inside the circle through their vertices (by the facets'
+            // sagitta): the band is about the group's median centroid distance
+            let mut rhos: Vec<f64> = g.iter().map(|&k| rho(k, (first.center, axis))).collect();
+            rhos.sort_by(f64::total_cmp);
+            let middle = rhos[rhos.len() / 2];
+            let tol = (3.0 * first.rms).max(1e-3 * first.radius);
+            let again = select((first.center, axis), HOUSING_NORMAL, Some((middle, tol)));
+            if again.len() < HOUSING_FACES {
+                continue;
+            }
+            let Some((axis, circle, coverage, pts)) = fit(&again) else {
+                continue;
+            };
+            out.extend(crate::cylinder_patches::end_rings(
+                &pts, &axis, &circle, coverage, &cfg.edges,
+            ));
+        }
+    }
+    out
 }
 
 /// The largest misalignment of a split mate, as a fraction of the circles' radius: beyond,

@@ -285,3 +285,52 @@ fn screw_holes_are_no_bearing() {
             < 1e-9
     );
 }
+
+/// Smooth-shaded housings: drums whose mating ends are filleted (no sharp circle where they
+/// meet; their far rims are too far apart to mate). Only their cylindrical surfaces show the
+/// joint, and only around an expected axis: fitted freely, so an expected axis 2 mm off
+/// still gives the drums' own.
+#[test]
+fn smooth_housings_show_their_axis_around_an_expected_one() {
+    use dhx_cad::fixture::filleted_cylinder;
+    let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+    let parts = vec![
+        Part {
+            name: "drum".into(),
+            meshes: vec![filleted_cylinder(
+                p(0.0, 0.0, 0.1),
+                p(0.0, 0.0, 0.0),
+                0.04,
+                0.005,
+                64,
+            )],
+        },
+        Part {
+            name: "turret".into(),
+            meshes: vec![filleted_cylinder(
+                p(0.0, 0.0, 0.1),
+                p(0.0, 0.0, 0.2),
+                0.04,
+                0.005,
+                64,
+            )],
+        },
+    ];
+    let cfg = EvidenceConfig::default();
+    assert!(
+        mesh_joints(&parts, &cfg)[0].axis.is_none(),
+        "no sharp circle mates"
+    );
+    for shift in [0.0, 2e-3] {
+        let hint = [Some((Some(p(shift, 0.0, 0.1)), Vector3::z()))];
+        let j = &dhx_cad::mesh_joints_near(&parts, &cfg, &hint)[0];
+        let (o, d) = j.axis.expect("the housings' axis");
+        assert!(d.cross(&Vector3::z()).norm() < 1e-9, "{d:?}");
+        assert!(
+            (o - p(0.0, 0.0, 0.0)).cross(&Vector3::z()).norm() < 1e-9,
+            "{o:?}"
+        );
+        assert!(j.features.iter().all(|f| f.kind == FeatureKind::Surface));
+        assert!(j.features.iter().all(|f| (f.radius - 0.04).abs() < 1e-9));
+    }
+}

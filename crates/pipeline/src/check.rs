@@ -275,8 +275,15 @@ pub fn check_urdf(
                     mesh.features.iter().map(|f| f.radius).fold(0.0, f64::max),
                 ),
             };
-            let allowed_offset = tol.offset.max(5.0 * rms).min(4.0 * tol.offset);
-            let allowed_angle = if radius > 0.0 {
+            // smooth surfaces alone are held to the tolerance as asked: a coarse housing that
+            // is off can neither confirm nor refute (ambiguous, below), and must not agree
+            let weak = surfaces_only(&mesh);
+            let allowed_offset = if weak {
+                tol.offset
+            } else {
+                tol.offset.max(5.0 * rms).min(4.0 * tol.offset)
+            };
+            let allowed_angle = if radius > 0.0 && !weak {
                 tol.angle.max(5.0 * rms / radius).min(4.0 * tol.angle)
             } else {
                 tol.angle
@@ -295,6 +302,7 @@ pub fn check_urdf(
                 JointVerdict::Agrees
             } else if mesh.confidence < AMBIGUOUS
                 || within_own_precision(angle, offset, slide, rms, radius)
+                || weak
             {
                 JointVerdict::Ambiguous
             } else {
@@ -320,6 +328,17 @@ pub fn check_urdf(
         joints,
         notes,
     })
+}
+
+/// Whether a joint's evidence is smooth surfaces alone (no sharp circle): a housing's outer
+/// cylinder may confirm its joint's axis, but a cosmetic shell, a fairing or a draft need not
+/// be coaxial with it, so it cannot refute one.
+fn surfaces_only(mesh: &MeshJoint) -> bool {
+    !mesh.features.is_empty()
+        && mesh
+            .features
+            .iter()
+            .all(|f| f.kind == dhx_cad::FeatureKind::Surface)
 }
 
 /// Whether a deviation beyond the (capped) tolerance is still within what the fit itself can
