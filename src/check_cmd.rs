@@ -142,8 +142,15 @@ fn table(r: &CheckReport, tol: &CheckTolerance) -> String {
             num(j.angle, 1e3, 3),
             num(j.offset, 1e3, 3),
             m.confidence,
-            num(m.gap, 1e3, 2),
-            num(m.rms, 1e6, 1),
+            // a split's gap and residual are its two circles'
+            num(m.split.as_ref().map_or(m.gap, |s| s.gap), 1e3, 2),
+            num(
+                m.split
+                    .as_ref()
+                    .map_or(m.rms, |s| s.parent.rms.max(s.child.rms)),
+                1e6,
+                1
+            ),
             evidence
         );
     }
