@@ -40,8 +40,18 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     // dae-parser holds files to the schema; many real exports break it in their metadata
     // (MeshLab writes <up_axis> before <created>, old Blender exporters say version 1.4.0):
     // those are read by mesh-loader, which places nodes itself (see `lenient`)
-    let Ok(doc) = Document::from_file(path) else {
-        return lenient(path, scale);
+    let doc = match Document::from_file(path) {
+        Ok(doc) => doc,
+        Err(refused) => {
+            if let Ok(text) = std::fs::read_to_string(path)
+                && let Some(why) = misplaced_by_fallback(&text)
+            {
+                return Err(format!(
+                    "dae-parser refuses it ({refused:?}), and the fallback reader (mesh-loader) would misplace it: {why}"
+                ));
+            }
+            return lenient(path, scale);
+        }
     };
     let unit = f64::from(doc.asset.unit.meter);
     if !(unit.is_finite() && unit > 0.0) {
@@ -84,6 +94,123 @@ fn lenient(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
             triangles: m.faces.clone(),
         })
         .collect())
+}
+
+/// What mesh-loader would place wrongly in a COLLADA text, if anything: `<instance_node>`
+/// (not followed), nested node transforms (composed in the wrong order), a transform within
+/// 1 % of identity but not identity (dropped), a mirroring transform (faces turned inside
+/// out), translations under a `<unit>` other than 1 (left unscaled), a geometry instanced
+/// twice (placed once), a geometry in no node (taken anyway), `<tristrips>` (read as fans).
+/// Text that is no well-formed XML: none (mesh-loader decides).
+fn misplaced_by_fallback(text: &str) -> Option<String> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    let unit = doc
+        .descendants()
+        .find(|n| n.has_tag_name("unit") && n.parent().is_some_and(|p| p.has_tag_name("asset")))
+        .and_then(|n| n.attribute("meter"))
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .unwrap_or(1.0);
+    if doc.descendants().any(|n| n.has_tag_name("tristrips")) {
+        return Some("it has <tristrips>, which mesh-loader reads as fans".into());
+    }
+    let scenes = doc.descendants().filter(|n| n.has_tag_name("visual_scene"));
+    let mut instanced = std::collections::HashMap::<&str, usize>::new();
+    for scene in scenes {
+        for node in scene.descendants().filter(|n| n.has_tag_name("node")) {
+            let name = node
+                .attribute("id")
+                .or(node.attribute("name"))
+                .unwrap_or("?");
+            if node.children().any(|c| c.has_tag_name("instance_node")) {
+                return Some(format!("node {name} has an <instance_node>"));
+            }
+            for g in node
+                .children()
+                .filter(|c| c.has_tag_name("instance_geometry"))
+            {
+                let url = g.attribute("url").unwrap_or("");
+                let n = instanced.entry(url).or_default();
+                *n += 1;
+                if *n > 1 {
+                    return Some(format!("geometry {url} is instanced more than once"));
+                }
+            }
+            let Some(m) = node_transform(&node) else {
+                return Some(format!("node {name} has a transform that is not numbers"));
+            };
+            let off = (m - Matrix4::identity()).abs().max();
+            if off == 0.0 {
+                continue;
+            }
+            if off <= 1e-2 {
+                return Some(format!(
+                    "node {name}'s transform is within 1 % of identity ({off:.1e}) and would be dropped"
+                ));
+            }
+            if m.fixed_view::<3, 3>(0, 0).determinant() < 0.0 {
+                return Some(format!("node {name} mirrors"));
+            }
+            if unit != 1.0 && m.fixed_view::<3, 1>(0, 3).norm() > 0.0 {
+                return Some(format!(
+                    "node {name} translates, and <unit meter=\"{unit}\"> would not scale it"
+                ));
+            }
+            let nested = node
+                .ancestors()
+                .skip(1)
+                .filter(|a| a.has_tag_name("node"))
+                .any(|a| node_transform(&a).is_none_or(|t| t != Matrix4::identity()));
+            if nested {
+                return Some(format!(
+                    "node {name} and a node above it both transform (composed in the wrong order)"
+                ));
+            }
+        }
+    }
+    // mesh-loader takes every geometry of the library, instanced or not
+    for g in doc.descendants().filter(|n| n.has_tag_name("geometry")) {
+        let id = g.attribute("id").unwrap_or("");
+        if !instanced.contains_key(format!("#{id}").as_str()) {
+            return Some(format!("geometry {id} is in no node of the scene"));
+        }
+    }
+    None
+}
+
+/// A node's own transform, its transform elements composed in document order; none when one
+/// of them is not the numbers it should hold.
+fn node_transform(node: &roxmltree::Node) -> Option<Matrix4<f64>> {
+    let mut m = Matrix4::identity();
+    for c in node.children().filter(roxmltree::Node::is_element) {
+        let v: Vec<f64> = match c.tag_name().name() {
+            "matrix" | "translate" | "rotate" | "scale" => c
+                .text()
+                .unwrap_or("")
+                .split_whitespace()
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+                .ok()?,
+            _ => continue,
+        };
+        let t = match (c.tag_name().name(), v.len()) {
+            ("matrix", 16) => Matrix4::from_row_slice(&v),
+            ("translate", 3) => Matrix4::new_translation(&nalgebra::Vector3::new(v[0], v[1], v[2])),
+            ("scale", 3) => {
+                Matrix4::new_nonuniform_scaling(&nalgebra::Vector3::new(v[0], v[1], v[2]))
+            }
+            ("rotate", 4) => {
+                let axis = nalgebra::Vector3::new(v[0], v[1], v[2]).try_normalize(0.0)?;
+                nalgebra::Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_unchecked(axis),
+                    v[3].to_radians(),
+                )
+                .to_homogeneous()
+            }
+            _ => return None,
+        };
+        m *= t;
+    }
+    Some(m)
 }
 
 struct Maps<'a> {
@@ -163,12 +290,22 @@ fn geometry_meshes(
         .iter()
         .find(|i| i.semantic == Semantic::Position)
         .ok_or_else(|| bad("<vertices> has no POSITION input".into()))?;
-    let source = sources.get_raw(&input.source).ok_or_else(|| {
-        bad(format!(
-            "POSITION names {}, which is no <source>",
-            input.source
-        ))
-    })?;
+    // a geometry's own sources first: exporters repeat source ids across geometries
+    let own = match &input.source {
+        dae_parser::Url::Fragment(id) => mesh
+            .sources
+            .iter()
+            .find(|s| s.id.as_deref() == Some(id.as_str())),
+        dae_parser::Url::Other(_) => None,
+    };
+    let source = own
+        .or_else(|| sources.get_raw(&input.source))
+        .ok_or_else(|| {
+            bad(format!(
+                "POSITION names {}, which is no <source>",
+                input.source
+            ))
+        })?;
     let Some(dae_parser::ArrayElement::Float(array)) = &source.array else {
         return Err(bad("its positions are not a <float_array>".into()));
     };

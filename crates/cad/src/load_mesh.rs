@@ -220,6 +220,56 @@ mod tests {
         assert!(near(&c[2], [-2.0 * inch, 0.0, 5.0 * inch]), "{c:?}");
     }
 
+    /// A file dae-parser refuses (no `<created>`) whose node mesh-loader would misplace (a
+    /// 3 mm offset, within its 1 % "identity") is refused by name, never misplaced; two
+    /// geometries that repeat a source id each take their own positions.
+    #[test]
+    fn collada_files_are_placed_right_or_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let shifted = INCH_DAE
+            .replace(r#"<unit name="inch" meter="0.0254"/>"#, "")
+            .replace(
+                r#"<node id="n">"#,
+                r#"<node id="n"><translate>0.003 0 0</translate>"#,
+            );
+        let path = dir.path().join("shifted.dae");
+        std::fs::write(&path, shifted).unwrap();
+        let e = load_part(&path, 1.0).unwrap_err().to_string();
+        assert!(
+            e.contains("shifted") && e.contains("within 1 % of identity"),
+            "{e}"
+        );
+
+        // a second geometry like the first, 10 times larger, repeating its source ids
+        let tri = &NODES_DAE
+            [NODES_DAE.find("<geometry").unwrap()..NODES_DAE.find("</geometry>").unwrap() + 11];
+        let big = tri
+            .replace(r#"id="tri" name="tri""#, r#"id="big" name="big""#)
+            .replace("0 0 0 1 0 0 0 2 0", "0 0 0 10 0 0 0 20 0")
+            .replace(r#"id="verts""#, r#"id="verts2""#)
+            .replace(r##"source="#verts""##, r##"source="#verts2""##);
+        let second = NODES_DAE
+            .replace(
+                "</library_geometries>",
+                &format!("{big}</library_geometries>"),
+            )
+            .replace(
+                r#"<node id="ref">"#,
+                r##"<node id="b"><instance_geometry url="#big"/></node><node id="ref">"##,
+            );
+        let path = dir.path().join("repeated.dae");
+        std::fs::write(&path, second).unwrap();
+        let part = load_part(&path, 1.0).unwrap();
+        let far = |m: &crate::mesh::Mesh| {
+            m.positions
+                .iter()
+                .map(|p| p.coords.norm())
+                .fold(0.0, f64::max)
+        };
+        let big = part.meshes.iter().map(far).fold(0.0, f64::max);
+        assert!((big - 20.0 * 0.0254).abs() < 1e-8, "{big}");
+    }
+
     #[test]
     fn collada_units_are_honoured() {
         let dir = tempfile::tempdir().unwrap();
