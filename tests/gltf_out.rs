@@ -15,6 +15,13 @@ fn out_dir() -> PathBuf {
     d
 }
 
+/// Runs `dhx extract input --gltf-out out extra…`.
+fn gltf_out(input: &str, out: &str, extra: &[&str]) -> crate::harness::Run {
+    let mut args = vec!["extract", input, "--gltf-out", out];
+    args.extend(extra);
+    run(&args)
+}
+
 /// The world matrix of every named node of the default scene (f32 promoted, composed in f64).
 fn world_nodes(doc: &gltf::Document) -> Vec<(String, Matrix4<f64>, Option<usize>)> {
     fn walk(
@@ -221,14 +228,11 @@ fn urdf_visuals_are_posed_at_home() {
     std::fs::write(&path, urdf).unwrap();
     let out = out_dir().join("demo-visuals.glb");
     let share = tmp.path().join("share");
-    let r = run(&[
-        "extract",
+    let r = gltf_out(
         path.to_str().unwrap(),
-        "--gltf-out",
         out.to_str().unwrap(),
-        "--package-path",
-        share.to_str().unwrap(),
-    ]);
+        &["--package-path", share.to_str().unwrap()],
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
         r.stderr.contains("missing.dae") && r.stderr.contains("l2"),
@@ -285,23 +289,13 @@ fn bad_outputs_and_inputs_leave_no_file() {
     let tmp = tempfile::tempdir().unwrap();
     // an output folder that does not exist: an error, and nothing written
     let out = tmp.path().join("no/such/folder/x.glb");
-    let r = run(&[
-        "extract",
-        "assets/axes/puma560.axes.json",
-        "--gltf-out",
-        out.to_str().unwrap(),
-    ]);
+    let r = gltf_out("assets/axes/puma560.axes.json", out.to_str().unwrap(), &[]);
     assert_ne!(r.code, 0);
     assert!(r.stderr.contains("x.glb"), "{}", r.stderr);
     assert!(!out.exists());
     // a name that is neither .glb nor .gltf
     let out = tmp.path().join("x.obj");
-    let r = run(&[
-        "extract",
-        "assets/axes/puma560.axes.json",
-        "--gltf-out",
-        out.to_str().unwrap(),
-    ]);
+    let r = gltf_out("assets/axes/puma560.axes.json", out.to_str().unwrap(), &[]);
     assert_eq!(r.code, 3, "{}", r.stderr);
     assert!(r.stderr.contains(".glb or .gltf"), "{}", r.stderr);
     assert!(std::fs::read_dir(tmp.path()).unwrap().next().is_none());
@@ -333,12 +327,7 @@ fn bad_outputs_and_inputs_leave_no_file() {
     let kept = tmp.path().join("vendor.gltf");
     std::fs::write(&kept, serde_json::to_string(&v).unwrap()).unwrap();
     let carried = tmp.path().join("carried.gltf");
-    let r = run(&[
-        "extract",
-        kept.to_str().unwrap(),
-        "--gltf-out",
-        carried.to_str().unwrap(),
-    ]);
+    let r = gltf_out(kept.to_str().unwrap(), carried.to_str().unwrap(), &[]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let back: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&carried).unwrap()).unwrap();
@@ -347,12 +336,7 @@ fn bad_outputs_and_inputs_leave_no_file() {
     let dropped = tmp.path().join("dropped.gltf");
     std::fs::write(&dropped, serde_json::to_string(&v).unwrap()).unwrap();
     let out = tmp.path().join("never.glb");
-    let r = run(&[
-        "extract",
-        dropped.to_str().unwrap(),
-        "--gltf-out",
-        out.to_str().unwrap(),
-    ]);
+    let r = gltf_out(dropped.to_str().unwrap(), out.to_str().unwrap(), &[]);
     assert_eq!(r.code, 3, "{}", r.stderr);
     assert!(r.stderr.contains("nodes[2].vendorField"), "{}", r.stderr);
     assert!(!out.exists());
@@ -445,12 +429,11 @@ fn annotated_files_round_trip() {
     assert_eq!(frames, 1, "the frames are replaced, not added");
     // a data-URI buffer (our own .gltf output), written as GLB, with null extras on a node
     let text_out = out_dir().join("datauri-src.gltf");
-    let r = run(&[
-        "extract",
+    let r = gltf_out(
         "assets/assemblies/puma560.glb",
-        "--gltf-out",
         text_out.to_str().unwrap(),
-    ]);
+        &[],
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&text_out).unwrap()).unwrap();
@@ -499,12 +482,7 @@ fn bad_and_mirrored_visuals() {
     let path = tmp.path().join("m.urdf");
     std::fs::write(&path, urdf).unwrap();
     let out = out_dir().join("mirrored.glb");
-    let r = run(&[
-        "extract",
-        path.to_str().unwrap(),
-        "--gltf-out",
-        out.to_str().unwrap(),
-    ]);
+    let r = gltf_out(path.to_str().unwrap(), out.to_str().unwrap(), &[]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
         r.stderr.contains("\"a\"") && r.stderr.contains("not finite"),

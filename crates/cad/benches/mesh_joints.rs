@@ -7,21 +7,11 @@
 //! ```
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhx_cad::fixture::{MatedSpec, mated_parts};
+use dhx_cad::fixture::{MatedSpec, iiwa, mated_parts};
 use dhx_cad::{EvidenceConfig, mesh_joints};
-use dhx_extract::{DhTable, JointKind::Revolute as R};
-use std::f64::consts::FRAC_PI_2;
 
 fn bench(c: &mut Criterion) {
-    let table = DhTable::standard(&[
-        (R, 0.0, 0.36, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.42, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.4, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.126, 0.0, 0.0),
-    ]);
+    let table = iiwa();
     let spec = MatedSpec {
         segments: 2048,
         ..MatedSpec::default()

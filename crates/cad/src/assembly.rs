@@ -282,23 +282,32 @@ pub fn load_gltf_assembly(path: &Path, units: Option<f64>) -> Result<Assembly, C
 /// [`CadError::NoEvidence`] naming the joint and its parts when two consecutive parts share
 /// no coaxial circles.
 pub fn axes_from_assembly(asm: &Assembly, cfg: &AssemblyConfig) -> Result<CadAxes, CadError> {
-    let found = found_axes_from_assembly(asm, cfg)?;
-    let mut axes = Vec::with_capacity(found.joints.len());
-    let mut evidence = Vec::with_capacity(found.joints.len());
-    for j in found.joints {
-        let (a, e) = j?;
-        axes.push(a);
-        evidence.push(e);
+    found_axes_from_assembly(asm, cfg)?.complete()
+}
+
+impl FoundCadAxes {
+    /// Every joint's axis, or the first joint's reason for having none.
+    ///
+    /// # Errors
+    /// The first joint without an axis, as [`axes_from_assembly`].
+    pub fn complete(self) -> Result<CadAxes, CadError> {
+        let mut axes = Vec::with_capacity(self.joints.len());
+        let mut evidence = Vec::with_capacity(self.joints.len());
+        for j in self.joints {
+            let (a, e) = j?;
+            axes.push(a);
+            evidence.push(e);
+        }
+        Ok(CadAxes {
+            axes: RobotAxes {
+                axes,
+                tool: self.tool,
+            },
+            evidence,
+            circles: self.circles,
+            warnings: self.warnings,
+        })
     }
-    Ok(CadAxes {
-        axes: RobotAxes {
-            axes,
-            tool: found.tool,
-        },
-        evidence,
-        circles: found.circles,
-        warnings: found.warnings,
-    })
 }
 
 /// The joint axes an assembly shows, joint by joint: a joint whose parts share no coaxial

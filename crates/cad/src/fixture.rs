@@ -13,6 +13,22 @@ use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 use rand_distr::Distribution;
 
+/// A 7-axis arm whose axes 1, 3, 5 and 7 coincide at home (KUKA iiwa 14 proportions): the
+/// case where one part shows coaxial features of two joints.
+pub fn iiwa() -> DhTable {
+    use dhx_extract::JointKind::Revolute as R;
+    use std::f64::consts::FRAC_PI_2;
+    DhTable::standard(&[
+        (R, 0.0, 0.36, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.42, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.4, 0.0, -FRAC_PI_2),
+        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
+        (R, 0.0, 0.126, 0.0, 0.0),
+    ])
+}
+
 /// The PUMA 560's published standard DH table (`assets/published-dh.json`: Corke, after
 /// Armstrong, Khatib and Burdick 1986) with a flange `tool` metres beyond the wrist centre.
 pub fn puma560(tool: f64) -> DhTable {

@@ -3,24 +3,10 @@
 //! hexagonal nuts, axes that coincide at home, and a joint that shows nothing. Each axis is
 //! checked against the DH table that generated the parts.
 
-use dhx_cad::fixture::{MatedSpec, mated_parts, puma560, to_stl};
+use dhx_cad::fixture::{MatedSpec, iiwa, mated_parts, puma560, to_stl};
 use dhx_cad::{EvidenceConfig, FeatureKind, MeshJoint, Part, mesh_joints};
-use dhx_extract::{DhTable, JointKind::Revolute as R};
+use dhx_extract::DhTable;
 use nalgebra::{Point3, Vector3};
-use std::f64::consts::FRAC_PI_2;
-
-/// A 7-axis arm whose axes 1, 3, 5 and 7 coincide at home (KUKA iiwa 14 proportions).
-fn iiwa() -> DhTable {
-    DhTable::standard(&[
-        (R, 0.0, 0.36, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.42, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.4, 0.0, -FRAC_PI_2),
-        (R, 0.0, 0.0, 0.0, FRAC_PI_2),
-        (R, 0.0, 0.126, 0.0, 0.0),
-    ])
-}
 
 /// The worst angle (rad) and offset at the contact point (m) of the found axes against the
 /// table's, for the joints that have evidence.

@@ -103,31 +103,53 @@ fn file_stem(path: &Path) -> String {
 }
 
 fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, PipelineError> {
+    let asm = read_assembly(path, o, &file)?;
+    let found = dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).map_err(
+        |source| PipelineError::Cad {
+            file: file.clone(),
+            source,
+        },
+    )?;
+    Ok(loaded_of_assembly(path, file, found))
+}
+
+/// A folder of CAD parts or a glTF assembly, read (the URDF and traces options refused).
+fn read_assembly(
+    path: &Path,
+    o: &SourceOptions,
+    file: &str,
+) -> Result<dhx_cad::Assembly, PipelineError> {
     if o.base.is_some() || o.tip.is_some() || o.snap.is_some() || !o.prismatic.is_empty() {
         return Err(PipelineError::Options {
-            file,
+            file: file.to_string(),
             why: "--base, --tip, --snap and --prismatic do not apply to a folder of CAD parts"
                 .into(),
         });
     }
-    let cad = |source| PipelineError::Cad {
-        file: file.clone(),
-        source,
-    };
-    let asm = if path.is_dir() {
+    if path.is_dir() {
         dhx_cad::load_folder(path, o.units)
     } else {
         dhx_cad::load_gltf_assembly(path, o.units)
     }
-    .map_err(cad)?;
-    let found =
-        dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).map_err(cad)?;
-    let robot = if path.is_dir() {
+    .map_err(|source| PipelineError::Cad {
+        file: file.to_string(),
+        source,
+    })
+}
+
+/// The robot an assembly is: its folder's name, or its file's stem.
+fn assembly_name(path: &Path) -> String {
+    if path.is_dir() {
         path.file_name().map(|n| n.to_string_lossy().into_owned())
     } else {
         path.file_stem().map(|n| n.to_string_lossy().into_owned())
     }
-    .unwrap_or_else(|| "assembly".into());
+    .unwrap_or_else(|| "assembly".into())
+}
+
+/// An assembly's axes as loaded input, its tolerances raised to the meshes' precision.
+fn loaded_of_assembly(path: &Path, file: String, found: dhx_cad::CadAxes) -> Loaded {
+    let robot = assembly_name(path);
     let evidence: Vec<dhx_formats::AxisDiagnostics> = found
         .evidence
         .iter()
@@ -143,7 +165,7 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
     notes.push(format!(
         "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
     ));
-    Ok(Loaded {
+    Loaded {
         file,
         robot,
         axes: found.axes,
@@ -153,7 +175,7 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
         measurement: None,
         diagnostics: evidence,
         precision: Some((angular, linear)),
-    })
+    }
 }
 
 /// The precision of axes fitted to mesh circles: f32 vertices and circle fits give 1e-6 rad
@@ -361,27 +383,21 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
     if !cad_input {
         return load(path, o).map(found_of);
     }
-    // the same reading as `load`, keeping the joints without evidence
+    // the same reading as `load` (read once), keeping the joints without evidence
     let file = path.display().to_string();
-    match load_parts(path, o, file.clone()) {
-        Err(PipelineError::Cad {
-            source: dhx_cad::CadError::NoEvidence { .. },
-            ..
-        }) => {}
-        other => return other.map(found_of),
-    }
+    let asm = read_assembly(path, o, &file)?;
     let cad = |source| PipelineError::Cad {
         file: file.clone(),
         source,
     };
-    let asm = if path.is_dir() {
-        dhx_cad::load_folder(path, o.units)
-    } else {
-        dhx_cad::load_gltf_assembly(path, o.units)
-    }
-    .map_err(cad)?;
     let found = dhx_cad::found_axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default())
         .map_err(cad)?;
+    let missing = found.joints.iter().find_map(|j| j.as_ref().err());
+    if !matches!(missing, Some(dhx_cad::CadError::NoEvidence { .. })) {
+        // every joint found, or one refused for another reason: as `load` gives it
+        let axes = found.complete().map_err(cad)?;
+        return Ok(found_of(loaded_of_assembly(path, file, axes)));
+    }
     let mut notes = found.warnings;
     let mut axes = Vec::new();
     let mut diagnostics = Vec::new();
@@ -419,12 +435,8 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
             }
         }
     }
-    let robot = path
-        .file_stem()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "assembly".into());
     Ok(FoundAxes {
-        robot,
+        robot: assembly_name(path),
         axes,
         diagnostics,
         tool: found.tool,
