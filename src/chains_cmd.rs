@@ -9,7 +9,7 @@ pub fn run(a: &ChainsArgs) -> Result<(), Failure> {
     let shown = a.input.display().to_string();
     let text = dhx_pipeline::read_text(&a.input).map_err(input_failure)?;
     let model =
-        dhx_cad::read_urdf(&text, &shown).map_err(|e| Failure::input(anyhow!("{shown}: {e}")))?;
-    output::print(&dhx_cad::tree_text(&model))?;
+        dhx_urdf::read_urdf(&text, &shown).map_err(|e| Failure::input(anyhow!("{shown}: {e}")))?;
+    output::print(&dhx_urdf::tree_text(&model))?;
     Ok(())
 }

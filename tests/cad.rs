@@ -122,7 +122,7 @@ fn manifest_joints_cycles_and_typos() {
 
 #[test]
 fn a_joint_without_evidence_is_written_null_and_stops_extract() {
-    use dhx_cad::fixture::{MatedSpec, mated_parts, puma560, to_stl};
+    use dhx_testkit::{MatedSpec, mated_parts, puma560, to_stl};
     let parts = mated_parts(
         &puma560(0.1),
         &MatedSpec {

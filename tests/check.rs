@@ -1,5 +1,5 @@
 //! `dhx check` and `dhx axes --from-meshes` on the committed fixture
-//! (`assets/check/mated_arm`, from `cargo run -p dhx-cad --example make_check_fixture`): a
+//! (`assets/check/mated_arm`, from `cargo run -p dhx-testkit --example make_check_fixture`): a
 //! 4-axis URDF whose STL visuals mate by bores and flanges of other radii, and a copy in
 //! which joint 2's axis is moved 2 mm while every mesh stays where it was.
 

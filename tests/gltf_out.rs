@@ -55,11 +55,7 @@ fn pose_gap(a: &Matrix4<f64>, b: &Pose) -> f64 {
 
 /// Runs `dhx extract input --gltf-out out` and checks every DH frame node against the table.
 /// Returns the read-back document and buffers.
-fn check_frames(
-    input: &str,
-    extra: &[&str],
-    out: &Path,
-) -> (gltf::Document, Vec<gltf::buffer::Data>) {
+fn check_frames(input: &str, extra: &[&str], out: &Path) -> (gltf::Document, Vec<Vec<u8>>) {
     let mut args = vec![
         "extract",
         input,
@@ -76,7 +72,7 @@ fn check_frames(
     let n = table.rows.len();
     let zeros = vec![0.0; n];
     let joint_frames = table.joint_frames(&zeros);
-    let (gdoc, buffers, _) = gltf::import(out).unwrap();
+    let (gdoc, buffers) = import(out);
     let nodes = world_nodes(&gdoc);
     let frames_node = nodes.iter().find(|(name, ..)| name == "DH frames");
     assert!(frames_node.is_some(), "{input}: no `DH frames` node");
@@ -115,12 +111,36 @@ fn check_frames(
     (gdoc, buffers)
 }
 
+/// A glTF file's document and buffer bytes, read here without dhx's own loader (an
+/// independent route): the GLB chunk, base64 data URIs, and files beside the document.
+fn import(path: impl AsRef<Path>) -> (gltf::Document, Vec<Vec<u8>>) {
+    use base64::Engine;
+    let path = path.as_ref();
+    let gltf = gltf::Gltf::open(path).unwrap();
+    let buffers = gltf
+        .document
+        .buffers()
+        .map(|b| match b.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().unwrap(),
+            gltf::buffer::Source::Uri(uri) => match uri.split_once(";base64,") {
+                Some((_, data)) => base64::engine::general_purpose::STANDARD
+                    .decode(data)
+                    .unwrap(),
+                None => {
+                    std::fs::read(path.parent().unwrap().join(uri.replace("%20", " "))).unwrap()
+                }
+            },
+        })
+        .collect();
+    (gltf.document, buffers)
+}
+
 /// The positions of every primitive of mesh `m`, as the file stores them.
-fn positions(doc: &gltf::Document, buffers: &[gltf::buffer::Data], m: usize) -> Vec<[f32; 3]> {
+fn positions(doc: &gltf::Document, buffers: &[Vec<u8>], m: usize) -> Vec<[f32; 3]> {
     let mesh = doc.meshes().nth(m).unwrap();
     mesh.primitives()
         .flat_map(|p| {
-            p.reader(|b| Some(&buffers[b.index()].0[..]))
+            p.reader(|b| Some(&buffers[b.index()][..]))
                 .read_positions()
                 .unwrap()
                 .collect::<Vec<_>>()
@@ -131,7 +151,7 @@ fn positions(doc: &gltf::Document, buffers: &[gltf::buffer::Data], m: usize) -> 
 #[test]
 fn gltf_assemblies_are_carried_through_unchanged() {
     let input = root().join("assets/assemblies/puma560.glb");
-    let (orig, orig_buffers, _) = gltf::import(&input).unwrap();
+    let (orig, orig_buffers) = import(&input);
     for (conv, ext) in [("standard", "glb"), ("modified", "gltf")] {
         let out = out_dir().join(format!("puma560-{conv}.{ext}"));
         let (doc, buffers) = check_frames(
@@ -164,7 +184,7 @@ fn part_folders_urdfs_and_axes_files_get_their_geometry_and_frames() {
     // a folder of STL parts: one node per part, its vertices as the part file has them
     let out = out_dir().join("kuka_kr5_arc-parts.glb");
     let (doc, buffers) = check_frames("assets/assemblies/kuka_kr5_arc", &[], &out);
-    let asm = dhx_cad::load_folder(&root().join("assets/assemblies/kuka_kr5_arc"), None).unwrap();
+    let asm = dhx_mesh::load_folder(&root().join("assets/assemblies/kuka_kr5_arc"), None).unwrap();
     for part in &asm.parts {
         let node = doc
             .nodes()
@@ -239,16 +259,16 @@ fn urdf_visuals_are_posed_at_home() {
         "the missing mesh is named: {}",
         r.stderr
     );
-    let (doc, buffers, _) = gltf::import(&out).unwrap();
+    let (doc, buffers) = import(&out);
     let text = std::fs::read_to_string(&path).unwrap();
-    let model = dhx_cad::read_urdf(&text, "demo.urdf").unwrap();
+    let model = dhx_urdf::read_urdf(&text, "demo.urdf").unwrap();
     let poses = model.home_poses("base");
     // the sphere of l2 sits at l2's origin: its vertices' centroid is the link's home origin
     let l2 = doc.nodes().find(|n| n.name() == Some("l2")).unwrap();
     let mesh = l2.mesh().unwrap();
     let prim = mesh.primitives().next().unwrap();
     let sphere: Vec<Point3<f64>> = prim
-        .reader(|b| Some(&buffers[b.index()].0[..]))
+        .reader(|b| Some(&buffers[b.index()][..]))
         .read_positions()
         .unwrap()
         .map(|p| Point3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])))
@@ -271,9 +291,9 @@ fn urdf_visuals_are_posed_at_home() {
     let l1 = doc.nodes().find(|n| n.name() == Some("l1")).unwrap();
     let prims: Vec<_> = l1.mesh().unwrap().primitives().collect();
     assert_eq!(prims.len(), 2, "the cylinder and the mesh");
-    let file = dhx_cad::load_part(&first, 1.0).unwrap();
+    let file = dhx_mesh::load_part(&first, 1.0).unwrap();
     let placed: Vec<[f32; 3]> = prims[1]
-        .reader(|b| Some(&buffers[b.index()].0[..]))
+        .reader(|b| Some(&buffers[b.index()][..]))
         .read_positions()
         .unwrap()
         .collect();
@@ -362,7 +382,7 @@ fn external_buffers_are_kept_and_rebased() {
     .unwrap();
     let input = src_dir.join("puma.gltf");
     std::fs::write(&input, serde_json::to_string(&v).unwrap()).unwrap();
-    let (orig, orig_buffers, _) = gltf::import(&input).unwrap();
+    let (orig, orig_buffers) = import(&input);
     for name in ["external.glb", "external.gltf"] {
         let out = out_dir().join(name);
         let (doc, buffers) = check_frames(input.to_str().unwrap(), &[], &out);
@@ -420,7 +440,7 @@ fn annotated_files_round_trip() {
     }
     let second = out_dir().join("again-2.glb");
     check_frames(first.to_str().unwrap(), &[], &second);
-    let (doc, _, _) = gltf::import(&second).unwrap();
+    let (doc, _) = import(&second);
     let scene = doc.default_scene().unwrap();
     let frames = scene
         .nodes()
@@ -439,7 +459,7 @@ fn annotated_files_round_trip() {
         serde_json::from_str(&std::fs::read_to_string(&text_out).unwrap()).unwrap();
     v["nodes"][0]["extras"] = serde_json::Value::Null;
     std::fs::write(&text_out, serde_json::to_string(&v).unwrap()).unwrap();
-    let (orig, orig_buffers, _) = gltf::import(&text_out).unwrap();
+    let (orig, orig_buffers) = import(&text_out);
     let glb = out_dir().join("from-datauri.glb");
     let (doc, buffers) = check_frames(text_out.to_str().unwrap(), &[], &glb);
     for m in 0..orig.meshes().count() {
@@ -460,20 +480,16 @@ fn annotated_files_round_trip() {
 #[test]
 fn bad_and_mirrored_visuals() {
     let tmp = tempfile::tempdir().unwrap();
-    let part = dhx_cad::Part {
+    let part = dhx_mesh::Part {
         name: "boss".into(),
-        meshes: vec![dhx_cad::fixture::cylinder(
+        meshes: vec![dhx_testkit::cylinder(
             Point3::new(0.0, 0.05, 0.0),
             Point3::new(0.0, 0.05, 0.1),
             0.03,
             32,
         )],
     };
-    std::fs::write(
-        tmp.path().join("boss.stl"),
-        dhx_cad::fixture::to_stl(&part, 1.0),
-    )
-    .unwrap();
+    std::fs::write(tmp.path().join("boss.stl"), dhx_testkit::to_stl(&part, 1.0)).unwrap();
     let urdf = r#"<robot name="m">
   <link name="a"><visual><origin xyz="nan 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
   <link name="b"><visual><geometry><mesh filename="boss.stl" scale="1 -1 1"/></geometry></visual></link>
@@ -489,14 +505,14 @@ fn bad_and_mirrored_visuals() {
         "{}",
         r.stderr
     );
-    let (doc, buffers, _) = gltf::import(&out).unwrap();
+    let (doc, buffers) = import(&out);
     assert!(
         doc.nodes().all(|n| n.name() != Some("a")),
         "the bad visual is not shown"
     );
     let b = doc.nodes().find(|n| n.name() == Some("b")).unwrap();
     let prim = b.mesh().unwrap().primitives().next().unwrap();
-    let reader = prim.reader(|x| Some(&buffers[x.index()].0[..]));
+    let reader = prim.reader(|x| Some(&buffers[x.index()][..]));
     let pos: Vec<nalgebra::Vector3<f64>> = reader
         .read_positions()
         .unwrap()

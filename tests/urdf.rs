@@ -29,10 +29,10 @@ fn extract_json(name: &str, tip: Option<&str>, extra: &[&str]) -> dhx_formats::D
     read_dh(&r.stdout).unwrap()
 }
 
-fn chain(name: &str, tip: Option<&str>) -> dhx_cad::Chain {
+fn chain(name: &str, tip: Option<&str>) -> dhx_urdf::Chain {
     let text = std::fs::read_to_string(root().join(format!("assets/robots/{name}.urdf"))).unwrap();
-    let model = dhx_cad::read_urdf(&text, name).unwrap();
-    dhx_cad::select_chain(&model, None, tip).unwrap()
+    let model = dhx_urdf::read_urdf(&text, name).unwrap();
+    dhx_urdf::select_chain(&model, None, tip).unwrap()
 }
 
 #[test]
@@ -135,9 +135,9 @@ fn the_written_urdf_moves_as_the_original() {
             }
             let r = run(&args);
             assert_eq!(r.code, 0, "{name}: {}", r.stderr);
-            let model = dhx_cad::read_urdf(&r.stdout, "written.urdf").unwrap();
+            let model = dhx_urdf::read_urdf(&r.stdout, "written.urdf").unwrap();
             let original = chain(name, tip);
-            let written = dhx_cad::select_chain(&model, None, None).unwrap();
+            let written = dhx_urdf::select_chain(&model, None, None).unwrap();
             assert_eq!(written.base, original.base);
             assert_eq!(written.tip, original.tip);
             let n = original.movable().count();
@@ -356,10 +356,10 @@ fn real_world_urdf_quirks_are_read_or_refused_by_name() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("box.stl"),
-        dhx_cad::fixture::to_stl(
-            &dhx_cad::Part {
+        dhx_testkit::to_stl(
+            &dhx_mesh::Part {
                 name: "box".into(),
-                meshes: vec![dhx_cad::fixture::cylinder(
+                meshes: vec![dhx_testkit::cylinder(
                     nalgebra::Point3::new(0.0, 0.0, 0.0),
                     nalgebra::Point3::new(0.0, 0.0, 0.1),
                     0.04,

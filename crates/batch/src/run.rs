@@ -178,7 +178,7 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         Err(e) => {
             result.message = e.to_string();
             if let PipelineError::Urdf {
-                source: dhx_cad::UrdfError::AmbiguousTip { .. },
+                source: dhx_urdf::UrdfError::AmbiguousTip { .. },
                 ..
             } = &e
                 && let Some(dir) = &opts.expect

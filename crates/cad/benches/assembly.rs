@@ -6,8 +6,9 @@
 //! ```
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhx_cad::fixture::{FixtureSpec, puma560, robot_parts, to_stl};
-use dhx_cad::{AssemblyConfig, axes_from_assembly, load_folder};
+use dhx_cad::{AssemblyConfig, axes_from_assembly};
+use dhx_mesh::load_folder;
+use dhx_testkit::{FixtureSpec, puma560, robot_parts, to_stl};
 
 fn bench(c: &mut Criterion) {
     let table = puma560(0.05);

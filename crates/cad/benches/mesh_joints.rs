@@ -7,8 +7,8 @@
 //! ```
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhx_cad::fixture::{MatedSpec, iiwa, mated_parts};
 use dhx_cad::{EvidenceConfig, mesh_joints};
+use dhx_testkit::{MatedSpec, iiwa, mated_parts};
 
 fn bench(c: &mut Criterion) {
     let table = iiwa();

@@ -1,7 +1,8 @@
 //! Lists the circle features (edge loops and cylindrical patches) found on each body of a
 //! URDF's chain: `cargo run -p dhx-cad --release --example mesh_features -- robot.urdf [tip]`.
 
-use dhx_cad::{EdgeConfig, FeatureKind, chain_bodies, circle_edges, cylinder_patches};
+use dhx_cad::{EdgeConfig, FeatureKind, circle_edges, cylinder_patches};
+use dhx_urdf::chain_bodies;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -11,10 +12,10 @@ fn main() {
     };
     let path = std::path::Path::new(path);
     let text = std::fs::read_to_string(path).expect("the URDF is readable");
-    let model = dhx_cad::read_urdf(&text, &path.display().to_string()).expect("a valid URDF");
+    let model = dhx_urdf::read_urdf(&text, &path.display().to_string()).expect("a valid URDF");
     let chain =
-        dhx_cad::select_chain(&model, None, args.get(1).map(String::as_str)).expect("a chain");
-    let scene = dhx_cad::visual_parts(&model, &chain.base, path, &[]);
+        dhx_urdf::select_chain(&model, None, args.get(1).map(String::as_str)).expect("a chain");
+    let scene = dhx_urdf::visual_parts(&model, &chain.base, path, &[]);
     let cfg = EdgeConfig::default();
     for body in chain_bodies(&model, &chain, &scene) {
         let size = body.size();

@@ -1,8 +1,8 @@
 //! Circular edges of a mesh: sharp and boundary edges chained into loops and arcs, each
 //! fitted as a circle.
 
-use crate::mesh::Mesh;
 use dhx_geom::fit_circle;
+use dhx_mesh::Mesh;
 use nalgebra::{Point3, Vector3};
 use std::collections::HashMap;
 

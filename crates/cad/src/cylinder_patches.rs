@@ -5,8 +5,8 @@
 //! ring of a patch then stands as a circle feature (supporting evidence, marked as such).
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind};
-use crate::mesh::Mesh;
 use dhx_geom::fit_circle;
+use dhx_mesh::Mesh;
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 /// Fewest faces a patch needs.
@@ -235,7 +235,7 @@ pub(crate) fn end_rings(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixture::cylinder;
+    use dhx_testkit::cylinder;
 
     #[test]
     fn a_smooth_cylinder_gives_its_axis_and_a_box_gives_nothing() {
@@ -252,9 +252,9 @@ mod tests {
             assert_eq!(r.kind, FeatureKind::Surface);
             assert_eq!(r.coverage, std::f64::consts::TAU, "a closed side");
         }
-        let cube = crate::primitives::box_mesh([0.1, 0.2, 0.3]).welded(1e-9);
+        let cube = dhx_mesh::primitives::box_mesh([0.1, 0.2, 0.3]).welded(1e-9);
         assert!(cylinder_patches(&cube, &EdgeConfig::default()).is_empty());
-        let ball = crate::primitives::sphere_mesh(0.1, 64).welded(1e-9);
+        let ball = dhx_mesh::primitives::sphere_mesh(0.1, 64).welded(1e-9);
         assert!(cylinder_patches(&ball, &EdgeConfig::default()).is_empty());
     }
 }

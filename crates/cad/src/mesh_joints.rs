@@ -6,8 +6,8 @@
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges};
 use crate::cylinder_patches::cylinder_patches;
-use crate::mesh::Part;
 use dhx_geom::fit_coaxial_circles_weighted;
+use dhx_mesh::Part;
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 

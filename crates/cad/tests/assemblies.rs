@@ -1,9 +1,10 @@
 //! CAD assemblies generated from DH tables give their joint axes back.
 
-use dhx_cad::fixture::{FixtureSpec, puma560, robot_parts, to_glb, to_stl};
-use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly, load_folder, load_gltf_assembly};
+use dhx_cad::{AssemblyConfig, CadError, axes_from_assembly};
 use dhx_extract::{DhTable, JointKind, Pose};
 use dhx_geom::Line;
+use dhx_mesh::{load_folder, load_gltf_assembly};
+use dhx_testkit::{FixtureSpec, puma560, robot_parts, to_glb, to_stl};
 use nalgebra::{Point3, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -52,7 +53,7 @@ fn check(truth: &DhTable, spec: &FixtureSpec, scale: f64) {
     check_assembly(truth, spec, &asm);
 }
 
-fn check_assembly(truth: &DhTable, spec: &FixtureSpec, asm: &dhx_cad::Assembly) {
+fn check_assembly(truth: &DhTable, spec: &FixtureSpec, asm: &dhx_mesh::Assembly) {
     let found = axes_from_assembly(asm, &AssemblyConfig::default()).unwrap();
     let frames = truth.joint_frames(&vec![0.0; truth.rows.len()]);
     let size = 1.5;
@@ -132,9 +133,9 @@ fn parts_without_shared_circles_are_a_named_error() {
     let truth = puma();
     let dir = write(&truth, &FixtureSpec::default(), 1.0);
     // replace link 3 by a lone box: joints 3 and 4 lose their evidence
-    let lone = dhx_cad::Part {
+    let lone = dhx_mesh::Part {
         name: "03_link3".into(),
-        meshes: vec![dhx_cad::fixture::cylinder(
+        meshes: vec![dhx_testkit::cylinder(
             Point3::new(5.0, 5.0, 5.0),
             Point3::new(5.0, 5.0, 5.1),
             0.3,
@@ -196,7 +197,7 @@ fn single_file_glb_assemblies_with_nested_transforms() {
         r#"{"asset": {"version": "2.0"}, "buffers": [{"uri": "gone.bin", "byteLength": 12}]}"#,
     )
     .unwrap();
-    let e = dhx_cad::load_gltf(&lonely, false).unwrap_err().to_string();
+    let e = dhx_mesh::load_gltf(&lonely, false).unwrap_err().to_string();
     assert!(e.contains("lonely") && e.contains("buffers"), "{e}");
     std::fs::remove_file(&lonely).unwrap();
     // truncated files are named errors

@@ -3,9 +3,10 @@
 //! hexagonal nuts, axes that coincide at home, and a joint that shows nothing. Each axis is
 //! checked against the DH table that generated the parts.
 
-use dhx_cad::fixture::{MatedSpec, iiwa, mated_parts, puma560, to_stl};
-use dhx_cad::{EvidenceConfig, FeatureKind, MeshJoint, Part, mesh_joints};
+use dhx_cad::{EvidenceConfig, FeatureKind, MeshJoint, mesh_joints};
 use dhx_extract::DhTable;
+use dhx_mesh::Part;
+use dhx_testkit::{MatedSpec, iiwa, mated_parts, puma560, to_stl};
 use nalgebra::{Point3, Vector3};
 
 /// The worst angle (rad) and offset at the contact point (m) of the found axes against the
@@ -109,7 +110,7 @@ fn f32_millimetre_exports_keep_the_axes_to_their_precision() {
         .map(|p| {
             let path = dir.path().join(format!("{}.stl", p.name));
             std::fs::write(&path, to_stl(p, 1000.0)).unwrap();
-            dhx_cad::load_part(&path, 1e-3).unwrap()
+            dhx_mesh::load_part(&path, 1e-3).unwrap()
         })
         .collect();
     let found = mesh_joints(&read, &EvidenceConfig::default());
@@ -127,7 +128,7 @@ fn part_folders_that_mate_by_other_radii_give_their_axes() {
     for p in &parts {
         std::fs::write(dir.path().join(format!("{}.stl", p.name)), to_stl(p, 1.0)).unwrap();
     }
-    let asm = dhx_cad::load_folder(dir.path(), None).unwrap();
+    let asm = dhx_mesh::load_folder(dir.path(), None).unwrap();
     let found = dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).unwrap();
     let frames = table.joint_frames(&[0.0; 6]);
     for (k, (a, f)) in found.axes.axes.iter().zip(&frames).enumerate() {
@@ -154,7 +155,7 @@ fn part_folders_that_mate_by_other_radii_give_their_axes() {
 /// Two parts whose equal bearing circles touch along the axis, the child's `shift` (m)
 /// across it: a base drum (r 40 mm) and a turret drum on top of it.
 fn drums(shift: f64) -> Vec<Part> {
-    use dhx_cad::fixture::cylinder;
+    use dhx_testkit::cylinder;
     let r = 0.04;
     let base = cylinder(
         Point3::new(0.0, 0.0, 0.0),
@@ -227,7 +228,7 @@ fn mating_circles_that_miss_each_other_are_reported_as_a_split() {
 /// bearing (they share their axis by chance as often as by design), a 10 mm shaft's are.
 #[test]
 fn screw_holes_are_no_bearing() {
-    use dhx_cad::fixture::cylinder;
+    use dhx_testkit::cylinder;
     let links = |r: f64| {
         let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
         vec![
@@ -278,7 +279,7 @@ fn screw_holes_are_no_bearing() {
 /// still gives the drums' own.
 #[test]
 fn smooth_housings_show_their_axis_around_an_expected_one() {
-    use dhx_cad::fixture::filleted_cylinder;
+    use dhx_testkit::filleted_cylinder;
     let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
     let parts = vec![
         Part {

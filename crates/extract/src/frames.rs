@@ -6,9 +6,9 @@
 
 use crate::choice::Choice;
 use crate::config::{Config, NearParallel, XRule};
-use crate::extraction::{Warning, WarningKind};
 use crate::pose::angle_about;
 use crate::table::RowRelation;
+use crate::warning::{Warning, WarningKind};
 use crate::{ExtractError, JointKind, RobotAxes, Tool};
 use dhx_geom::{Line, LinePair, Relation, Tolerance};
 use nalgebra::{Point3, Vector3};

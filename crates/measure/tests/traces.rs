@@ -114,6 +114,10 @@ fn noise_free_traces_give_the_robot_to_1e_9() {
 /// Over many seeded trials with tracker-like noise, dhx's axes are as good as a full
 /// geometric least-squares fit of the same points (started from the truth): within 1.5x.
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "a statistical study (40 trials x 6 joints): run in release, as .ci/run does"
+)]
 fn noisy_traces_are_as_good_as_a_full_geometric_fit() {
     let truth = puma();
     let (mut ours, mut reference) = (0.0, 0.0);

@@ -2,9 +2,9 @@
 //! CAD parts, a URDF's visuals at the home pose) with the DH frames inserted.
 
 use crate::PipelineError;
-use crate::document::Outcome;
 use crate::input::{InputKind, SourceOptions, input_kind};
-use dhx_cad::{Annotation, FrameMark, SceneSource};
+use crate::outcome::Outcome;
+use dhx_annotate::{Annotation, FrameMark, SceneSource};
 use dhx_extract::{Convention, Extraction, Pose};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -106,7 +106,7 @@ pub fn annotated_gltf(
     package_path: &[PathBuf],
 ) -> Result<Annotated, PipelineError> {
     let file = input.display().to_string();
-    let cad = |source| PipelineError::Cad {
+    let mesh = |source| PipelineError::Mesh {
         file: file.clone(),
         source,
     };
@@ -125,24 +125,25 @@ pub fn annotated_gltf(
             SceneSource::Gltf(input)
         }
         Some(InputKind::Parts) => {
-            parts = dhx_cad::load_folder(input, options.units)
-                .map_err(cad)?
+            parts = dhx_mesh::load_folder(input, options.units)
+                .map_err(mesh)?
                 .parts;
             SceneSource::Parts(&parts)
         }
         Some(InputKind::Urdf) => {
             let text = crate::input::read_text(input)?;
-            let model = dhx_cad::read_urdf(&text, &file).map_err(|source| PipelineError::Urdf {
-                file: file.clone(),
-                source,
-            })?;
+            let model =
+                dhx_urdf::read_urdf(&text, &file).map_err(|source| PipelineError::Urdf {
+                    file: file.clone(),
+                    source,
+                })?;
             let base = outcome
                 .loaded
                 .chain
                 .as_ref()
                 .map(|c| c.base.clone())
                 .unwrap_or_default();
-            let scene = dhx_cad::visual_parts(&model, &base, input, package_path);
+            let scene = dhx_urdf::visual_parts(&model, &base, input, package_path);
             notes = scene.notes;
             parts = scene.parts;
             SceneSource::Parts(&parts)
@@ -162,6 +163,11 @@ pub fn annotated_gltf(
             "units": { "length": "m", "angle": "rad" },
         }),
     };
-    let bytes = dhx_cad::annotated_gltf(source, &annotation, out).map_err(cad)?;
+    let bytes = dhx_annotate::annotated_gltf(source, &annotation, out).map_err(|source| {
+        PipelineError::Annotate {
+            file: file.clone(),
+            source,
+        }
+    })?;
     Ok(Annotated { bytes, notes })
 }

@@ -4,8 +4,9 @@
 
 use crate::PipelineError;
 use crate::input::{SourceOptions, read_text};
-use dhx_cad::{Chain, EvidenceConfig, MeshJoint};
+use dhx_cad::{EvidenceConfig, MeshJoint};
 use dhx_extract::JointKind;
+use dhx_urdf::Chain;
 use nalgebra::{Point3, Vector3};
 use std::path::{Path, PathBuf};
 
@@ -137,7 +138,7 @@ pub struct MeshEvidence {
     /// The chain.
     pub chain: Chain,
     /// Its rigid bodies (links joined by fixed joints), base to tip, at the home pose.
-    pub bodies: Vec<dhx_cad::Part>,
+    pub bodies: Vec<dhx_mesh::Part>,
     /// Per movable joint, what the meshes show near the URDF's axis.
     pub joints: Vec<MeshJoint>,
     /// Per movable joint, what the meshes show wherever it is (no URDF axis to pick the
@@ -162,15 +163,15 @@ pub fn mesh_evidence(
         file: file.clone(),
         source,
     };
-    let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
-    let chain = dhx_cad::select_chain(&model, options.base.as_deref(), options.tip.as_deref())
+    let model = dhx_urdf::read_urdf(&text, &file).map_err(urdf_err)?;
+    let chain = dhx_urdf::select_chain(&model, options.base.as_deref(), options.tip.as_deref())
         .map_err(urdf_err)?;
     // only the chain's bodies are read: a whole robot's other meshes would be wasted work
-    let body_of = dhx_cad::chain_body_of(&model, &chain);
-    let scene = dhx_cad::visual_parts_of(&model, &chain.base, path, package_path, |l| {
+    let body_of = dhx_urdf::chain_body_of(&model, &chain);
+    let scene = dhx_urdf::visual_parts_of(&model, &chain.base, path, package_path, |l| {
         body_of.contains_key(l)
     });
-    let bodies = dhx_cad::chain_bodies(&model, &chain, &scene);
+    let bodies = dhx_urdf::chain_bodies(&model, &chain, &scene);
     if bodies.iter().all(|b| b.meshes.is_empty()) {
         return Err(PipelineError::Options {
             file,

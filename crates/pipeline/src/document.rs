@@ -1,24 +1,14 @@
 //! From axes to the verified document every output is rendered from.
 
 use crate::PipelineError;
-use crate::input::{Loaded, SOURCE_SAMPLES, SourceOptions, load, read_text};
+use crate::input::{SOURCE_SAMPLES, SourceOptions, load, read_text};
+use crate::outcome::{Loaded, Outcome};
 use dhx_extract::{Config, ExtractError, Extraction};
 use dhx_formats::{ChainEntry, DeviationEntry, DhDocument, MeasurementEntry, NominalEntry};
 use std::path::Path;
 
 /// Joint positions at which a measured and a nominal robot are compared.
 pub const NOMINAL_SAMPLES: usize = 200;
-
-/// A verified extraction of one file.
-#[derive(Debug, Clone)]
-pub struct Outcome {
-    /// What was read.
-    pub loaded: Loaded,
-    /// The engine's result.
-    pub extraction: Extraction,
-    /// The document of every output.
-    pub document: DhDocument,
-}
 
 fn measurement(fits: &[dhx_measure::JointFit]) -> Vec<MeasurementEntry> {
     fits.iter()

@@ -1,4 +1,4 @@
-use crate::Outcome;
+use crate::outcome::Outcome;
 use thiserror::Error;
 
 /// Why a file gave no verified DH table. Every message starts with the file.
@@ -43,9 +43,25 @@ pub enum PipelineError {
         /// The file.
         file: String,
         /// What is wrong.
-        source: dhx_cad::UrdfError,
+        source: dhx_urdf::UrdfError,
     },
-    /// A bad CAD assembly.
+    /// An unreadable part file or assembly.
+    #[error("{file}: {source}")]
+    Mesh {
+        /// The file or folder.
+        file: String,
+        /// What is wrong.
+        source: dhx_mesh::MeshError,
+    },
+    /// The annotated glTF cannot be written.
+    #[error("{file}: {source}")]
+    Annotate {
+        /// The input.
+        file: String,
+        /// What is wrong.
+        source: dhx_annotate::AnnotateError,
+    },
+    /// An assembly whose joints cannot be seen.
     #[error("{file}: {source}")]
     Cad {
         /// The folder.

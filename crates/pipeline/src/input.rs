@@ -1,7 +1,7 @@
 //! Reading an input file into the engine's axes, whatever its kind.
 
 use crate::PipelineError;
-use dhx_cad::Chain;
+use crate::outcome::Loaded;
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
 use std::path::Path;
@@ -25,30 +25,6 @@ pub struct SourceOptions {
     /// URDF: take rounded right angles (1.5708 for π/2) as written, without raising the
     /// angular tolerance to their rounding (the user gave one).
     pub written_angles: bool,
-}
-
-/// An input, read.
-#[derive(Debug, Clone)]
-pub struct Loaded {
-    /// The file as shown in messages.
-    pub file: String,
-    /// The robot's name.
-    pub robot: String,
-    /// The joint axes at the home pose.
-    pub axes: RobotAxes,
-    /// The URDF chain the axes came from (after `--snap`), to verify the table against.
-    pub chain: Option<Chain>,
-    /// Warnings the source itself gives (mimic joints, snapping, outliers).
-    pub notes: Vec<String>,
-    /// What `--snap` did.
-    pub snap: Option<SnapEntry>,
-    /// Traces: the fit of each joint.
-    pub measurement: Option<Vec<dhx_measure::JointFit>>,
-    /// Per axis, what the axes file records of its fit (traces and CAD parts).
-    pub diagnostics: Vec<dhx_formats::AxisDiagnostics>,
-    /// The data's own precision `(angular rad, linear m)`, below which differences mean
-    /// nothing: the engine's tolerances are raised to it (CAD meshes: f32 vertices).
-    pub precision: Option<(f64, f64)>,
 }
 
 /// The input kinds dhx reads.
@@ -118,7 +94,7 @@ fn read_assembly(
     path: &Path,
     o: &SourceOptions,
     file: &str,
-) -> Result<dhx_cad::Assembly, PipelineError> {
+) -> Result<dhx_mesh::Assembly, PipelineError> {
     if o.base.is_some() || o.tip.is_some() || o.snap.is_some() || !o.prismatic.is_empty() {
         return Err(PipelineError::Options {
             file: file.to_string(),
@@ -127,11 +103,11 @@ fn read_assembly(
         });
     }
     if path.is_dir() {
-        dhx_cad::load_folder(path, o.units)
+        dhx_mesh::load_folder(path, o.units)
     } else {
-        dhx_cad::load_gltf_assembly(path, o.units)
+        dhx_mesh::load_gltf_assembly(path, o.units)
     }
-    .map_err(|source| PipelineError::Cad {
+    .map_err(|source| PipelineError::Mesh {
         file: file.to_string(),
         source,
     })
@@ -291,8 +267,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 file: file.clone(),
                 source,
             };
-            let model = dhx_cad::read_urdf(&text, &file).map_err(urdf_err)?;
-            let chain = dhx_cad::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
+            let model = dhx_urdf::read_urdf(&text, &file).map_err(urdf_err)?;
+            let chain = dhx_urdf::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
                 .map_err(urdf_err)?;
             let mut notes = model.reading_notes().to_vec();
             notes.extend(chain.mimic_notes());
@@ -424,8 +400,8 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
                         .as_ref()
                         .and_then(|j| j.get(i))
                         .and_then(|j| match j {
-                            dhx_cad::ManifestJoint::Name(n) => Some(n.clone()),
-                            dhx_cad::ManifestJoint::Spec(s) => s.name.clone(),
+                            dhx_mesh::ManifestJoint::Name(n) => Some(n.clone()),
+                            dhx_mesh::ManifestJoint::Spec(s) => s.name.clone(),
                         })
                         .unwrap_or_else(|| format!("J{}", i + 1)),
                     kind: dhx_extract::JointKind::Revolute,

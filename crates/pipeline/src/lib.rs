@@ -1,7 +1,7 @@
 //! The one path from an input file to a verified DH document, shared by `dhx extract`,
 //! `dhx axes` and `dhx batch`.
 //!
-//! [`load`] reads any input dhx knows (URDF through `dhx-cad`, measured traces through
+//! [`load`] reads any input dhx knows (URDF through `dhx-urdf`, CAD assemblies through `dhx-mesh` and `dhx-cad`, measured traces through
 //! `dhx-measure`, axes files through `dhx-formats`) into joint axes; [`extract_loaded`] runs
 //! the engine, verifies the table against the source's own kinematics where it has any, and
 //! builds the [`DhDocument`](dhx_formats::DhDocument) every output is rendered from.
@@ -11,15 +11,16 @@ mod check;
 mod document;
 mod error;
 mod input;
+mod outcome;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
 pub use check::{
     CheckReport, CheckTolerance, JointCheck, JointVerdict, MeshEvidence, check_json, check_urdf,
     feature_offset, mesh_evidence,
 };
-pub use document::{NOMINAL_SAMPLES, Outcome, compare_nominal, extract_file, extract_loaded};
+pub use document::{NOMINAL_SAMPLES, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
 pub use input::{
-    FoundAxes, InputKind, Loaded, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found,
-    read_text,
+    FoundAxes, InputKind, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found, read_text,
 };
+pub use outcome::{Loaded, Outcome};

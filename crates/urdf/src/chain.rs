@@ -2,7 +2,7 @@
 //! the chain's own forward kinematics, and snapping rounded numbers.
 
 use crate::UrdfError;
-use crate::urdf_model::{UrdfJoint, UrdfJointKind, UrdfModel};
+use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
 use dhx_extract::{JointAxis, JointKind, Pose, RobotAxes, Tool};
 use nalgebra::Point3;
 use std::f64::consts::FRAC_PI_2;

@@ -2,7 +2,7 @@
 //! scene graph and `<unit meter>` applied in `load_collada`). Lengths are scaled to metres
 //! here.
 
-use crate::CadError;
+use crate::MeshError;
 use crate::mesh::{Mesh, Part};
 use nalgebra::Point3;
 use std::path::Path;
@@ -10,14 +10,14 @@ use std::path::Path;
 /// Reads one part file (`.stl`, `.obj`, `.glb`/`.gltf`, `.dae`), scaling lengths by `scale` (metres per unit).
 ///
 /// # Errors
-/// [`CadError::Read`] for unreadable, corrupt or truncated files, [`CadError::Mesh`] for NaN
+/// [`MeshError::Read`] for unreadable, corrupt or truncated files, [`MeshError::Mesh`] for NaN
 /// vertices or a file without triangles, each naming the part.
-pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
+pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let read_err = |why: String| CadError::Read {
+    let read_err = |why: String| MeshError::Read {
         part: name.clone(),
         why,
     };
@@ -74,7 +74,7 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
                 })
                 .collect()
         }
-        "glb" | "gltf" => crate::load_gltf::load_gltf(path, false)?
+        "glb" | "gltf" => crate::gltf_read::load_gltf(path, false)?
             .into_iter()
             .flat_map(|p| p.meshes)
             .map(|m| Mesh {
@@ -82,7 +82,7 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
                 triangles: m.triangles,
             })
             .collect(),
-        "dae" => crate::load_collada::load_collada(path, scale).map_err(read_err)?,
+        "dae" => crate::collada::load_collada(path, scale).map_err(read_err)?,
         other => {
             return Err(read_err(format!(
                 "cannot read .{other} parts (STL, OBJ, glTF, GLB and COLLADA are read)"
@@ -97,9 +97,9 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, CadError> {
 /// Checks a part's numbers: finite vertices, triangle indices in range, some triangle.
 ///
 /// # Errors
-/// [`CadError::Mesh`] naming the part.
-pub fn validate(part: &Part) -> Result<(), CadError> {
-    let bad = |why: &str| CadError::Mesh {
+/// [`MeshError::Mesh`] naming the part.
+pub fn validate(part: &Part) -> Result<(), MeshError> {
+    let bad = |why: &str| MeshError::Mesh {
         part: part.name.clone(),
         why: why.into(),
     };

@@ -1,10 +1,28 @@
 //! Reading glTF/GLB (the `gltf` crate): a part file, or a whole assembly with one node per
 //! part. Node transforms (matrix or TRS, nested) place the meshes; glTF is metres.
 
-use crate::CadError;
+use crate::MeshError;
 use crate::mesh::{Mesh, Part};
 use nalgebra::{Matrix4, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use serde_json::Value;
 use std::path::Path;
+
+/// The name of the node that holds the DH frames.
+pub const FRAMES_NODE: &str = "DH frames";
+
+/// Whether a node is the `DH frames` node dhx inserted: its name, and `extras` whose
+/// `generator` is dhx (a user's own node of that name is left alone).
+pub fn is_frames_node(name: Option<&str>, extras: Option<&str>) -> bool {
+    name == Some(FRAMES_NODE)
+        && extras
+            .and_then(|e| serde_json::from_str::<Value>(e).ok())
+            .and_then(|v| {
+                v.get("generator")
+                    .and_then(Value::as_str)
+                    .map(|g| g.starts_with("dhx"))
+            })
+            .unwrap_or(false)
+}
 
 /// A node's local transform in f64 (the file's f32 promoted before composing).
 fn local(node: &gltf::Node) -> Matrix4<f64> {
@@ -73,7 +91,7 @@ fn collect(
     node: &gltf::Node,
     parent: &Matrix4<f64>,
     exact: &[Option<Matrix4<f64>>],
-    buffers: &[gltf::buffer::Data],
+    buffers: &[Vec<u8>],
     out: &mut Vec<Mesh>,
     path: &mut Vec<usize>,
 ) -> Result<(), String> {
@@ -95,7 +113,7 @@ fn collect(
             if prim.mode() != gltf::mesh::Mode::Triangles {
                 continue;
             }
-            let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
             let Some(pos) = reader.read_positions() else {
                 continue;
             };
@@ -144,14 +162,14 @@ fn collect(
 /// file is one part named after the file.
 ///
 /// # Errors
-/// [`CadError::Read`] for corrupt files, missing buffers, or extensions the file requires
+/// [`MeshError::Read`] for corrupt files, missing buffers, or extensions the file requires
 /// that dhx cannot honour; each names the file.
-pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
+pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let err = |why: String| CadError::Read {
+    let err = |why: String| MeshError::Read {
         part: name.clone(),
         why,
     };
@@ -178,7 +196,8 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
             required.join(", ")
         )));
     }
-    let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let buffers = crate::gltf_buffers::gltf_buffers(&gltf.document, dir, gltf.blob.as_deref())
         .map_err(|e| err(format!("its buffers cannot be read: {e}")))?;
     let scene = gltf
         .document
@@ -188,9 +207,7 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, CadError> {
     // the DH frames dhx itself inserted (docs/gltf.md) are no part of the assembly
     let roots: Vec<gltf::Node> = scene
         .nodes()
-        .filter(|n| {
-            !crate::gltf_annotate::is_frames_node(n.name(), n.extras().as_deref().map(|r| r.get()))
-        })
+        .filter(|n| !is_frames_node(n.name(), n.extras().as_deref().map(|r| r.get())))
         .collect();
     let identity = Matrix4::identity();
     if !as_parts {

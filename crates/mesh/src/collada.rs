@@ -7,9 +7,9 @@
 
 use crate::mesh::Mesh;
 use dae_parser::{
-    Document, Geometry, GeometryElement, LocalMap, Node, Primitive, Semantic, Source,
+    Document, Geometry, GeometryElement, LocalMap, Node, Primitive, Semantic, Source, Transform,
 };
-use nalgebra::{Matrix4, Point3};
+use nalgebra::{Matrix4, Point3, Rotation3, Unit, Vector3};
 use std::path::Path;
 
 /// Every element of a kind by its id; of elements sharing an id (exporters repeat ids such as
@@ -219,6 +219,48 @@ struct Maps<'a> {
     sources: LocalMap<'a, Source>,
 }
 
+/// One COLLADA transform element as a matrix, in f64 (the file's f32 promoted first).
+/// Written here rather than through dae-parser's `nalgebra` feature, which brings a second
+/// nalgebra (0.33) into the build and panics on `<skew>`.
+fn transform_matrix(t: &Transform) -> Result<Matrix4<f64>, String> {
+    let v3 = |a: &[f32]| Vector3::new(f64::from(a[0]), f64::from(a[1]), f64::from(a[2]));
+    Ok(match t {
+        // <matrix> lists its 16 numbers row by row
+        Transform::Matrix(m) => Matrix4::from_fn(|r, c| f64::from(m.0[4 * r + c])),
+        Transform::Translate(tr) => Matrix4::new_translation(&v3(&tr.0[..])),
+        Transform::Scale(sc) => Matrix4::new_nonuniform_scaling(&v3(&sc.0[..])),
+        Transform::Rotate(rot) => {
+            let axis = v3(rot.axis());
+            if axis.norm().is_nan() || axis.norm() == 0.0 {
+                return Err("a <rotate> with a zero axis".into());
+            }
+            Rotation3::from_axis_angle(
+                &Unit::new_normalize(axis),
+                f64::from(rot.angle()).to_radians(),
+            )
+            .to_homogeneous()
+        }
+        // the frame of a camera at `eye` looking at `target`: its -Z points at the target
+        Transform::LookAt(l) => {
+            let (eye, target, up) = (v3(l.eye()), v3(l.target()), v3(l.up()));
+            let z = eye - target;
+            let x = up.cross(&z);
+            if [z.norm(), x.norm()].iter().any(|n| n.is_nan() || *n == 0.0) {
+                return Err("a <lookat> whose eye, target and up give no frame".into());
+            }
+            let (z, x) = (z.normalize(), x.normalize());
+            let y = z.cross(&x);
+            let mut m = Matrix4::identity();
+            m.fixed_view_mut::<3, 1>(0, 0).copy_from(&x);
+            m.fixed_view_mut::<3, 1>(0, 1).copy_from(&y);
+            m.fixed_view_mut::<3, 1>(0, 2).copy_from(&z);
+            m.fixed_view_mut::<3, 1>(0, 3).copy_from(&eye);
+            m
+        }
+        Transform::Skew(_) => return Err("<skew> transforms are not supported".into()),
+    })
+}
+
 fn walk(
     node: &Node,
     parent: &Matrix4<f64>,
@@ -236,9 +278,7 @@ fn walk(
     // COLLADA's transform elements post-multiply, in document order
     let mut m = *parent;
     for t in &node.transforms {
-        // dae-parser's nalgebra is its own version: element by element
-        let a = t.as_matrix();
-        m *= Matrix4::from_fn(|r, c| f64::from(a[(r, c)]));
+        m *= transform_matrix(t).map_err(|why| format!("node {}: {why}", name()))?;
     }
     if !m.iter().all(|v| v.is_finite()) {
         return Err(format!("node {}: its transform is not finite", name()));
@@ -455,5 +495,59 @@ fn geometry_meshes(
 fn fan(poly: &[u32], out: &mut Vec<[u32; 3]>) {
     for k in 1..poly.len().saturating_sub(1) {
         out.push([poly[0], poly[k], poly[k + 1]]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dae_parser::{LookAt, Matrix, Rotate, Scale, Skew, Translate};
+
+    fn apply(t: Transform, p: [f64; 3]) -> Point3<f64> {
+        let m = transform_matrix(&t).unwrap();
+        Point3::from_homogeneous(m * Point3::new(p[0], p[1], p[2]).to_homogeneous()).unwrap()
+    }
+
+    #[test]
+    fn transforms_map_points_as_the_spec_says() {
+        let near = |a: Point3<f64>, b: [f64; 3]| (a - Point3::from(b)).norm() < 1e-12;
+        // <rotate>: axis, then degrees, right-handed
+        assert!(near(
+            apply(Rotate::new([0.0, 0.0, 2.0], 90.0).into(), [1.0, 0.0, 0.0]),
+            [0.0, 1.0, 0.0]
+        ));
+        assert!(near(
+            apply(Translate::new([1.0, 2.0, 3.0]).into(), [1.0, 0.0, 0.0]),
+            [2.0, 2.0, 3.0]
+        ));
+        assert!(near(
+            apply(Scale::new([2.0, 3.0, 4.0]).into(), [1.0, 1.0, 1.0]),
+            [2.0, 3.0, 4.0]
+        ));
+        // <matrix> is written row by row: the translation is the last column
+        let m = Matrix::new([
+            1., 0., 0., 5., 0., 1., 0., 6., 0., 0., 1., 7., 0., 0., 0., 1.,
+        ]);
+        assert!(near(apply(m.into(), [0.0, 0.0, 0.0]), [5.0, 6.0, 7.0]));
+        // <lookat>: a camera at the eye whose -Z points at the target and Y is up
+        let l = LookAt::new([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        assert!(near(
+            apply(l.clone().into(), [0.0, 0.0, -5.0]),
+            [0.0, 0.0, 0.0]
+        ));
+        assert!(near(apply(l.into(), [0.0, 1.0, 0.0]), [0.0, 1.0, 5.0]));
+    }
+
+    #[test]
+    fn degenerate_transforms_are_errors_not_panics() {
+        let skew = Skew::new(30.0, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        assert!(
+            transform_matrix(&skew.into())
+                .unwrap_err()
+                .contains("<skew>")
+        );
+        assert!(transform_matrix(&Rotate::new([0.0; 3], 10.0).into()).is_err());
+        let l = LookAt::new([0.0; 3], [0.0; 3], [0.0, 1.0, 0.0]);
+        assert!(transform_matrix(&l.into()).is_err());
     }
 }

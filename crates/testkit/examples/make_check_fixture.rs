@@ -2,10 +2,10 @@
 //! mate the way real exports do (`fixture::mated_parts`), and a copy in which joint 2's axis
 //! is moved 2 mm sideways while every mesh stays where it was, for `dhx check`'s tests.
 //!
-//! `cargo run -p dhx-cad --example make_check_fixture -- assets/check/mated_arm`
+//! `cargo run -p dhx-testkit --example make_check_fixture -- assets/check/mated_arm`
 
-use dhx_cad::fixture::{MatedSpec, mated_parts, to_stl};
 use dhx_extract::{DhTable, JointKind::Revolute as R, Pose};
+use dhx_testkit::{MatedSpec, mated_parts, to_stl};
 use nalgebra::{Translation3, Vector3};
 use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
@@ -90,12 +90,12 @@ fn main() -> std::io::Result<()> {
     for (k, body) in bodies.iter().enumerate() {
         // vertices in the link's own frame, as a URDF's meshes are
         let inv = links[k].inverse();
-        let local = dhx_cad::Part {
+        let local = dhx_mesh::Part {
             name: body.name.clone(),
             meshes: body
                 .meshes
                 .iter()
-                .map(|m| dhx_cad::Mesh {
+                .map(|m| dhx_mesh::Mesh {
                     positions: m.positions.iter().map(|p| inv * p).collect(),
                     triangles: m.triangles.clone(),
                 })

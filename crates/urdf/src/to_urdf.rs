@@ -1,7 +1,7 @@
 //! A DH table written as a URDF: one joint per row about its DH Z axis, so any URDF tool can
 //! load the DH model and its kinematics equal the source's.
 
-use crate::urdf_model::{UrdfJoint, UrdfJointKind, UrdfModel};
+use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
 use crate::{UrdfError, write_urdf};
 use dhx_extract::{Convention, DhTable, JointKind, Pose};
 use std::collections::HashMap;

@@ -1,7 +1,7 @@
 //! The only module that touches `urdf-rs`: URDF text ⇄ [`UrdfModel`].
 
 use crate::UrdfError;
-use crate::urdf_model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+use crate::model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 use dhx_extract::Pose;
 use nalgebra::{Rotation3, Translation3, Vector3};
 use std::collections::HashMap;

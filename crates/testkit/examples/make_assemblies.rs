@@ -1,15 +1,15 @@
 //! Writes `assets/assemblies/{puma560,kuka_kr5_arc}/NN_*.stl` (and `….glb`, the same robot as
 //! one glTF assembly with nested node transforms): CAD-like part files of the two
 //! robots the paper validates, generated from their published DH tables
-//! (`assets/published-dh.json`) by `dhx_cad::fixture` (32-segment circles, bolt pins, link
+//! (`assets/published-dh.json`) by `dhx_testkit` (32-segment circles, bolt pins, link
 //! bars, a flange at the tool point; binary STL with f32 coordinates, metres).
 //!
 //! ```text
-//! cargo run -p dhx-cad --example make_assemblies
+//! cargo run -p dhx-testkit --example make_assemblies
 //! ```
 
-use dhx_cad::fixture::{FixtureSpec, robot_parts, to_glb, to_stl};
 use dhx_extract::{Convention, DhRow, DhTable, JointKind, Pose};
+use dhx_testkit::{FixtureSpec, robot_parts, to_glb, to_stl};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");

@@ -6,9 +6,9 @@
 //! around each joint (small coaxial pairs on other axes), and the last part a flange at the
 //! tool point.
 
-use crate::mesh::{Mesh, Part};
 use dhx_extract::DhTable;
 use dhx_geom::orthonormal_basis;
+use dhx_mesh::{Mesh, Part};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 use rand_distr::Distribution;
@@ -359,7 +359,7 @@ pub fn mated_parts(table: &DhTable, spec: &MatedSpec) -> Vec<Part> {
         let z = f.rotation * Vector3::z();
         if spec.hidden_joint == Some(i) {
             for part in [i, i + 1] {
-                let mut ball = crate::primitives::sphere_mesh(1.2 * r, spec.segments);
+                let mut ball = dhx_mesh::primitives::sphere_mesh(1.2 * r, spec.segments);
                 for p in &mut ball.positions {
                     *p += c.coords;
                 }
@@ -433,107 +433,48 @@ pub fn to_stl(part: &Part, scale: f64) -> Vec<u8> {
     out
 }
 
-/// The parts as one GLB assembly: a node per part (named after it) under a grouping root,
-/// each part's shells as separate primitives, f32 positions and u32 indices. With `nested`,
-/// the root and every part node carry a rigid transform (the vertices are stored in the
-/// node's own frame), as real exporters nest them.
+/// The parts as one GLB assembly, written by `dhx-annotate`'s glTF writer: a node per part
+/// (named after it) under a grouping root, each part's shells as separate primitives, f32
+/// positions. With `nested`, the root and every part node carry a rigid transform (the
+/// vertices are stored in the node's own frame), as real exporters nest them.
 pub fn to_glb(parts: &[Part], nested: bool) -> Vec<u8> {
-    use nalgebra::{Isometry3, UnitQuaternion};
-    let iso = |k: usize| {
+    use nalgebra::{Translation3, UnitQuaternion};
+    let pose = |k: usize| {
         if nested {
-            Isometry3::from_parts(
-                nalgebra::Translation3::new(0.1 * k as f64, -0.05 * k as f64, 0.02),
+            dhx_extract::Pose::from_parts(
+                Translation3::new(0.1 * k as f64, -0.05 * k as f64, 0.02),
                 UnitQuaternion::from_scaled_axis(Vector3::new(
                     0.3,
                     -0.2 * k as f64,
                     0.1 + 0.05 * k as f64,
-                )),
+                ))
+                .to_rotation_matrix(),
             )
         } else {
-            Isometry3::identity()
+            dhx_extract::Pose::identity()
         }
     };
-    let root = iso(7);
-    let mut bin: Vec<u8> = Vec::new();
-    let mut views = Vec::new();
-    let mut accessors = Vec::new();
-    let mut meshes = Vec::new();
-    let mut nodes = Vec::new();
-    for (k, part) in parts.iter().enumerate() {
-        let node_iso = iso(k);
-        let to_local = (root * node_iso).inverse();
-        let mut prims = Vec::new();
-        for m in &part.meshes {
-            if m.triangles.is_empty() {
-                continue;
+    let root = pose(7);
+    let placed: Vec<dhx_annotate::PlacedPart> = parts
+        .iter()
+        .enumerate()
+        .map(|(k, part)| {
+            let to_local = (root * pose(k)).inverse();
+            dhx_annotate::PlacedPart {
+                part: Part {
+                    name: part.name.clone(),
+                    meshes: part
+                        .meshes
+                        .iter()
+                        .map(|m| Mesh {
+                            positions: m.positions.iter().map(|p| to_local * p).collect(),
+                            triangles: m.triangles.clone(),
+                        })
+                        .collect(),
+                },
+                pose: pose(k),
             }
-            let local: Vec<[f32; 3]> = m
-                .positions
-                .iter()
-                .map(|p| {
-                    let q = to_local * p;
-                    [q.x as f32, q.y as f32, q.z as f32]
-                })
-                .collect();
-            let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-            for p in &local {
-                for i in 0..3 {
-                    lo[i] = lo[i].min(p[i]);
-                    hi[i] = hi[i].max(p[i]);
-                }
-            }
-            let start = bin.len();
-            for p in &local {
-                for c in p {
-                    bin.extend_from_slice(&c.to_le_bytes());
-                }
-            }
-            views.push(serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start, "target": 34962}));
-            accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5126, "count": local.len(), "type": "VEC3", "min": lo, "max": hi}));
-            let pos = accessors.len() - 1;
-            let start = bin.len();
-            for t in &m.triangles {
-                for i in t {
-                    bin.extend_from_slice(&i.to_le_bytes());
-                }
-            }
-            views.push(serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start, "target": 34963}));
-            accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5125, "count": 3 * m.triangles.len(), "type": "SCALAR"}));
-            prims.push(serde_json::json!({"attributes": {"POSITION": pos}, "indices": accessors.len() - 1, "mode": 4}));
-        }
-        meshes.push(serde_json::json!({"name": part.name, "primitives": prims}));
-        let q = node_iso.rotation.quaternion();
-        let t = node_iso.translation.vector;
-        nodes.push(
-            serde_json::json!({"name": part.name, "mesh": meshes.len() - 1,
-            "translation": [t.x, t.y, t.z], "rotation": [q.i, q.j, q.k, q.w]}),
-        );
-    }
-    let q = root.rotation.quaternion();
-    let t = root.translation.vector;
-    nodes.push(
-        serde_json::json!({"name": "robot", "children": (0..parts.len()).collect::<Vec<_>>(),
-        "translation": [t.x, t.y, t.z], "rotation": [q.i, q.j, q.k, q.w]}),
-    );
-    let doc = serde_json::json!({
-        "asset": {"version": "2.0", "generator": "dhx fixture"},
-        "scene": 0,
-        "scenes": [{"nodes": [parts.len()]}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "accessors": accessors,
-        "bufferViews": views,
-        "buffers": [{"byteLength": bin.len()}],
-    });
-    let json = serde_json::to_vec(&doc).expect("plain data serialises");
-    let glb = gltf::binary::Glb {
-        header: gltf::binary::Header {
-            magic: *b"glTF",
-            version: 2,
-            length: 0,
-        },
-        json: std::borrow::Cow::Owned(json),
-        bin: Some(std::borrow::Cow::Owned(bin)),
-    };
-    glb.to_vec().expect("writing to memory does not fail")
+        })
+        .collect();
+    dhx_annotate::assembly_glb(&placed, "robot", &root).expect("plain parts serialise")
 }

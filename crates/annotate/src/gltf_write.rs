@@ -8,33 +8,17 @@
 //! error naming it, never a silently damaged copy. Parts (STL, OBJ, URDF visuals) become
 //! one node each. The layout is in `docs/gltf.md`.
 
-use crate::CadError;
-use crate::mesh::{Mesh, Part};
-use crate::primitives::{cone_mesh, cylinder_mesh};
+use crate::AnnotateError;
 use base64::Engine;
 use dhx_extract::Pose;
+use dhx_mesh::primitives::{cone_mesh, cylinder_mesh};
+use dhx_mesh::{FRAMES_NODE, decode_data_uri, is_frames_node};
+use dhx_mesh::{Mesh, Part};
 use gltf::json;
 use json::validation::{Checked::Valid, USize64};
-use nalgebra::{Point3, UnitQuaternion};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-
-/// The name of the node that holds the DH frames.
-pub const FRAMES_NODE: &str = "DH frames";
-
-/// Whether a node is the `DH frames` node dhx inserted: its name, and `extras` whose
-/// `generator` is dhx (a user's own node of that name is left alone).
-pub fn is_frames_node(name: Option<&str>, extras: Option<&str>) -> bool {
-    name == Some(FRAMES_NODE)
-        && extras
-            .and_then(|e| serde_json::from_str::<Value>(e).ok())
-            .and_then(|v| {
-                v.get("generator")
-                    .and_then(Value::as_str)
-                    .map(|g| g.starts_with("dhx"))
-            })
-            .unwrap_or(false)
-}
 
 /// One frame to insert: its world pose at the home position, and what to attach.
 #[derive(Debug, Clone)]
@@ -88,14 +72,14 @@ const UNLIT: &str = "KHR_materials_unlit";
 /// Builds the annotated file for `out` (`.glb` binary, `.gltf` JSON with embedded buffers).
 ///
 /// # Errors
-/// [`CadError::Annotate`] for an output name that is neither, an input that cannot be read,
+/// [`AnnotateError::Write`] for an output name that is neither, an input that cannot be read,
 /// or an input property the writer cannot carry through (named).
 pub fn annotated_gltf(
     source: SceneSource,
     annotation: &Annotation,
     out: &Path,
-) -> Result<Vec<u8>, CadError> {
-    let fail = |file: &Path, why: String| CadError::Annotate {
+) -> Result<Vec<u8>, AnnotateError> {
+    let fail = |file: &Path, why: String| AnnotateError::Write {
         file: file.display().to_string(),
         why,
     };
@@ -124,13 +108,7 @@ pub fn annotated_gltf(
     let (buffer, mut bin) = match blob {
         Some(mut b) => {
             if root.buffers.is_empty() {
-                root.buffers.push(json::Buffer {
-                    byte_length: USize64(0),
-                    name: None,
-                    uri: None,
-                    extensions: None,
-                    extras: None,
-                });
+                root.buffers.push(chunk_buffer());
             }
             pad4(&mut b);
             (0, b)
@@ -212,16 +190,102 @@ pub fn annotated_gltf(
     if !binary {
         return Ok(json);
     }
-    let glb = gltf::binary::Glb {
+    glb(json, in_chunk.then_some(bin)).map_err(|e| fail(out, e))
+}
+
+/// A part of a new glTF assembly: its meshes in the node's own frame, and where the node sits
+/// in its parent's.
+#[derive(Debug, Clone)]
+pub struct PlacedPart {
+    /// The part; its name names the node and its mesh.
+    pub part: Part,
+    /// The node's transform (rigid).
+    pub pose: Pose,
+}
+
+/// A GLB assembly of parts without frames: a node per part, in order, under one grouping
+/// node named `group` at `group_pose` (as CAD exporters nest them). The vertices are written
+/// as f32 in each node's own frame.
+///
+/// # Errors
+/// [`AnnotateError::Write`] if the document cannot be serialised.
+pub fn assembly_glb(
+    parts: &[PlacedPart],
+    group: &str,
+    group_pose: &Pose,
+) -> Result<Vec<u8>, AnnotateError> {
+    let mut root = new_root();
+    let mut bin = Vec::new();
+    root.buffers.push(chunk_buffer());
+    let mut w = Writer {
+        root: &mut root,
+        bin: &mut bin,
+        buffer: json::Index::new(0),
+    };
+    let nodes: Vec<_> = parts
+        .iter()
+        .map(|p| {
+            let node = w.part(&p.part);
+            set_pose(&mut w.root.nodes[node.value()], &p.pose);
+            node
+        })
+        .collect();
+    let grouping = w.root.push(json::Node {
+        children: Some(nodes),
+        name: Some(group.into()),
+        ..Default::default()
+    });
+    set_pose(&mut w.root.nodes[grouping.value()], group_pose);
+    let scene = w.scene();
+    w.root.scenes[scene].nodes.push(grouping);
+    pad4(&mut bin);
+    root.buffers[0].byte_length = USize64(bin.len() as u64);
+    let fail = |why: String| AnnotateError::Write {
+        file: group.into(),
+        why,
+    };
+    let json = serde_json::to_vec(&root).map_err(|e| fail(e.to_string()))?;
+    glb(json, Some(bin)).map_err(fail)
+}
+
+/// The buffer that is a GLB's binary chunk (no URI; its length is set when written).
+fn chunk_buffer() -> json::Buffer {
+    json::Buffer {
+        byte_length: USize64(0),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: None,
+    }
+}
+
+/// A GLB file of a JSON chunk and an optional binary chunk (the header's length is computed).
+fn glb(json: Vec<u8>, bin: Option<Vec<u8>>) -> Result<Vec<u8>, String> {
+    gltf::binary::Glb {
         header: gltf::binary::Header {
             magic: *b"glTF",
             version: 2,
             length: 0,
         },
         json: json.into(),
-        bin: in_chunk.then(|| bin.into()),
-    };
-    glb.to_vec().map_err(|e| fail(out, e.to_string()))
+        bin: bin.map(Into::into),
+    }
+    .to_vec()
+    .map_err(|e| e.to_string())
+}
+
+/// A node's translation and rotation from a rigid pose (identity parts left out).
+fn set_pose(node: &mut json::Node, pose: &Pose) {
+    let t = pose.translation.vector;
+    let q = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+    if t != Vector3::zeros() {
+        node.translation = Some([t.x as f32, t.y as f32, t.z as f32]);
+    }
+    if q.angle() != 0.0 {
+        node.rotation = Some(json::scene::UnitQuaternion([
+            q.i as f32, q.j as f32, q.k as f32, q.w as f32,
+        ]));
+    }
 }
 
 /// Extensions known to refer to no buffer by index, and the one (meshopt) whose references
@@ -353,15 +417,7 @@ fn restore_precision(original: &Value, kept: &mut Value) {
 /// For a GLB: buffers and images held as data URIs move into the binary chunk (a GLB may not
 /// carry data URIs), their bytes unchanged; the views that used them follow.
 fn embed_data_uris(root: &mut json::Root, bin: &mut Vec<u8>) -> Result<(), String> {
-    let decode = |uri: &str| -> Option<(String, Vec<u8>)> {
-        let rest = uri.strip_prefix("data:")?;
-        let (head, data) = rest.split_once(',')?;
-        let mime = head.strip_suffix(";base64")?;
-        let bytes = base64::engine::general_purpose::STANDARD
-            .decode(data)
-            .ok()?;
-        Some((mime.to_string(), bytes))
-    };
+    let decode = decode_data_uri;
     // buffers (never buffer 0: the chunk itself)
     let moving: Vec<usize> = (1..root.buffers.len())
         .filter(|&j| {

@@ -2,10 +2,10 @@
 //! whole-process timing (docs/PERFORMANCE.md).
 //!
 //! ```text
-//! cargo run --release -p dhx-cad --example big_assembly -- /tmp/puma-1m
+//! cargo run --release -p dhx-testkit --example big_assembly -- /tmp/puma-1m
 //! ```
 
-use dhx_cad::fixture::{FixtureSpec, puma560, robot_parts, to_stl};
+use dhx_testkit::{FixtureSpec, puma560, robot_parts, to_stl};
 
 fn main() -> std::io::Result<()> {
     let dir = std::env::args()

@@ -5,11 +5,11 @@
 //! `NAME` on the search path or above the URDF (packages often ship as `NAME/urdf/x.urdf`
 //! beside `NAME/meshes/`), `file://` as an absolute path, anything else relative to the URDF.
 
-use crate::load_mesh::load_part;
-use crate::mesh::{Mesh, Part};
-use crate::primitives::{ROUND_SEGMENTS, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh};
-use crate::urdf_chain::Chain;
-use crate::urdf_model::{UrdfModel, VisualGeometry};
+use crate::chain::Chain;
+use crate::model::{UrdfModel, VisualGeometry};
+use dhx_mesh::load_part;
+use dhx_mesh::primitives::{ROUND_SEGMENTS, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh};
+use dhx_mesh::{Mesh, Part};
 use nalgebra::Point3;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -1,0 +1,127 @@
+use thiserror::Error;
+
+/// Why a URDF could not be turned into joint axes. Every variant names the element; `line`
+/// is the 1-based line of the element in the file where it could be found.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum UrdfError {
+    /// The XML could not be parsed as URDF; the parser's message says where.
+    #[error("not a valid URDF: {message}")]
+    Parse {
+        /// The parser's message.
+        message: String,
+    },
+    /// A `.xacro` file: expand it first (`xacro robot.urdf.xacro > robot.urdf`).
+    #[error(
+        "this is a xacro macro file, not a URDF: expand it first with `xacro {file} > robot.urdf`"
+    )]
+    Xacro {
+        /// The file name.
+        file: String,
+    },
+    /// The robot has no links.
+    #[error("the URDF has no <link> elements")]
+    NoLinks,
+    /// Two links or two joints share a name.
+    #[error("{element} {name:?} is defined twice{}", at(*.line))]
+    Duplicate {
+        /// `link` or `joint`.
+        element: &'static str,
+        /// The name.
+        name: String,
+        /// Line of the second definition.
+        line: Option<usize>,
+    },
+    /// A joint names a parent or child link that does not exist.
+    #[error("joint {joint:?}{}: its {role} link {link:?} does not exist", at(*.line))]
+    MissingLink {
+        /// The joint.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link.
+        link: String,
+        /// Line of the joint.
+        line: Option<usize>,
+    },
+    /// A link is the child of two joints, or the joints form a loop: URDF must be a tree.
+    #[error("link {link:?} {why}: a URDF must be a tree")]
+    NotATree {
+        /// The link.
+        link: String,
+        /// What is wrong (`is the child of joints "a" and "b"`, `is in a cycle`).
+        why: String,
+    },
+    /// A number in a joint is NaN or infinite, or its axis has zero length.
+    #[error("joint {joint:?}{}: {why}", at(*.line))]
+    BadJoint {
+        /// The joint.
+        joint: String,
+        /// What is wrong.
+        why: String,
+        /// Line of the joint.
+        line: Option<usize>,
+    },
+    /// A joint type dhx cannot turn into one DH row.
+    #[error("joint {joint:?}{} is {kind}: a DH chain has only revolute and prismatic joints (one degree of freedom each)", at(*.line))]
+    UnsupportedJoint {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: &'static str,
+        /// Line of the joint.
+        line: Option<usize>,
+    },
+    /// A named link does not exist.
+    #[error("there is no link {link:?} (links: {known})")]
+    NoSuchLink {
+        /// The name asked for.
+        link: String,
+        /// Some of the links that exist.
+        known: String,
+    },
+    /// The tip is not below the base.
+    #[error("link {tip:?} is not below link {base:?}: choose a --tip in the subtree of the base")]
+    NotBelow {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// Several root links: say which is the base.
+    #[error("the URDF has several root links ({roots}): choose one with --base")]
+    SeveralRoots {
+        /// The roots.
+        roots: String,
+    },
+    /// The longest chain is not unique: say which tip.
+    #[error(
+        "the tip is ambiguous: {count} chains of {joints} movable joints end at {candidates}; choose one with --tip LINK (`dhx chains FILE` shows the tree)"
+    )]
+    AmbiguousTip {
+        /// How many candidates.
+        count: usize,
+        /// Their movable joint count.
+        joints: usize,
+        /// The candidate links.
+        candidates: String,
+    },
+    /// The chain from base to tip has no movable joint.
+    #[error("the chain from {base:?} to {tip:?} has no revolute or prismatic joint")]
+    NoMovableJoint {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// Writing a URDF failed.
+    #[error("could not write the URDF: {message}")]
+    Write {
+        /// The writer's message.
+        message: String,
+    },
+}
+
+fn at(line: Option<usize>) -> String {
+    line.map(|l| format!(" (line {l})")).unwrap_or_default()
+}
