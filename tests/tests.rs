@@ -5,6 +5,7 @@ mod batch;
 mod cad;
 mod check;
 mod cli;
+mod determinism;
 mod gltf_out;
 mod harness;
 mod published;

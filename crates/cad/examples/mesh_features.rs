@@ -26,8 +26,9 @@ fn main() {
             body.meshes.len()
         );
         for m in &body.meshes {
-            let mut found = circle_edges(m, 1e-5 * size, &cfg);
-            found.extend(cylinder_patches(&m.welded(1e-5 * size), &cfg));
+            let w = m.weld(1e-5 * size);
+            let mut found = circle_edges(&w, &cfg);
+            found.extend(cylinder_patches(&w, &cfg));
             for c in found {
                 println!(
                     "  {:<7} r {:8.3} mm  at {:8.2} {:8.2} {:8.2} mm  n {:6.3} {:6.3} {:6.3}  rms {:6.1} µm  cover {:3.0}°",

@@ -169,7 +169,7 @@ pub fn found_axes_from_assembly(
         .map(|p| {
             p.meshes
                 .par_iter()
-                .flat_map_iter(|m| circle_edges(m, tol * 0.1, &cfg.edges))
+                .flat_map_iter(|m| circle_edges(&m.weld(tol * 0.1), &cfg.edges))
                 .collect()
         })
         .collect();

@@ -2,7 +2,7 @@
 //! fitted as a circle.
 
 use dhx_geom::fit_circle;
-use dhx_mesh::Mesh;
+use dhx_mesh::{Mesh, WeldedMesh};
 use nalgebra::{Point3, Vector3};
 use std::collections::HashMap;
 
@@ -74,40 +74,23 @@ fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
     (b - a).cross(&(c - a))
 }
 
-/// The sharp and boundary edges of a (welded) mesh.
-pub fn sharp_edges(m: &Mesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
-    // every (edge, face) incidence, sorted by edge: the faces of one edge become neighbours
-    let mut inc: Vec<(u64, u32)> = Vec::with_capacity(3 * m.triangles.len());
-    for (f, t) in m.triangles.iter().enumerate() {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            inc.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), f as u32));
-        }
-    }
-    inc.sort_unstable();
+/// The sharp and boundary edges of a welded mesh: edges with one face, with more than two
+/// (non-manifold), or whose two faces turn by more than the sharp angle.
+pub fn sharp_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
+    let m = &w.mesh;
     let cos_sharp = cfg.sharp.cos();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < inc.len() {
-        let mut j = i + 1;
-        while j < inc.len() && inc[j].0 == inc[i].0 {
-            j += 1;
-        }
-        let sharp = match &inc[i..j] {
-            [(_, f), (_, g)] => {
+    w.edges()
+        .filter(|(_, faces)| match faces {
+            [f, g] => {
                 let n1 = face_normal(m, &m.triangles[*f as usize]);
                 let n2 = face_normal(m, &m.triangles[*g as usize]);
                 let (l1, l2) = (n1.norm(), n2.norm());
                 l1 == 0.0 || l2 == 0.0 || n1.dot(&n2) / (l1 * l2) < cos_sharp
             }
             _ => true, // boundary or non-manifold
-        };
-        if sharp {
-            let e = inc[i].0;
-            out.push([(e >> 32) as u32, e as u32]);
-        }
-        i = j;
-    }
-    out
+        })
+        .map(|(e, _)| e)
+        .collect()
 }
 
 /// Chains edges into smooth vertex sequences: from each vertex the chain goes on along the
@@ -198,11 +181,11 @@ fn split_at_repeats(chain: Vec<u32>, out: &mut Vec<Vec<u32>>) {
     out.push(chain);
 }
 
-/// The circular edges of a mesh (welded first with `weld` m).
-pub fn circle_edges(m: &Mesh, weld: f64, cfg: &EdgeConfig) -> Vec<CircleEdge> {
-    let m = m.welded(weld);
+/// The circular edges of a welded mesh.
+pub fn circle_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    let m = &w.mesh;
     let mut out = Vec::new();
-    for chain in chain_edges(&m, &sharp_edges(&m, cfg), cfg.max_turn) {
+    for chain in chain_edges(m, &sharp_edges(w, cfg), cfg.max_turn) {
         let closed = chain.len() > 2 && chain.first() == chain.last();
         let ids = if closed {
             &chain[..chain.len() - 1]

@@ -5,23 +5,16 @@
 //! ring of a patch then stands as a circle feature (supporting evidence, marked as such).
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind};
-use dhx_geom::fit_circle;
-use dhx_mesh::Mesh;
+use dhx_geom::{DisjointSets, fit_circle};
+use dhx_mesh::{Mesh, WeldedMesh};
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 /// Fewest faces a patch needs.
 const MIN_FACES: usize = 8;
 
-fn find(up: &mut [u32], mut i: u32) -> u32 {
-    while up[i as usize] != i {
-        up[i as usize] = up[up[i as usize] as usize];
-        i = up[i as usize];
-    }
-    i
-}
-
 /// The cylindrical patches of a welded mesh, as one circle feature per ring of vertices.
-pub fn cylinder_patches(m: &Mesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+pub fn cylinder_patches(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    let m = &w.mesh;
     let normals: Vec<Vector3<f64>> = m
         .triangles
         .iter()
@@ -31,32 +24,24 @@ pub fn cylinder_patches(m: &Mesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
         })
         .collect();
     // faces joined across smooth manifold edges
-    let mut inc: Vec<(u64, u32)> = Vec::with_capacity(3 * m.triangles.len());
-    for (f, t) in m.triangles.iter().enumerate() {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            inc.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), f as u32));
-        }
-    }
-    inc.sort_unstable();
-    let mut up: Vec<u32> = (0..m.triangles.len() as u32).collect();
+    let mut regions = DisjointSets::new(m.triangles.len());
     let cos_sharp = cfg.sharp.cos();
-    for w in inc.chunk_by(|x, y| x.0 == y.0) {
-        if let [(_, f), (_, g)] = w {
+    for (_, faces) in w.edges() {
+        if let [f, g] = faces {
             let (n1, n2) = (normals[*f as usize], normals[*g as usize]);
             let l = n1.norm() * n2.norm();
             if l > 0.0 && n1.dot(&n2) / l >= cos_sharp {
-                let (a, b) = (find(&mut up, *f), find(&mut up, *g));
-                up[a as usize] = b;
+                regions.join(*f as usize, *g as usize);
             }
         }
     }
-    let mut regions: std::collections::HashMap<u32, Vec<u32>> = Default::default();
-    for f in 0..m.triangles.len() as u32 {
-        let r = find(&mut up, f);
-        regions.entry(r).or_default().push(f);
-    }
     let mut out = Vec::new();
-    for faces in regions.into_values().filter(|f| f.len() >= MIN_FACES) {
+    for faces in regions
+        .groups()
+        .into_iter()
+        .filter(|f| f.len() >= MIN_FACES)
+    {
+        let faces: Vec<u32> = faces.into_iter().map(|f| f as u32).collect();
         out.extend(patch(m, &normals, &faces, cfg));
     }
     out
@@ -242,7 +227,7 @@ mod tests {
         let a = Point3::new(0.1, -0.2, 0.3);
         let d = Vector3::new(1.0, 2.0, 2.0).normalize();
         // 64 segments: facet edges turn 5.6°, so the side is one smooth region
-        let m = cylinder(a, a + d * 0.4, 0.05, 64).welded(1e-9);
+        let m = cylinder(a, a + d * 0.4, 0.05, 64).weld(1e-9);
         let rings = cylinder_patches(&m, &EdgeConfig::default());
         assert_eq!(rings.len(), 2, "the side's two vertex rings");
         for r in &rings {
@@ -252,9 +237,9 @@ mod tests {
             assert_eq!(r.kind, FeatureKind::Surface);
             assert_eq!(r.coverage, std::f64::consts::TAU, "a closed side");
         }
-        let cube = dhx_mesh::primitives::box_mesh([0.1, 0.2, 0.3]).welded(1e-9);
+        let cube = dhx_mesh::primitives::box_mesh([0.1, 0.2, 0.3]).weld(1e-9);
         assert!(cylinder_patches(&cube, &EdgeConfig::default()).is_empty());
-        let ball = dhx_mesh::primitives::sphere_mesh(0.1, 64).welded(1e-9);
+        let ball = dhx_mesh::primitives::sphere_mesh(0.1, 64).weld(1e-9);
         assert!(cylinder_patches(&ball, &EdgeConfig::default()).is_empty());
     }
 }

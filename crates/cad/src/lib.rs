@@ -21,7 +21,7 @@
 //! }
 //! let triangles = (0..k as u32).map(|i| [0, 1 + i, 1 + (i + 1) % k as u32]).collect();
 //! let disc = Mesh { positions, triangles };
-//! let circles = dhx_cad::circle_edges(&disc, 1e-9, &dhx_cad::EdgeConfig::default());
+//! let circles = dhx_cad::circle_edges(&disc.weld(1e-9), &dhx_cad::EdgeConfig::default());
 //! assert_eq!(circles.len(), 1);
 //! assert!((circles[0].radius - 1.0).abs() < 1e-9);
 //! assert!(circles[0].normal.z.abs() > 1.0 - 1e-12);

@@ -6,8 +6,8 @@
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges};
 use crate::cylinder_patches::cylinder_patches;
-use dhx_geom::fit_coaxial_circles_weighted;
-use dhx_mesh::Part;
+use dhx_geom::{DisjointSets, fit_coaxial_circles_weighted};
+use dhx_mesh::{Part, WeldedMesh};
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
@@ -187,33 +187,23 @@ fn families(
 ) -> Vec<Family> {
     // union-find over all circles of both parts, joined when coaxial
     let all: Vec<&CircleEdge> = parent.iter().chain(child).collect();
-    let mut up: Vec<usize> = (0..all.len()).collect();
-    fn find(up: &mut [usize], mut i: usize) -> usize {
-        while up[i] != i {
-            up[i] = up[up[i]];
-            i = up[i];
-        }
-        i
-    }
+    let mut sets = DisjointSets::new(all.len());
     for i in 0..all.len() {
         for j in i + 1..all.len() {
             if coaxial(all[i], all[j], cfg.angle, distance) {
-                let (a, b) = (find(&mut up, i), find(&mut up, j));
-                up[a] = b;
+                sets.join(i, j);
             }
         }
     }
-    let mut groups: std::collections::HashMap<usize, (Vec<usize>, Vec<usize>)> = Default::default();
-    for i in 0..all.len() {
-        let g = groups.entry(find(&mut up, i)).or_default();
-        if i < parent.len() {
-            g.0.push(i);
-        } else {
-            g.1.push(i - parent.len());
-        }
-    }
+    // each family as (parent circles, child circles), in a fixed order
+    let groups = sets.groups().into_iter().map(|g| {
+        let (p, c): (Vec<usize>, Vec<usize>) = g.into_iter().partition(|&i| i < parent.len());
+        (
+            p,
+            c.into_iter().map(|i| i - parent.len()).collect::<Vec<_>>(),
+        )
+    });
     let mut out: Vec<Family> = groups
-        .into_values()
         .filter(|(p, c)| !p.is_empty() && !c.is_empty())
         .map(|(p, c)| {
             let n = parent[p[0]].normal;
@@ -305,6 +295,8 @@ pub fn mesh_joints_near(
 #[derive(Debug, Clone)]
 pub struct BodyFeatures {
     circles: Vec<Vec<CircleEdge>>,
+    /// Each part's meshes, welded once for every pass that reads them.
+    welded: Vec<Vec<WeldedMesh>>,
     size: f64,
 }
 
@@ -312,20 +304,28 @@ pub struct BodyFeatures {
 pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
     let size = median_size(parts);
     let weld = 1e-5 * size;
-    let circles = parts
+    let welded: Vec<Vec<WeldedMesh>> = parts
         .par_iter()
-        .map(|p| {
-            p.meshes
+        .map(|p| p.meshes.par_iter().map(|m| m.weld(weld)).collect())
+        .collect();
+    let circles = welded
+        .par_iter()
+        .map(|meshes| {
+            meshes
                 .par_iter()
-                .flat_map_iter(|m| {
-                    let mut found = circle_edges(m, weld, &cfg.edges);
-                    found.extend(cylinder_patches(&m.welded(weld), &cfg.edges));
+                .flat_map_iter(|w| {
+                    let mut found = circle_edges(w, &cfg.edges);
+                    found.extend(cylinder_patches(w, &cfg.edges));
                     found
                 })
                 .collect()
         })
         .collect();
-    BodyFeatures { circles, size }
+    BodyFeatures {
+        circles,
+        welded,
+        size,
+    }
 }
 
 /// [`mesh_joints_near`] on features already found.
@@ -401,8 +401,8 @@ pub fn joints_from_features(
             // expected axis, fitted freely, may still share one
             if let (None, Some((Some(q), d))) = (&split, hint) {
                 let (q, d): (Point3<f64>, Vector3<f64>) = (q, d);
-                let hp = housing_cylinders(&parts[k], (q, d), cfg, size);
-                let hc = housing_cylinders(&parts[k + 1], (q, d), cfg, size);
+                let hp = housing_cylinders(&features.welded[k], (q, d), cfg);
+                let hc = housing_cylinders(&features.welded[k + 1], (q, d), cfg);
                 let mut f = families(&hp, &hc, cfg, distance, contact);
                 let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
                 f.retain(|f| {
@@ -520,15 +520,14 @@ const HOUSING_FACES: usize = 24;
 /// on the faces that fit agrees with; each such surface stands as two circle features at
 /// its ends (supporting evidence, half weight). The expected axis only picks the faces.
 fn housing_cylinders(
-    part: &Part,
+    meshes: &[WeldedMesh],
     (q, d): (Point3<f64>, Vector3<f64>),
     cfg: &EvidenceConfig,
-    size: f64,
 ) -> Vec<CircleEdge> {
     let d = d.normalize();
     let mut out = Vec::new();
-    for m in &part.meshes {
-        let m = m.welded(1e-5 * size);
+    for w in meshes {
+        let m = &w.mesh;
         // (unit normal, centroid, triangle) of every face with an area
         let faces: Vec<(Vector3<f64>, Point3<f64>, usize)> = m
             .triangles

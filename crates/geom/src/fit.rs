@@ -6,7 +6,10 @@
 //! distances of the points from the circle). The refinement also gives the covariance of the
 //! parameters, from which the uncertainty of the circle's axis follows.
 
-use nalgebra::{Matrix3, Matrix6, Point3, SymmetricEigen, Vector3, Vector6};
+use crate::levenberg_marquardt::{Model, Normal, minimise};
+use nalgebra::{
+    DMatrix, DVector, Dyn, Matrix3, Matrix6, Point3, SymmetricEigen, U6, Vector3, Vector6,
+};
 use thiserror::Error;
 
 /// Why points could not be fitted.
@@ -239,6 +242,42 @@ fn circle_cost(points: &[Point3<f64>], c: &Point3<f64>, n: &Vector3<f64>, r: f64
         .sum()
 }
 
+/// The geometric circle fit as a least-squares model: centre, normal (tilted along the two
+/// directions across it), radius.
+struct CircleModel<'a> {
+    points: &'a [Point3<f64>],
+}
+
+impl Model for CircleModel<'_> {
+    type State = (Point3<f64>, Vector3<f64>, f64);
+    type D = U6;
+    fn normal(&self, (c, n, r): &Self::State) -> Normal<U6> {
+        let (jtj, jtr, cost) = normal_equations(self.points, c, n, *r);
+        Normal { jtj, jtr, cost }
+    }
+    fn apply(&self, (c, n, r): &Self::State, step: &Vector6<f64>) -> Self::State {
+        let (e1, e2) = orthonormal_basis(n);
+        (
+            c + Vector3::new(step[0], step[1], step[2]),
+            (n + e1 * step[3] + e2 * step[4]).normalize(),
+            r + step[5],
+        )
+    }
+    fn cost(&self, (c, n, r): &Self::State) -> f64 {
+        circle_cost(self.points, c, n, *r)
+    }
+    fn converged(
+        &self,
+        (c, _, r): &Self::State,
+        step: &Vector6<f64>,
+        before: f64,
+        after: f64,
+    ) -> bool {
+        step.norm() <= 1e-15 * (1.0 + r.abs() + c.coords.norm())
+            || after >= before * (1.0 - 1e-15) && step.norm() < 1e-12 * (1.0 + r)
+    }
+}
+
 /// Geometric least-squares circle from a starting guess (Levenberg–Marquardt).
 ///
 /// # Errors
@@ -257,38 +296,9 @@ pub fn refine_circle(
             found: m,
         });
     }
-    let (mut c, mut n, mut r) = (center, normal.normalize(), radius);
-    let (mut jtj, mut jtr, mut cost) = normal_equations(points, &c, &n, r);
-    let mut lambda = 1e-3;
-    for _ in 0..200 {
-        let mut a = jtj;
-        for i in 0..6 {
-            a[(i, i)] += lambda * jtj[(i, i)].max(1e-30);
-        }
-        let Some(step) = a.cholesky().map(|ch| ch.solve(&(-jtr))) else {
-            lambda *= 10.0;
-            continue;
-        };
-        let (e1, e2) = orthonormal_basis(&n);
-        let c2 = c + Vector3::new(step[0], step[1], step[2]);
-        let n2 = (n + e1 * step[3] + e2 * step[4]).normalize();
-        let r2 = r + step[5];
-        let cost2 = circle_cost(points, &c2, &n2, r2);
-        if cost2 <= cost {
-            let small = step.norm() <= 1e-15 * (1.0 + r.abs() + c.coords.norm());
-            (c, n, r) = (c2, n2, r2);
-            (jtj, jtr, cost) = normal_equations(points, &c, &n, r);
-            lambda = (lambda / 3.0).max(1e-12);
-            if small || cost2 >= cost * (1.0 - 1e-15) && step.norm() < 1e-12 * (1.0 + r) {
-                break;
-            }
-        } else {
-            lambda *= 4.0;
-            if lambda > 1e12 {
-                break;
-            }
-        }
-    }
+    let model = CircleModel { points };
+    let ((c, n, r), normal) = minimise(&model, (center, normal.normalize(), radius), 200);
+    let (jtj, cost) = (normal.jtj, normal.cost);
     let dof = (2 * m).saturating_sub(6).max(1) as f64;
     let s2 = cost / dof;
     let cov = jtj
@@ -411,7 +421,6 @@ pub fn fit_coaxial_circles_weighted(
     point: Point3<f64>,
     direction: Vector3<f64>,
 ) -> Result<CoaxialFit, FitError> {
-    use nalgebra::{DMatrix, DVector};
     // the circles that tell the most (weight times points) carry the fit; beyond 8 more add
     // cost, not accuracy
     let mut weighted: Vec<(&Vec<Point3<f64>>, f64)> = circles
@@ -434,11 +443,10 @@ pub fn fit_coaxial_circles_weighted(
             found: 0,
         });
     }
-    let m = 4 + 2 * k;
-    let mut p = point;
-    let mut n = direction.normalize();
+    let p = point;
+    let n = direction.normalize();
     // per circle: axial offset and radius from the start
-    let mut zr: Vec<(f64, f64)> = circles
+    let zr: Vec<(f64, f64)> = circles
         .iter()
         .map(|pts| {
             let (mut z, mut r) = (0.0, 0.0);
@@ -451,36 +459,46 @@ pub fn fit_coaxial_circles_weighted(
             (z / pts.len() as f64, r / pts.len() as f64)
         })
         .collect();
-    let cost_with =
-        |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)], wt: &dyn Fn(usize) -> f64| -> f64 {
-            circles
-                .iter()
-                .zip(zr)
-                .enumerate()
-                .flat_map(|(ci, (pts, &(z, r)))| {
-                    let w = wt(ci);
-                    pts.iter().map(move |x| {
-                        let d = x - p;
-                        let t = d.dot(n);
-                        let rho = (d - n * t).norm();
-                        w * ((t - z).powi(2) + (rho - r).powi(2))
-                    })
-                })
-                .sum()
-        };
-    let cost_of = |p: &Point3<f64>, n: &Vector3<f64>, zr: &[(f64, f64)]| {
-        cost_with(p, n, zr, &|ci| weight[ci])
+    let model = CoaxialModel {
+        circles: &circles,
+        weight: &weight,
     };
-    let mut cost = cost_of(&p, &n, &zr);
-    let mut lambda = 1e-3;
-    for _ in 0..100 {
-        let (e1, e2) = orthonormal_basis(&n);
+    let ((p, n, zr), _) = minimise(&model, (p, n, zr), 100);
+    let count: usize = circles.iter().map(|c| c.len()).sum();
+    let unweighted = CoaxialModel {
+        circles: &circles,
+        weight: &vec![1.0; k],
+    }
+    .cost(&(p, n, zr.clone()));
+    Ok(CoaxialFit {
+        point: p,
+        direction: n,
+        circles: zr,
+        rms: (unweighted / count as f64).sqrt(),
+    })
+}
+
+/// Coaxial circles as a least-squares model: a point of the common axis (moved across it),
+/// the axis' direction (tilted), and per circle its axial offset and radius; each circle's
+/// residuals weighted.
+struct CoaxialModel<'a> {
+    circles: &'a [&'a Vec<Point3<f64>>],
+    weight: &'a [f64],
+}
+
+impl Model for CoaxialModel<'_> {
+    type State = (Point3<f64>, Vector3<f64>, Vec<(f64, f64)>);
+    type D = Dyn;
+    fn normal(&self, (p, n, zr): &Self::State) -> Normal<Dyn> {
+        let m = 4 + 2 * self.circles.len();
+        let (e1, e2) = orthonormal_basis(n);
         let mut jtj = DMatrix::<f64>::zeros(m, m);
         let mut jtr = DVector::<f64>::zeros(m);
-        for (ci, (pts, &(z, r))) in circles.iter().zip(&zr).enumerate() {
+        let mut cost = 0.0;
+        for (ci, (pts, &(z, r))) in self.circles.iter().zip(zr).enumerate() {
             for x in pts.iter() {
                 let d = x - p;
-                let t = d.dot(&n);
+                let t = d.dot(n);
                 let w = d - n * t;
                 let rho = w.norm();
                 let wh = if rho > 0.0 { w / rho } else { e1 };
@@ -504,8 +522,9 @@ pub fn fit_coaxial_circles_weighted(
                         rho - r,
                     ),
                 ];
-                let wc = weight[ci];
+                let wc = self.weight[ci];
                 for (v, own, res) in rows {
+                    cost += wc * res * res;
                     let idx = [0, 1, 2, 3, own];
                     for (a, &ia) in idx.iter().enumerate() {
                         jtr[ia] += wc * v[a] * res;
@@ -516,49 +535,45 @@ pub fn fit_coaxial_circles_weighted(
                 }
             }
         }
-        let mut improved = false;
-        for _ in 0..20 {
-            let mut a = jtj.clone();
-            for i in 0..m {
-                a[(i, i)] += lambda * jtj[(i, i)].max(1e-30);
-            }
-            let Some(step) = a.cholesky().map(|c| c.solve(&(-&jtr))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let p2 = p + e1 * step[0] + e2 * step[1];
-            let n2 = (n + e1 * step[2] + e2 * step[3]).normalize();
-            // axial offsets are measured from the moved point along the new axis
-            let zr2: Vec<(f64, f64)> = zr
-                .iter()
+        Normal { jtj, jtr, cost }
+    }
+    fn apply(&self, (p, n, zr): &Self::State, step: &DVector<f64>) -> Self::State {
+        let (e1, e2) = orthonormal_basis(n);
+        // axial offsets are measured from the moved point along the new axis
+        (
+            p + e1 * step[0] + e2 * step[1],
+            (n + e1 * step[2] + e2 * step[3]).normalize(),
+            zr.iter()
                 .enumerate()
                 .map(|(i, &(z, r))| (z + step[4 + 2 * i], r + step[5 + 2 * i]))
-                .collect();
-            let c2 = cost_of(&p2, &n2, &zr2);
-            if c2 <= cost {
-                // converged when the step or the cost's relative decrease is negligible
-                let small =
-                    step.norm() <= 1e-14 * (1.0 + p.coords.norm()) || cost - c2 <= 1e-12 * cost;
-                (p, n, zr, cost) = (p2, n2, zr2, c2);
-                lambda = (lambda / 3.0).max(1e-12);
-                improved = !small;
-                break;
-            }
-            lambda *= 4.0;
-        }
-        if !improved {
-            break;
-        }
+                .collect(),
+        )
     }
-    let count: usize = circles.iter().map(|c| c.len()).sum();
-    let _ = cost;
-    let unweighted = cost_with(&p, &n, &zr, &|_| 1.0);
-    Ok(CoaxialFit {
-        point: p,
-        direction: n,
-        circles: zr,
-        rms: (unweighted / count as f64).sqrt(),
-    })
+    fn cost(&self, (p, n, zr): &Self::State) -> f64 {
+        self.circles
+            .iter()
+            .zip(zr)
+            .zip(self.weight)
+            .flat_map(|((pts, &(z, r)), &w)| {
+                pts.iter().map(move |x| {
+                    let d = x - p;
+                    let t = d.dot(n);
+                    let rho = (d - n * t).norm();
+                    w * ((t - z).powi(2) + (rho - r).powi(2))
+                })
+            })
+            .sum()
+    }
+    fn converged(
+        &self,
+        (p, _, _): &Self::State,
+        step: &DVector<f64>,
+        before: f64,
+        after: f64,
+    ) -> bool {
+        // the step or the cost's relative decrease is negligible
+        step.norm() <= 1e-14 * (1.0 + p.coords.norm()) || before - after <= 1e-12 * before
+    }
 }
 
 /// The rigid motion `(R, t)` that best maps `from` onto `to` (least squares of

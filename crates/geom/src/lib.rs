@@ -27,13 +27,16 @@
 //! assert!((p - Point3::new(0.0, 0.0, 0.4)).norm() < 1e-12);
 //! ```
 
+mod disjoint_sets;
 mod dual;
 mod error;
 mod fit;
+mod levenberg_marquardt;
 mod line;
 mod line_pair;
 mod tolerance;
 
+pub use disjoint_sets::DisjointSets;
 pub use dual::{Dual, DualVector};
 pub use error::GeomError;
 pub use fit::{

@@ -27,5 +27,5 @@ pub use assembly::{Assembly, JointSpec, Manifest, ManifestJoint, load_folder, lo
 pub use error::MeshError;
 pub use gltf_buffers::{decode_data_uri, gltf_buffers, resolve_relative_uri};
 pub use gltf_read::{FRAMES_NODE, is_frames_node, load_gltf};
-pub use mesh::{Mesh, Part};
+pub use mesh::{Mesh, Part, WeldedMesh};
 pub use part_file::{load_part, validate};

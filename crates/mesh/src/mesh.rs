@@ -120,3 +120,77 @@ impl Mesh {
         }
     }
 }
+
+/// A mesh welded once, with its edge–face incidence found once: what every feature pass
+/// reads (sharp edges, smooth regions, housings), so that none welds or sorts it again.
+#[derive(Debug, Clone)]
+pub struct WeldedMesh {
+    /// The welded mesh.
+    pub mesh: Mesh,
+    /// The weld tolerance (m).
+    pub tol: f64,
+    /// Per edge (vertex pair, lower index first, in ascending order), where its faces start
+    /// in `faces`.
+    edges: Vec<([u32; 2], u32)>,
+    /// The faces of every edge, edge after edge.
+    faces: Vec<u32>,
+}
+
+impl Mesh {
+    /// The mesh welded at `tol` ([`Mesh::welded`]) with its edge–face incidence.
+    ///
+    /// ```
+    /// // two triangles sharing an edge, their corners stored apart as STL stores them
+    /// let p = |x: f64, y: f64| nalgebra::Point3::new(x, y, 0.0);
+    /// let m = dhx_mesh::Mesh {
+    ///     positions: vec![p(0., 0.), p(1., 0.), p(0., 1.), p(1., 0.), p(1., 1.), p(0., 1.)],
+    ///     triangles: vec![[0, 1, 2], [3, 4, 5]],
+    /// };
+    /// let w = m.weld(1e-9);
+    /// assert_eq!(w.mesh.positions.len(), 4);
+    /// let shared: Vec<_> = w.edges().filter(|(_, faces)| faces.len() == 2).collect();
+    /// assert_eq!(shared.len(), 1);
+    /// ```
+    pub fn weld(&self, tol: f64) -> WeldedMesh {
+        WeldedMesh::new(self.welded(tol), tol)
+    }
+}
+
+impl WeldedMesh {
+    /// Indexes the edges of an already welded mesh.
+    pub fn new(mesh: Mesh, tol: f64) -> Self {
+        // every (edge, face) incidence, sorted by edge: the faces of one edge become neighbours
+        let mut inc: Vec<(u64, u32)> = Vec::with_capacity(3 * mesh.triangles.len());
+        for (f, t) in mesh.triangles.iter().enumerate() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                inc.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), f as u32));
+            }
+        }
+        inc.sort_unstable();
+        let mut edges = Vec::new();
+        let mut faces = Vec::with_capacity(inc.len());
+        for run in inc.chunk_by(|x, y| x.0 == y.0) {
+            let e = run[0].0;
+            edges.push(([(e >> 32) as u32, e as u32], faces.len() as u32));
+            faces.extend(run.iter().map(|r| r.1));
+        }
+        Self {
+            mesh,
+            tol,
+            edges,
+            faces,
+        }
+    }
+
+    /// Every edge with the faces that hold it (one on a boundary, two on a manifold
+    /// surface, more where surfaces meet), in ascending edge order.
+    pub fn edges(&self) -> impl Iterator<Item = ([u32; 2], &[u32])> {
+        self.edges.iter().enumerate().map(|(i, &(e, start))| {
+            let end = self
+                .edges
+                .get(i + 1)
+                .map_or(self.faces.len(), |n| n.1 as usize);
+            (e, &self.faces[start as usize..end])
+        })
+    }
+}
