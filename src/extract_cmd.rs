@@ -110,7 +110,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         FormatArg::Yaml => dhx_formats::render(dh, OutputFormat::Yaml, unit),
         FormatArg::Python => dhx_formats::render_python(dh),
         FormatArg::Urdf => {
-            let (base, tip) = match &outcome.loaded.chain {
+            let (base, tip) = match outcome.loaded.chain() {
                 Some(c) => (c.base.clone(), c.tip.clone()),
                 None => ("base_link".to_string(), "tool".to_string()),
             };

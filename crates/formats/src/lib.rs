@@ -11,6 +11,7 @@
 //! element that is wrong (e.g. `axes[2].direction`).
 
 mod axes_file;
+mod check_file;
 mod dh_file;
 mod error;
 mod matrix;
@@ -19,6 +20,9 @@ mod render;
 
 pub use axes_file::{
     AxesDocument, AxisDiagnostics, FoundAxis, read_axes, write_axes, write_found_axes,
+};
+pub use check_file::{
+    CheckAxis, CheckDocument, CheckFeature, CheckJoint, CheckSplit, CircleCounts,
 };
 pub use dh_file::{
     ChainEntry, DeviationEntry, DhDocument, JointEntry, MeasurementEntry, NominalEntry, SnapEntry,

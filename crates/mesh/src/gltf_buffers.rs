@@ -29,7 +29,7 @@ pub fn decode_data_uri(uri: &str) -> Option<(String, Vec<u8>)> {
 ///
 /// # Errors
 /// The reason, for the caller to prefix with the element that holds the URI.
-pub fn resolve_relative_uri(uri: &str, dir: &Path) -> Result<PathBuf, String> {
+pub(crate) fn resolve_relative_uri(uri: &str, dir: &Path) -> Result<PathBuf, String> {
     let decoded = percent_encoding::percent_decode_str(uri)
         .decode_utf8()
         .map_err(|_| format!("the URI {uri:?} is not UTF-8 once percent-decoded"))?;
@@ -72,7 +72,7 @@ fn read_regular(path: &Path) -> Result<Vec<u8>, String> {
 /// # Errors
 /// The reason, naming `buffers[i]`: a missing chunk, a URI that is not readable or points
 /// outside `dir`, or fewer bytes than declared.
-pub fn gltf_buffers(
+pub(crate) fn gltf_buffers(
     document: &gltf::Document,
     dir: &Path,
     blob: Option<&[u8]>,

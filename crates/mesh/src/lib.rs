@@ -2,7 +2,7 @@
 //!
 //! A [`Part`] is a name and its [`Mesh`]es in world coordinates. [`load_part`] reads one part
 //! file (STL through `stl_io`, OBJ through `tobj`, glTF/GLB through `gltf` with the buffers
-//! read by [`gltf_buffers`], COLLADA through `dae-parser` with the scene graph walked here);
+//! read here (the GLB chunk, data URIs, files beside the model), COLLADA through `dae-parser` with the scene graph walked here);
 //! [`load_folder`] and [`load_gltf_assembly`] read a whole [`Assembly`] (a folder of parts,
 //! ordered by natural sort or a manifest, or one glTF file with a node per part).
 //! [`primitives`] tessellates boxes, cylinders, spheres and capsules. What the meshes show
@@ -25,7 +25,7 @@ pub mod primitives;
 
 pub use assembly::{Assembly, JointSpec, Manifest, ManifestJoint, load_folder, load_gltf_assembly};
 pub use error::MeshError;
-pub use gltf_buffers::{decode_data_uri, gltf_buffers, resolve_relative_uri};
+pub use gltf_buffers::decode_data_uri;
 pub use gltf_read::{FRAMES_NODE, is_frames_node, load_gltf};
 pub use mesh::{Mesh, Part, WeldedMesh};
 pub use part_file::{load_part, validate};

@@ -2,8 +2,8 @@
 //! CAD parts, a URDF's visuals at the home pose) with the DH frames inserted.
 
 use crate::PipelineError;
-use crate::input::{InputKind, SourceOptions, input_kind};
-use crate::outcome::Outcome;
+use crate::input::SourceOptions;
+use crate::outcome::{Outcome, Source};
 use dhx_annotate::{Annotation, FrameMark, SceneSource};
 use dhx_extract::{Convention, Extraction, Pose};
 use serde_json::{Value, json};
@@ -92,12 +92,12 @@ fn matrix(p: &Pose) -> Value {
     )
 }
 
-/// Writes the annotated glTF of `outcome`, read from `input`, for the output name `out`.
-/// `package_path` is searched for URDF `package://` meshes.
+/// Writes the annotated glTF of `outcome`, read from `input`, for the output name `out`,
+/// from the geometry the outcome kept of its source (a URDF's visual meshes are read now;
+/// `package_path` is searched for their `package://` files).
 ///
 /// # Errors
-/// The input's geometry cannot be read again, or cannot be carried through (each naming
-/// the file and what).
+/// The input cannot be carried through (each naming the file and what).
 pub fn annotated_gltf(
     input: &Path,
     options: &SourceOptions,
@@ -106,49 +106,23 @@ pub fn annotated_gltf(
     package_path: &[PathBuf],
 ) -> Result<Annotated, PipelineError> {
     let file = input.display().to_string();
-    let mesh = |source| PipelineError::Mesh {
-        file: file.clone(),
-        source,
-    };
     let x = &outcome.extraction;
-    let kind = if input.is_dir() {
-        Some(InputKind::Parts)
-    } else {
-        input_kind(input, &std::fs::read_to_string(input).unwrap_or_default())
-    };
     let mut notes = Vec::new();
     let mut scene_unit = 1.0;
-    let parts;
-    let source = match kind {
-        Some(InputKind::Gltf) => {
+    let visuals;
+    let source = match &outcome.loaded.source {
+        Source::Assembly { gltf: true, .. } => {
             scene_unit = options.units.unwrap_or(1.0);
             SceneSource::Gltf(input)
         }
-        Some(InputKind::Parts) => {
-            parts = dhx_mesh::load_folder(input, options.units)
-                .map_err(mesh)?
-                .parts;
-            SceneSource::Parts(&parts)
-        }
-        Some(InputKind::Urdf) => {
-            let text = crate::input::read_text(input)?;
-            let model =
-                dhx_urdf::read_urdf(&text, &file).map_err(|source| PipelineError::Urdf {
-                    file: file.clone(),
-                    source,
-                })?;
-            let base = outcome
-                .loaded
-                .chain
-                .as_ref()
-                .map(|c| c.base.clone())
-                .unwrap_or_default();
-            let scene = dhx_urdf::visual_parts(&model, &base, input, package_path);
+        Source::Assembly { parts, .. } => SceneSource::Parts(parts),
+        Source::Urdf { model, chain, .. } => {
+            let scene = dhx_urdf::visual_parts(model, &chain.base, input, package_path);
             notes = scene.notes;
-            parts = scene.parts;
-            SceneSource::Parts(&parts)
+            visuals = scene.parts;
+            SceneSource::Parts(&visuals)
         }
-        _ => SceneSource::Empty,
+        Source::Axes | Source::Traces { .. } => SceneSource::Empty,
     };
     let annotation = Annotation {
         frames: frame_marks(x),
@@ -163,11 +137,7 @@ pub fn annotated_gltf(
             "units": { "length": "m", "angle": "rad" },
         }),
     };
-    let bytes = dhx_annotate::annotated_gltf(source, &annotation, out).map_err(|source| {
-        PipelineError::Annotate {
-            file: file.clone(),
-            source,
-        }
-    })?;
+    let bytes = dhx_annotate::annotated_gltf(source, &annotation, out)
+        .map_err(|source| PipelineError::Annotate { file, source })?;
     Ok(Annotated { bytes, notes })
 }

@@ -6,6 +6,7 @@ use crate::PipelineError;
 use crate::input::{SourceOptions, read_text};
 use dhx_cad::{EvidenceConfig, MeshJoint};
 use dhx_extract::JointKind;
+use dhx_formats::{CheckAxis, CheckDocument, CheckFeature, CheckJoint, CheckSplit, CircleCounts};
 use dhx_urdf::Chain;
 use nalgebra::{Point3, Vector3};
 use std::path::{Path, PathBuf};
@@ -356,64 +357,82 @@ fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 
 /// A circular feature's axis against a line (point, unit direction): the angle between them
 /// and the distance of the feature's centre from the line.
-pub fn feature_offset(line: &(Point3<f64>, Vector3<f64>), f: &dhx_cad::Feature) -> (f64, f64) {
+fn feature_offset(line: &(Point3<f64>, Vector3<f64>), f: &dhx_cad::Feature) -> (f64, f64) {
     (
         angle_between(&f.normal, &line.1),
         (f.center - line.0).cross(&line.1).norm(),
     )
 }
 
-/// The report as JSON (SI units; `docs/check.md`).
-pub fn check_json(r: &CheckReport) -> serde_json::Value {
-    use serde_json::json;
-    let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
-    let p3 = |p: &Point3<f64>| json!([p.x, p.y, p.z]);
-    let v3 = |v: &Vector3<f64>| json!([v.x, v.y, v.z]);
-    let feature = |f: &dhx_cad::Feature| {
-        json!({
-            "part": f.part,
-            "side": match f.side { dhx_cad::Side::Parent => "parent", dhx_cad::Side::Child => "child" },
-            "center": p3(&f.center),
-            "normal": v3(&f.normal),
-            "radius": f.radius,
-            "rms": f.rms,
-            "coverage": f.coverage,
-            "kind": match f.kind { dhx_cad::FeatureKind::Edge => "edge", dhx_cad::FeatureKind::Surface => "surface" },
-        })
+/// The report as the document `dhx check` writes (`dhx-formats`; SI units, `docs/formats.md`).
+pub fn check_document(r: &CheckReport) -> CheckDocument {
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let p3 = |p: &Point3<f64>| [p.x, p.y, p.z];
+    let v3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
+    let feature = |f: &dhx_cad::Feature| CheckFeature {
+        part: f.part.clone(),
+        side: match f.side {
+            dhx_cad::Side::Parent => "parent",
+            dhx_cad::Side::Child => "child",
+        }
+        .into(),
+        kind: match f.kind {
+            dhx_cad::FeatureKind::Edge => "edge",
+            dhx_cad::FeatureKind::Surface => "surface",
+        }
+        .into(),
+        center: p3(&f.center),
+        normal: v3(&f.normal),
+        radius: f.radius,
+        rms: f.rms,
+        coverage: f.coverage,
     };
-    json!({
-        "file": r.file,
-        "base": r.chain.0,
-        "tip": r.chain.1,
-        "passed": !r.disagrees(),
-        "checked": r.checked(),
-        "joints": r.joints.iter().map(|j| json!({
-            "name": j.name,
-            "verdict": j.verdict.as_str(),
-            "parent": j.parent,
-            "child": j.child,
-            "urdf_axis": {"point": p3(&j.urdf.0), "direction": v3(&j.urdf.1)},
-            "mesh_axis": j.mesh.axis.map(|(p, d)| json!({"point": p3(&p), "direction": v3(&d)})),
-            "contact": j.mesh.contact.as_ref().map(p3),
-            "angle": finite(j.angle),
-            "offset": finite(j.offset),
-            "allowed_offset": j.allowed_offset,
-            "allowed_angle": j.allowed_angle,
-            "confidence": j.mesh.confidence,
-            "gap": finite(j.mesh.gap),
-            "fit_rms": finite(j.mesh.rms),
-            "equal_radius_pairs": j.mesh.equal_pairs,
-            "rival_families": j.mesh.rivals,
-            "circles": {"parent": j.mesh.circles.0, "child": j.mesh.circles.1},
-            "features": j.mesh.features.iter().map(feature).collect::<Vec<_>>(),
-            "split": j.mesh.split.as_ref().map(|s| json!({
-                "parent": feature(&s.parent),
-                "child": feature(&s.child),
-                "offset": s.offset,
-                "angle": s.angle,
-                "gap": s.gap,
-            })),
-        })).collect::<Vec<_>>(),
-        "notes": r.notes,
-    })
+    CheckDocument {
+        file: r.file.clone(),
+        base: r.chain.0.clone(),
+        tip: r.chain.1.clone(),
+        passed: !r.disagrees(),
+        checked: r.checked(),
+        joints: r
+            .joints
+            .iter()
+            .map(|j| CheckJoint {
+                name: j.name.clone(),
+                verdict: j.verdict.as_str().into(),
+                parent: j.parent.clone(),
+                child: j.child.clone(),
+                urdf_axis: CheckAxis {
+                    point: p3(&j.urdf.0),
+                    direction: v3(&j.urdf.1),
+                },
+                mesh_axis: j.mesh.axis.map(|(p, d)| CheckAxis {
+                    point: p3(&p),
+                    direction: v3(&d),
+                }),
+                contact: j.mesh.contact.as_ref().map(p3),
+                angle: finite(j.angle),
+                offset: finite(j.offset),
+                allowed_offset: j.allowed_offset,
+                allowed_angle: j.allowed_angle,
+                confidence: j.mesh.confidence,
+                gap: finite(j.mesh.gap),
+                fit_rms: finite(j.mesh.rms),
+                equal_radius_pairs: j.mesh.equal_pairs,
+                rival_families: j.mesh.rivals,
+                circles: CircleCounts {
+                    parent: j.mesh.circles.0,
+                    child: j.mesh.circles.1,
+                },
+                features: j.mesh.features.iter().map(feature).collect(),
+                split: j.mesh.split.as_ref().map(|s| CheckSplit {
+                    parent: feature(&s.parent),
+                    child: feature(&s.child),
+                    offset: s.offset,
+                    angle: s.angle,
+                    gap: s.gap,
+                }),
+            })
+            .collect(),
+        notes: r.notes.clone(),
+    }
 }

@@ -2,7 +2,7 @@
 
 use crate::PipelineError;
 use crate::input::{SOURCE_SAMPLES, SourceOptions, load, read_text};
-use crate::outcome::{Loaded, Outcome};
+use crate::outcome::{Loaded, Outcome, Source};
 use dhx_extract::{Config, ExtractError, Extraction};
 use dhx_formats::{ChainEntry, DeviationEntry, DhDocument, MeasurementEntry, NominalEntry};
 use std::path::Path;
@@ -90,7 +90,7 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         Err(ExtractError::VerificationFailed(x)) => (*x, true),
         Err(e) => return Err(engine(e)),
     };
-    let (extraction, failed) = match (&loaded.chain, failed) {
+    let (extraction, failed) = match (loaded.chain(), failed) {
         (Some(chain), false) => match extraction.check_source(&|q| chain.fk(q), SOURCE_SAMPLES) {
             Ok(x) => (x, false),
             Err(ExtractError::VerificationFailed(x)) => (*x, true),
@@ -100,12 +100,17 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
     };
     let mut document = DhDocument::new(&loaded.robot, &loaded.file, &extraction);
     document.warnings.extend(loaded.notes.iter().cloned());
-    document.snap = loaded.snap.clone();
-    document.chain = loaded.chain.as_ref().map(|c| ChainEntry {
-        base: c.base.clone(),
-        tip: c.tip.clone(),
-    });
-    document.measurement = loaded.measurement.as_deref().map(measurement);
+    match &loaded.source {
+        Source::Urdf { chain, snap, .. } => {
+            document.snap.clone_from(snap);
+            document.chain = Some(ChainEntry {
+                base: chain.base.clone(),
+                tip: chain.tip.clone(),
+            });
+        }
+        Source::Traces { fits } => document.measurement = Some(measurement(fits)),
+        Source::Axes | Source::Assembly { .. } => {}
+    }
     let outcome = Outcome {
         loaded,
         extraction,

@@ -1,7 +1,7 @@
 //! Reading an input file into the engine's axes, whatever its kind.
 
 use crate::PipelineError;
-use crate::outcome::Loaded;
+use crate::outcome::{Loaded, Source};
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
 use std::path::Path;
@@ -86,7 +86,7 @@ fn load_parts(path: &Path, o: &SourceOptions, file: String) -> Result<Loaded, Pi
             source,
         },
     )?;
-    Ok(loaded_of_assembly(path, file, found))
+    Ok(loaded_of_assembly(path, file, found, asm.parts))
 }
 
 /// A folder of CAD parts or a glTF assembly, read (the URDF and traces options refused).
@@ -124,7 +124,12 @@ fn assembly_name(path: &Path) -> String {
 }
 
 /// An assembly's axes as loaded input, its tolerances raised to the meshes' precision.
-fn loaded_of_assembly(path: &Path, file: String, found: dhx_cad::CadAxes) -> Loaded {
+fn loaded_of_assembly(
+    path: &Path,
+    file: String,
+    found: dhx_cad::CadAxes,
+    parts: Vec<dhx_mesh::Part>,
+) -> Loaded {
     let robot = assembly_name(path);
     let evidence: Vec<dhx_formats::AxisDiagnostics> = found
         .evidence
@@ -145,10 +150,11 @@ fn loaded_of_assembly(path: &Path, file: String, found: dhx_cad::CadAxes) -> Loa
         file,
         robot,
         axes: found.axes,
-        chain: None,
+        source: Source::Assembly {
+            parts,
+            gltf: !path.is_dir(),
+        },
         notes,
-        snap: None,
-        measurement: None,
         diagnostics: evidence,
         precision: Some((angular, linear)),
     }
@@ -222,10 +228,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 robot: doc.robot.unwrap_or_else(|| file_stem(path)),
                 file,
                 axes: doc.axes,
-                chain: None,
+                source: Source::Axes,
                 notes,
-                snap: None,
-                measurement: None,
                 diagnostics: doc.diagnostics,
                 precision,
             })
@@ -256,10 +260,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 robot: file_stem(path),
                 file,
                 axes: m.axes,
-                chain: None,
+                source: Source::Traces { fits: m.fits },
                 notes: m.warnings,
-                snap: None,
-                measurement: Some(m.fits),
             })
         }
         InputKind::Urdf => {
@@ -318,10 +320,12 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 file,
                 robot,
                 axes: chain.axes(),
-                chain: Some(chain),
+                source: Source::Urdf {
+                    model: Box::new(model),
+                    chain: Box::new(chain),
+                    snap,
+                },
                 notes,
-                snap,
-                measurement: None,
                 diagnostics: Vec::new(),
                 precision,
             })
@@ -372,7 +376,7 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
     if !matches!(missing, Some(dhx_cad::CadError::NoEvidence { .. })) {
         // every joint found, or one refused for another reason: as `load` gives it
         let axes = found.complete().map_err(cad)?;
-        return Ok(found_of(loaded_of_assembly(path, file, axes)));
+        return Ok(found_of(loaded_of_assembly(path, file, axes, asm.parts)));
     }
     let mut notes = found.warnings;
     let mut axes = Vec::new();

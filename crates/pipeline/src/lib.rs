@@ -15,8 +15,8 @@ mod outcome;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
 pub use check::{
-    CheckReport, CheckTolerance, JointCheck, JointVerdict, MeshEvidence, check_json, check_urdf,
-    feature_offset, mesh_evidence,
+    CheckReport, CheckTolerance, JointCheck, JointVerdict, MeshEvidence, check_document,
+    check_urdf, mesh_evidence,
 };
 pub use document::{NOMINAL_SAMPLES, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
