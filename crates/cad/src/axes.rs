@@ -4,6 +4,7 @@
 use crate::CadError;
 use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
 use crate::mesh_joints::{EvidenceConfig, Side, mesh_joints};
+use crate::note::CadNote;
 use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use dhx_mesh::{Assembly, JointSpec, ManifestJoint, Part};
@@ -45,7 +46,7 @@ pub struct CadAxes {
     /// Per part, the circles found.
     pub circles: Vec<Vec<CircleEdge>>,
     /// Ambiguities, unit guesses, the flange taken as tool point.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<CadNote>,
 }
 
 /// The joints an assembly shows, each found or missing.
@@ -58,7 +59,7 @@ pub struct FoundCadAxes {
     /// Per part, the circles found.
     pub circles: Vec<Vec<CircleEdge>>,
     /// Ambiguities, unit guesses, the flange taken as tool point.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<CadNote>,
 }
 
 /// The joint axes of an assembly: joint i between parts i−1 and i.
@@ -130,16 +131,14 @@ pub fn found_axes_from_assembly(
         .iter()
         .find(|p| p.size() > 100.0 * typical.max(f64::MIN_POSITIVE))
     {
-        warnings.push(format!(
-            "part {:?} is {:.3e} m across, over 100 times the typical part ({typical:.3e} m): a stray vertex or a floor plate?",
-            big.name,
-            big.size()
-        ));
+        warnings.push(CadNote::LargePart {
+            part: big.name.clone(),
+            size: big.size(),
+            typical,
+        });
     }
     if size > 20.0 {
-        warnings.push(format!(
-            "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
-        ));
+        warnings.push(CadNote::LargeAssembly { size });
     }
     for p in &asm.parts {
         let degenerate: usize = p
@@ -156,10 +155,10 @@ pub fn found_axes_from_assembly(
             })
             .sum();
         if degenerate > 0 {
-            warnings.push(format!(
-                "part {:?}: {degenerate} degenerate (zero-area) triangles were ignored",
-                p.name
-            ));
+            warnings.push(CadNote::DegenerateTriangles {
+                part: p.name.clone(),
+                count: degenerate,
+            });
         }
     }
     // parts (and their meshes) are independent: in parallel
@@ -254,11 +253,11 @@ pub fn found_axes_from_assembly(
         let fit = match (joint_axis(pc, cc, &co, hint), hint) {
             (Some(f), _) => f,
             (None, Some((p, d))) => {
-                warnings.push(format!(
-                    "joint {name}: no coaxial circles between {:?} and {:?}; the manifest's axis is used as given",
-                    asm.parts[i].name,
-                    asm.parts[i + 1].name
-                ));
+                warnings.push(CadNote::ManifestAxis {
+                    joint: name.clone(),
+                    parent: asm.parts[i].name.clone(),
+                    child: asm.parts[i + 1].name.clone(),
+                });
                 let d = d.normalize();
                 axes.push(JointAxis::revolute(name.clone(), p, d));
                 evidence.push(no_evidence(p, d));
@@ -286,14 +285,14 @@ pub fn found_axes_from_assembly(
                         .iter()
                         .filter(|f| f.side == Side::Parent)
                         .count();
-                    warnings.push(format!(
-                        "joint {name}: no equal-radius pair between {:?} and {:?}; the axis is the coaxial family of other radii they share ({} features, gap {:.3e} m, confidence {:.2})",
-                        asm.parts[i].name,
-                        asm.parts[i + 1].name,
-                        mesh[i].features.len(),
-                        mesh[i].gap,
-                        mesh[i].confidence
-                    ));
+                    warnings.push(CadNote::OtherRadii {
+                        joint: name.clone(),
+                        parent: asm.parts[i].name.clone(),
+                        child: asm.parts[i + 1].name.clone(),
+                        features: mesh[i].features.len(),
+                        gap: mesh[i].gap,
+                        confidence: mesh[i].confidence,
+                    });
                     axes.push(JointAxis::revolute(name.clone(), c, direction));
                     evidence.push(JointAxisFit {
                         point: c,
@@ -352,27 +351,14 @@ pub fn found_axes_from_assembly(
             fit.direction
         };
         if fit.runner_up >= 0.8 && hint.is_none() {
-            let other = fit
-                .runner_up_axis
-                .map(|(p, d)| {
-                    format!(
-                        " (through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4})",
-                        p.x, p.y, p.z, d.x, d.y, d.z
-                    )
-                })
-                .unwrap_or_default();
-            warnings.push(format!(
-                "joint {name}: between {:?} and {:?} the axis through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} was taken, but another axis{other} has {:.0}% of its support; check the result or pin the joint with an axis in the manifest",
-                asm.parts[i].name,
-                asm.parts[i + 1].name,
-                fit.point.x,
-                fit.point.y,
-                fit.point.z,
-                direction.x,
-                direction.y,
-                direction.z,
-                100.0 * fit.runner_up
-            ));
+            warnings.push(CadNote::RivalAxis {
+                joint: name.clone(),
+                parent: asm.parts[i].name.clone(),
+                child: asm.parts[i + 1].name.clone(),
+                taken: (fit.point, direction),
+                rival: fit.runner_up_axis,
+                support: fit.runner_up,
+            });
         }
         axes.push(JointAxis::revolute(name.clone(), fit.point, direction));
         evidence.push(JointAxisFit { direction, ..fit });
@@ -396,10 +382,10 @@ pub fn found_axes_from_assembly(
                 .max_by(|a, b| along(a.1).total_cmp(&along(b.1)));
             match free {
                 Some((_, c)) => {
-                    warnings.push(format!(
-                        "no tool point given: the centre of the last part's outermost free circle along the last axis (radius {:.4} m at {:.4}, {:.4}, {:.4}) is taken as the tool point",
-                        c.radius, c.center.x, c.center.y, c.center.z
-                    ));
+                    warnings.push(CadNote::FlangeToolPoint {
+                        radius: c.radius,
+                        center: c.center,
+                    });
                     Tool::Point(c.center)
                 }
                 None => Tool::None,

@@ -2,7 +2,7 @@ use thiserror::Error;
 
 /// Why an assembly gave no joint axes. Every variant names the part (or the joint and its
 /// two parts) and what was looked for.
-#[derive(Debug, Error)]
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum CadError {
     /// A joint of the manifest is wrong.

@@ -32,6 +32,7 @@ mod circle_edges;
 mod cylinder_patches;
 mod error;
 mod mesh_joints;
+mod note;
 mod pair_coaxial;
 
 pub use axes::{
@@ -46,4 +47,5 @@ pub use mesh_joints::{
     BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, Split, body_features,
     joints_from_features, mesh_joints, mesh_joints_near,
 };
+pub use note::CadNote;
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};

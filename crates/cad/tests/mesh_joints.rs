@@ -144,7 +144,8 @@ fn part_folders_that_mate_by_other_radii_give_their_axes() {
         found
             .warnings
             .iter()
-            .filter(|w| w.contains("no equal-radius pair"))
+            .filter(|w| matches!(w, dhx_cad::CadNote::OtherRadii { .. })
+                && w.to_string().contains("no equal-radius pair"))
             .count()
             == 6,
         "{:?}",

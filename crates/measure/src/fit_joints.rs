@@ -2,6 +2,7 @@
 //! the commanded values, uncertainties, and the home position of the target as tool point.
 
 use crate::MeasureError;
+use crate::note::MeasureNote;
 use crate::read_traces::{TraceJoint, TracePoint, Traces};
 use dhx_extract::{JointAxis, JointKind, RobotAxes, Tool};
 use dhx_geom::orthonormal_basis;
@@ -65,7 +66,7 @@ pub struct Measured {
     /// One fit per joint.
     pub fits: Vec<JointFit>,
     /// Short arcs, rejected points, disagreeing q, assumed home positions.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<MeasureNote>,
 }
 
 /// Points farther than this many standard deviations from the fit are outliers: for a
@@ -219,7 +220,7 @@ fn fit_joint(
     index: usize,
     cfg: &MeasureConfig,
     rng: &mut ChaCha8Rng,
-    warnings: &mut Vec<String>,
+    warnings: &mut Vec<MeasureNote>,
 ) -> Result<(JointAxis, JointFit), MeasureError> {
     let name = &joint.name;
     let err = |why: String| MeasureError::Joint {
@@ -341,12 +342,12 @@ fn fit_joint(
             _ => None,
         };
         if span < cfg.short_arc {
-            warnings.push(format!(
-                "joint {name}: the arc spans only {:.1} deg, so its axis is uncertain by {:.2e} rad in direction and {:.2e} m in position (1 sigma); trace a longer arc",
-                span.to_degrees(),
-                circle.sigma_direction,
-                circle.sigma_position
-            ));
+            warnings.push(MeasureNote::ShortArc {
+                joint: name.clone(),
+                span,
+                sigma_direction: circle.sigma_direction,
+                sigma_position: circle.sigma_position,
+            });
         }
         (
             JointAxis::revolute(name.clone(), circle.center, normal),
@@ -365,22 +366,18 @@ fn fit_joint(
         )
     };
     if !fit.rejected_lines.is_empty() {
-        warnings.push(format!(
-            "joint {name}: {} point(s) rejected as outliers (file lines {})",
-            fit.rejected_lines.len(),
-            fit.rejected_lines
-                .iter()
-                .map(u64::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
+        warnings.push(MeasureNote::Outliers {
+            joint: name.clone(),
+            lines: fit.rejected_lines.clone(),
+        });
     }
     if let Some(r) = fit.q_ratio
         && (r - 1.0).abs() > 0.05
     {
-        warnings.push(format!(
-            "joint {name}: the measured motion is {r:.4} times the commanded one: check the unit of q (rad for revolute, m for prismatic) or the joint's gearing"
-        ));
+        warnings.push(MeasureNote::MotionRatio {
+            joint: name.clone(),
+            ratio: r,
+        });
     }
     Ok((axis, fit))
 }
@@ -429,10 +426,10 @@ pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured
             .flat_map(|a| home.iter().map(move |b| (a - b).norm()))
             .fold(0.0, f64::max);
         if spread > 10.0 * fit.rms + 1e-9 {
-            warnings.push(format!(
-                "joint {}: its rows at q = 0 lie up to {spread:.3e} m apart: they should all be the home position; check the q column",
-                joint.name
-            ));
+            warnings.push(MeasureNote::HomeSpread {
+                joint: joint.name.clone(),
+                spread,
+            });
         }
     }
     // The target at the home pose: rows with q = 0 (every joint starts from home), averaged;
@@ -445,9 +442,7 @@ pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured
         .map(|p| p.point)
         .collect();
     let tool = if home.is_empty() {
-        warnings.push(
-            "no row has q = 0: the first row of the first joint is taken as the target's home position".into(),
-        );
+        warnings.push(MeasureNote::NoHomeRow);
         traces.joints[0].points[0].point
     } else {
         Point3::from(home.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / home.len() as f64)

@@ -25,10 +25,12 @@
 
 mod error;
 mod fit_joints;
+mod note;
 mod read_traces;
 mod simulate;
 
 pub use error::MeasureError;
 pub use fit_joints::{JointFit, MeasureConfig, Measured, axes_from_traces};
+pub use note::MeasureNote;
 pub use read_traces::{TraceJoint, TracePoint, Traces, read_traces};
 pub use simulate::{Simulation, simulate, to_csv};

@@ -5,7 +5,9 @@
 
 use dhx_extract::{Config, DhTable, JointKind, Pose, extract};
 use dhx_geom::{Line, refine_circle};
-use dhx_measure::{MeasureConfig, Simulation, axes_from_traces, read_traces, simulate, to_csv};
+use dhx_measure::{
+    MeasureConfig, MeasureNote, Simulation, axes_from_traces, read_traces, simulate, to_csv,
+};
 use nalgebra::{Point3, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -192,10 +194,21 @@ fn ten_percent_outliers_are_rejected_and_named() {
     for l in &outlier_lines {
         assert!(rejected.contains(l), "outlier on line {l} was kept");
     }
+    // the warning names the same lines the fits rejected
+    let named: Vec<u64> = m
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            MeasureNote::Outliers { lines, .. } => Some(lines.clone()),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    assert_eq!(named, rejected);
     assert!(
         m.warnings
             .iter()
-            .any(|w| w.contains("rejected as outliers"))
+            .any(|w| w.to_string().contains("rejected as outliers"))
     );
     // what is left is as good as its own stated uncertainty says
     for (i, f) in m.fits.iter().enumerate() {
@@ -228,9 +241,20 @@ fn short_arcs_warn_with_the_uncertainty_and_too_few_points_are_an_error() {
     let w = m
         .warnings
         .iter()
-        .find(|w| w.contains("spans only"))
+        .find(|w| matches!(w, MeasureNote::ShortArc { .. }))
         .expect("a short-arc warning");
-    assert!(w.contains("rad in direction"), "{w}");
+    let MeasureNote::ShortArc {
+        sigma_direction, ..
+    } = w
+    else {
+        unreachable!()
+    };
+    assert_eq!(*sigma_direction, m.fits[0].sigma_direction);
+    let w = w.to_string();
+    assert!(
+        w.contains("spans only") && w.contains("rad in direction"),
+        "{w}"
+    );
     assert!(
         m.fits[0].sigma_direction > 1e-5,
         "{}",

@@ -15,7 +15,7 @@ pub struct Annotated {
     /// The `.glb` or `.gltf` file's contents.
     pub bytes: Vec<u8>,
     /// Geometry skipped (URDF meshes missing or unreadable), each naming what.
-    pub notes: Vec<String>,
+    pub notes: Vec<dhx_urdf::UrdfNote>,
 }
 
 /// The frames of `x` to insert: frame 1..n+1 (standard) or 0..n (modified), then the tool.

@@ -115,7 +115,7 @@ pub struct CheckReport {
     /// Per movable joint.
     pub joints: Vec<JointCheck>,
     /// Visuals skipped and other notes.
-    pub notes: Vec<String>,
+    pub notes: Vec<dhx_urdf::UrdfNote>,
 }
 
 impl CheckReport {
@@ -146,7 +146,7 @@ pub struct MeshEvidence {
     /// family): where this has an axis and `joints` has none, the meshes contradict the URDF.
     pub free: Vec<MeshJoint>,
     /// Visuals skipped.
-    pub notes: Vec<String>,
+    pub notes: Vec<dhx_urdf::UrdfNote>,
 }
 
 /// The chain's bodies and the meshes' joints, for `dhx check` and `dhx axes --from-meshes`.
@@ -433,6 +433,6 @@ pub fn check_document(r: &CheckReport) -> CheckDocument {
                 }),
             })
             .collect(),
-        notes: r.notes.clone(),
+        notes: r.notes.iter().map(ToString::to_string).collect(),
     }
 }

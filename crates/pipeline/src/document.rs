@@ -99,7 +99,9 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         (_, failed) => (extraction, failed),
     };
     let mut document = DhDocument::new(&loaded.robot, &loaded.file, &extraction);
-    document.warnings.extend(loaded.notes.iter().cloned());
+    document
+        .warnings
+        .extend(loaded.notes.iter().map(ToString::to_string));
     match &loaded.source {
         Source::Urdf { chain, snap, .. } => {
             document.snap.clone_from(snap);

@@ -1,6 +1,7 @@
 //! Reading an input file into the engine's axes, whatever its kind.
 
 use crate::PipelineError;
+use crate::note::Note;
 use crate::outcome::{Loaded, Source};
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
@@ -142,10 +143,8 @@ fn loaded_of_assembly(
         })
         .collect();
     let (angular, linear) = mesh_precision(&found.axes, &evidence);
-    let mut notes = found.warnings;
-    notes.push(format!(
-        "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
-    ));
+    let mut notes: Vec<Note> = found.warnings.into_iter().map(Note::Cad).collect();
+    notes.push(Note::MeshPrecision { angular, linear });
     Loaded {
         file,
         robot,
@@ -220,9 +219,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             let precision = from_cad.then(|| mesh_precision(&doc.axes, &doc.diagnostics));
             let mut notes = Vec::new();
             if let Some((angular, linear)) = precision {
-                notes.push(format!(
-                    "tolerances raised to the CAD fits' precision recorded in the file: {angular:.1e} rad and {linear:.1e} m"
-                ));
+                notes.push(Note::RecordedPrecision { angular, linear });
             }
             Ok(Loaded {
                 robot: doc.robot.unwrap_or_else(|| file_stem(path)),
@@ -261,7 +258,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 file,
                 axes: m.axes,
                 source: Source::Traces { fits: m.fits },
-                notes: m.warnings,
+                notes: m.warnings.into_iter().map(Note::Measure).collect(),
             })
         }
         InputKind::Urdf => {
@@ -272,8 +269,13 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             let model = dhx_urdf::read_urdf(&text, &file).map_err(urdf_err)?;
             let chain = dhx_urdf::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
                 .map_err(urdf_err)?;
-            let mut notes = model.reading_notes().to_vec();
-            notes.extend(chain.mimic_notes());
+            let mut notes: Vec<Note> = model
+                .reading_notes()
+                .iter()
+                .cloned()
+                .chain(chain.mimic_notes())
+                .map(Note::Urdf)
+                .collect();
             let (chain, snap) = match o.snap {
                 Some((angle, length)) => {
                     let (snapped, changed) = chain.snapped(angle, length);
@@ -287,10 +289,11 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                         SOURCE_SAMPLES,
                         model_size(&axes),
                     );
-                    notes.push(format!(
-                        "--snap rounded {changed} numbers of the URDF; against the file as written the tip moves by up to {:.3e} m and {:.3e} rad",
-                        d.position, d.rotation
-                    ));
+                    notes.push(Note::Snapped {
+                        changed,
+                        position: d.position,
+                        rotation: d.rotation,
+                    });
                     let entry = SnapEntry {
                         changed,
                         position_change: d.position,
@@ -311,9 +314,10 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             let precision = rounding.map(|off| {
                 // two origins' worth: the axes on either side of a link
                 let angular = (2.0 * off).min(RIGHT_ANGLE_CAP);
-                notes.push(format!(
-                    "the URDF's right angles are rounded (e.g. 1.5708 for π/2), up to {off:.1e} rad per origin: axes within {angular:.1e} rad of parallel are taken as parallel (--snap makes them exact)"
-                ));
+                notes.push(Note::RoundedRightAngles {
+                    per_origin: off,
+                    angular,
+                });
                 (angular, 0.0)
             });
             Ok(Loaded {
@@ -349,7 +353,7 @@ pub struct FoundAxes {
     /// The tool.
     pub tool: dhx_extract::Tool,
     /// Warnings, including one per missing joint naming it and its parts.
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
 }
 
 /// Reads `path` into the axes it shows. For CAD assemblies a joint whose parts share no
@@ -378,7 +382,7 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
         let axes = found.complete().map_err(cad)?;
         return Ok(found_of(loaded_of_assembly(path, file, axes, asm.parts)));
     }
-    let mut notes = found.warnings;
+    let mut notes: Vec<Note> = found.warnings.into_iter().map(Note::Cad).collect();
     let mut axes = Vec::new();
     let mut diagnostics = Vec::new();
     for (i, j) in found.joints.into_iter().enumerate() {
@@ -396,7 +400,7 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
                 });
             }
             Err(e) => {
-                notes.push(format!("{e}: its axis is written null"));
+                notes.push(Note::NullAxis(e));
                 axes.push(dhx_formats::FoundAxis {
                     name: asm
                         .manifest

@@ -11,6 +11,7 @@ mod check;
 mod document;
 mod error;
 mod input;
+mod note;
 mod outcome;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
@@ -23,4 +24,5 @@ pub use error::PipelineError;
 pub use input::{
     FoundAxes, InputKind, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found, read_text,
 };
-pub use outcome::{Loaded, Outcome};
+pub use note::Note;
+pub use outcome::{Loaded, Outcome, Source};

@@ -1,5 +1,6 @@
 //! What the pipeline holds of one file: the input as read, and the verified result.
 
+use crate::note::Note;
 use dhx_extract::{Extraction, RobotAxes};
 use dhx_formats::{DhDocument, SnapEntry};
 use dhx_mesh::Part;
@@ -17,7 +18,7 @@ pub struct Loaded {
     /// The source the axes came from, with its geometry.
     pub source: Source,
     /// Warnings the source itself gives (mimic joints, snapping, outliers).
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
     /// Per axis, what the axes file records of its fit (traces and CAD parts).
     pub diagnostics: Vec<dhx_formats::AxisDiagnostics>,
     /// The data's own precision `(angular rad, linear m)`, below which differences mean

@@ -3,6 +3,7 @@
 
 use crate::UrdfError;
 use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
+use crate::note::UrdfNote;
 use dhx_extract::{JointAxis, JointKind, Pose, RobotAxes, Tool};
 use nalgebra::Point3;
 use std::f64::consts::FRAC_PI_2;
@@ -211,14 +212,14 @@ impl Chain {
     }
 
     /// Messages about joints the DH table can only express as independent rows.
-    pub fn mimic_notes(&self) -> Vec<String> {
+    pub fn mimic_notes(&self) -> Vec<UrdfNote> {
         self.movable()
             .filter_map(|j| {
-                j.mimic.as_ref().map(|m| {
-                    format!(
-                        "joint {:?} mimics {:?} (q = {} * q({}) + {}): its DH row is an independent joint variable; drive it with that q",
-                        j.name, m.joint, m.multiplier, m.joint, m.offset
-                    )
+                j.mimic.as_ref().map(|m| UrdfNote::Mimic {
+                    joint: j.name.clone(),
+                    leader: m.joint.clone(),
+                    multiplier: m.multiplier,
+                    offset: m.offset,
                 })
             })
             .collect()

@@ -2,6 +2,7 @@
 
 use crate::UrdfError;
 use crate::model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+use crate::note::UrdfNote;
 use dhx_extract::Pose;
 use nalgebra::{Rotation3, Translation3, Vector3};
 use std::collections::HashMap;
@@ -42,10 +43,10 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
                     .map(|t| urdf_rs::read_from_string(&t))
                     .filter(Result::is_ok);
                 if r.is_some() {
-                    let at = bad_colour(text).unwrap_or_default();
-                    notes.push(format!(
-                        "{at}its <material> elements are ignored: urdf-rs cannot read them ({first})"
-                    ));
+                    notes.push(UrdfNote::MaterialsIgnored {
+                        bad_colour: bad_colour(text),
+                        why: first.to_string(),
+                    });
                 }
                 r
             })
@@ -227,7 +228,7 @@ fn without_materials(text: &str) -> Option<String> {
 }
 
 /// Where the first `<color rgba>` that is not four numbers is: `"line N: <color rgba=…> … "`.
-fn bad_colour(text: &str) -> Option<String> {
+fn bad_colour(text: &str) -> Option<(usize, String)> {
     let doc = roxmltree::Document::parse(text).ok()?;
     let n = doc.descendants().find(|n| {
         n.tag_name().name() == "color"
@@ -237,10 +238,9 @@ fn bad_colour(text: &str) -> Option<String> {
             })
     })?;
     let pos = doc.text_pos_at(n.range().start);
-    Some(format!(
-        "line {}: <color rgba=\"{}\"> is not four numbers; ",
-        pos.row,
-        n.attribute("rgba").unwrap_or_default()
+    Some((
+        pos.row as usize,
+        n.attribute("rgba").unwrap_or_default().to_string(),
     ))
 }
 
@@ -252,7 +252,7 @@ const MAX_PREFIXES: usize = 16;
 /// and the line it is first used on. URDF readers that resolve namespaces refuse such files;
 /// the prefix means nothing to URDF. Text that is not well-formed otherwise is left as it is,
 /// for the reader to report.
-fn declare_prefixes(text: &str) -> (String, Vec<String>) {
+fn declare_prefixes(text: &str) -> (String, Vec<UrdfNote>) {
     let mut out = text.to_string();
     let mut notes = Vec::new();
     for _ in 0..MAX_PREFIXES {
@@ -268,10 +268,10 @@ fn declare_prefixes(text: &str) -> (String, Vec<String>) {
             root,
             &format!(" xmlns:{prefix}=\"urn:dhx:undeclared:{prefix}\""),
         );
-        notes.push(format!(
-            "line {}: the XML namespace prefix \"{prefix}:\" is used without being declared; it was declared to read the file (URDF gives it no meaning)",
-            pos.row
-        ));
+        notes.push(UrdfNote::UndeclaredPrefix {
+            prefix: prefix.to_string(),
+            line: pos.row,
+        });
     }
     (out, notes)
 }
@@ -359,9 +359,17 @@ mod tests {
         let (out, notes) = declare_prefixes(text);
         assert!(roxmltree::Document::parse(&out).is_ok(), "{out}");
         assert_eq!(notes.len(), 1);
+        assert_eq!(
+            notes[0],
+            UrdfNote::UndeclaredPrefix {
+                prefix: "drake".into(),
+                line: 6
+            }
+        );
+        let text = notes[0].to_string();
         assert!(
-            notes[0].contains("\"drake:\"") && notes[0].starts_with("line 6"),
-            "{notes:?}"
+            text.contains("\"drake:\"") && text.starts_with("line 6"),
+            "{text}"
         );
         // declared prefixes and plain files are left alone
         let plain = "<robot name=\"r\"><link name=\"a\"/></robot>";

@@ -28,6 +28,7 @@ mod chain;
 mod error;
 mod io;
 mod model;
+mod note;
 mod to_urdf;
 mod visuals;
 
@@ -35,6 +36,7 @@ pub use chain::{Chain, select_chain, tree_text};
 pub use error::UrdfError;
 pub use io::{read_urdf, write_urdf};
 pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+pub use note::UrdfNote;
 pub use to_urdf::dh_to_urdf;
 pub use visuals::{
     VisualScene, chain_bodies, chain_body_of, resolve_mesh, visual_parts, visual_parts_of,

@@ -1,6 +1,7 @@
 //! A URDF robot as dhx needs it: links, joints with their raw numbers, and the tree.
 
 use crate::UrdfError;
+use crate::note::UrdfNote;
 use dhx_extract::Pose;
 use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 use std::collections::HashMap;
@@ -176,7 +177,7 @@ pub struct UrdfModel {
     visuals: Vec<UrdfVisual>,
     /// Why the visuals could not be read, when they could not.
     visuals_dropped: Option<String>,
-    reading_notes: Vec<String>,
+    reading_notes: Vec<UrdfNote>,
 }
 
 impl UrdfModel {
@@ -290,14 +291,14 @@ impl UrdfModel {
     }
 
     /// The model with what reading it took (a namespace declared, materials ignored).
-    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Self {
+    pub(crate) fn with_notes(mut self, notes: Vec<UrdfNote>) -> Self {
         self.reading_notes = notes;
         self
     }
 
     /// What reading the file took beyond its text as written: undeclared namespace prefixes
     /// declared, unreadable `<material>` elements ignored. Each names what and why.
-    pub fn reading_notes(&self) -> &[String] {
+    pub fn reading_notes(&self) -> &[UrdfNote] {
         &self.reading_notes
     }
 

@@ -7,6 +7,7 @@
 
 use crate::chain::Chain;
 use crate::model::{UrdfModel, VisualGeometry};
+use crate::note::UrdfNote;
 use dhx_mesh::load_part;
 use dhx_mesh::primitives::{ROUND_SEGMENTS, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh};
 use dhx_mesh::{Mesh, Part};
@@ -21,7 +22,7 @@ pub struct VisualScene {
     /// frame of the chain's base link.
     pub parts: Vec<Part>,
     /// Visuals skipped, each naming the link and the file (missing, unreadable).
-    pub notes: Vec<String>,
+    pub notes: Vec<UrdfNote>,
 }
 
 /// Poses every visual of the links in `base`'s tree at the home position.
@@ -55,11 +56,16 @@ pub fn visual_parts_of(
     poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
     for n in model.reading_notes() {
-        out.notes.push(format!("{}: {n}", urdf.display()));
+        out.notes.push(UrdfNote::InFile {
+            file: urdf.display().to_string(),
+            note: Box::new(n.clone()),
+        });
     }
     if let Some(why) = model.visuals_dropped() {
-        out.notes
-            .push(format!("{}: visuals not shown: {why}", urdf.display()));
+        out.notes.push(UrdfNote::VisualsNotShown {
+            file: urdf.display().to_string(),
+            why: why.to_string(),
+        });
     }
     // a mesh file is often used by several links: read each once
     let mut cache: HashMap<PathBuf, Result<Vec<Mesh>, String>> = HashMap::new();
@@ -100,10 +106,11 @@ pub fn visual_parts_of(
                 match found {
                     Ok(m) => (m, *scale),
                     Err(why) => {
-                        out.notes.push(format!(
-                            "link {:?}: visual mesh {filename:?} skipped: {why}",
-                            v.link
-                        ));
+                        out.notes.push(UrdfNote::MeshSkipped {
+                            link: v.link.clone(),
+                            filename: filename.clone(),
+                            why,
+                        });
                         continue;
                     }
                 }
@@ -112,12 +119,10 @@ pub fn visual_parts_of(
         let pose = link_pose * v.origin;
         let finite_pose = pose.to_homogeneous().iter().all(|x| x.is_finite());
         if !finite_pose || scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
-            out.notes.push(format!(
-                "link {:?}: a visual skipped: its {} not finite{}",
-                v.link,
-                if finite_pose { "scale is" } else { "origin is" },
-                if finite_pose { " and non-zero" } else { "" }
-            ));
+            out.notes.push(UrdfNote::VisualNotFinite {
+                link: v.link.clone(),
+                origin: !finite_pose,
+            });
             continue;
         }
         // a mirroring scale turns the faces inside out unless their winding turns too

@@ -1,0 +1,154 @@
+//! What an assembly's axis search tells besides the axes: suspicious parts, axes taken on
+//! weaker evidence, a tool point guessed. Typed, so programs can tell them apart; worded
+//! here, once.
+
+use nalgebra::{Point3, Vector3};
+use std::fmt;
+
+/// A warning about an assembly or one of its joints.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CadNote {
+    /// A part far larger than the typical one (m).
+    LargePart {
+        /// The part.
+        part: String,
+        /// Its size (bounding-box diagonal).
+        size: f64,
+        /// The median part's size.
+        typical: f64,
+    },
+    /// The assembly is so large that its unit is probably not metres (m).
+    LargeAssembly {
+        /// Its size.
+        size: f64,
+    },
+    /// Zero-area triangles that were ignored.
+    DegenerateTriangles {
+        /// The part.
+        part: String,
+        /// How many.
+        count: usize,
+    },
+    /// No coaxial circles between two parts: the manifest's axis is used as given.
+    ManifestAxis {
+        /// The joint.
+        joint: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+    },
+    /// No equal-radius pair: the axis is a coaxial family of other radii.
+    OtherRadii {
+        /// The joint.
+        joint: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+        /// Features of the family.
+        features: usize,
+        /// Axial gap between the parts' nearest features (m).
+        gap: f64,
+        /// The family's confidence.
+        confidence: f64,
+    },
+    /// Another axis has nearly as much support as the one taken.
+    RivalAxis {
+        /// The joint.
+        joint: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+        /// The axis taken: a point and its direction.
+        taken: (Point3<f64>, Vector3<f64>),
+        /// The rival, where known.
+        rival: Option<(Point3<f64>, Vector3<f64>)>,
+        /// The rival's share of the support of the one taken (0 to 1).
+        support: f64,
+    },
+    /// No tool point given: a circle of the last part was taken.
+    FlangeToolPoint {
+        /// The circle's radius (m).
+        radius: f64,
+        /// Its centre, the tool point.
+        center: Point3<f64>,
+    },
+}
+
+impl fmt::Display for CadNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CadNote::LargePart {
+                part,
+                size,
+                typical,
+            } => write!(
+                f,
+                "part {part:?} is {size:.3e} m across, over 100 times the typical part ({typical:.3e} m): a stray vertex or a floor plate?"
+            ),
+            CadNote::LargeAssembly { size } => write!(
+                f,
+                "the assembly is {size:.1} m across: are its units millimetres? (--units mm or \"units\": \"mm\" in assembly.json)"
+            ),
+            CadNote::DegenerateTriangles { part, count } => write!(
+                f,
+                "part {part:?}: {count} degenerate (zero-area) triangles were ignored"
+            ),
+            CadNote::ManifestAxis {
+                joint,
+                parent,
+                child,
+            } => write!(
+                f,
+                "joint {joint}: no coaxial circles between {parent:?} and {child:?}; the manifest's axis is used as given"
+            ),
+            CadNote::OtherRadii {
+                joint,
+                parent,
+                child,
+                features,
+                gap,
+                confidence,
+            } => write!(
+                f,
+                "joint {joint}: no equal-radius pair between {parent:?} and {child:?}; the axis is the coaxial family of other radii they share ({features} features, gap {gap:.3e} m, confidence {confidence:.2})"
+            ),
+            CadNote::RivalAxis {
+                joint,
+                parent,
+                child,
+                taken: (p, d),
+                rival,
+                support,
+            } => {
+                let other = rival
+                    .map(|(p, d)| {
+                        format!(
+                            " (through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4})",
+                            p.x, p.y, p.z, d.x, d.y, d.z
+                        )
+                    })
+                    .unwrap_or_default();
+                write!(
+                    f,
+                    "joint {joint}: between {parent:?} and {child:?} the axis through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} was taken, but another axis{other} has {:.0}% of its support; check the result or pin the joint with an axis in the manifest",
+                    p.x,
+                    p.y,
+                    p.z,
+                    d.x,
+                    d.y,
+                    d.z,
+                    100.0 * support
+                )
+            }
+            CadNote::FlangeToolPoint { radius, center: c } => write!(
+                f,
+                "no tool point given: the centre of the last part's outermost free circle along the last axis (radius {radius:.4} m at {:.4}, {:.4}, {:.4}) is taken as the tool point",
+                c.x, c.y, c.z
+            ),
+        }
+    }
+}
