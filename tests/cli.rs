@@ -23,8 +23,14 @@ fn every_machine_format_says_the_same() {
     assert_eq!(doc.units.length, "m");
     assert!(doc.verification.as_ref().unwrap().passed);
     let yaml = run(&["extract", PUMA, "-f", "yaml"]);
-    let from_yaml: dhx_formats::DhDocument = serde_saphyr::from_str(&yaml.stdout).unwrap();
-    assert_eq!(from_yaml, doc);
+    if cfg!(feature = "yaml") {
+        let from_yaml: dhx_formats::DhDocument = serde_saphyr::from_str(&yaml.stdout).unwrap();
+        assert_eq!(from_yaml, doc);
+    } else {
+        // built without YAML: a bad argument, said so
+        assert_eq!(yaml.code, 2, "{}", yaml.stderr);
+        assert!(yaml.stderr.contains("without YAML"), "{}", yaml.stderr);
+    }
     let csv = run(&["extract", PUMA, "-f", "csv"]);
     let mut reader = csv::Reader::from_reader(csv.stdout.as_bytes());
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();

@@ -64,10 +64,15 @@ pub fn render(
             s.push('\n');
             Ok(s)
         }
+        #[cfg(feature = "yaml")]
         OutputFormat::Yaml => serde_saphyr::to_string(doc).map_err(|e| FormatError::Write {
             format: "yaml",
             message: e.to_string(),
         }),
+        #[cfg(not(feature = "yaml"))]
+        OutputFormat::Yaml => Err(FormatError::Unsupported(
+            "this dhx was built without YAML output (the `yaml` feature): use --format json".into(),
+        )),
         OutputFormat::Csv => csv(doc),
         OutputFormat::Table => Ok(table(doc, unit)),
         OutputFormat::Markdown => Ok(markdown(doc, unit)),

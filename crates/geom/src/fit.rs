@@ -6,35 +6,11 @@
 //! distances of the points from the circle). The refinement also gives the covariance of the
 //! parameters, from which the uncertainty of the circle's axis follows.
 
+use crate::GeomError;
 use crate::levenberg_marquardt::{Model, Normal, minimise};
 use nalgebra::{
     DMatrix, DVector, Dyn, Matrix3, Matrix6, Point3, SymmetricEigen, U6, Vector3, Vector6,
 };
-use thiserror::Error;
-
-/// Why points could not be fitted.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[non_exhaustive]
-pub enum FitError {
-    /// Fewer points than the shape needs.
-    #[error("{found} points are too few: a {shape} needs at least {needed}")]
-    TooFewPoints {
-        /// The shape.
-        shape: &'static str,
-        /// Points needed.
-        needed: usize,
-        /// Points given.
-        found: usize,
-    },
-    /// The points do not determine the shape (all equal, collinear, …).
-    #[error("the points do not determine a {shape}: {why}")]
-    Degenerate {
-        /// The shape.
-        shape: &'static str,
-        /// Why.
-        why: &'static str,
-    },
-}
 
 /// A fitted plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,9 +88,9 @@ fn scatter(points: &[Point3<f64>]) -> (Point3<f64>, [f64; 3], [Vector3<f64>; 3])
 ///
 /// # Errors
 /// Too few points, or points that are (numerically) collinear.
-pub fn fit_plane(points: &[Point3<f64>]) -> Result<Plane, FitError> {
+pub fn fit_plane(points: &[Point3<f64>]) -> Result<Plane, GeomError> {
     if points.len() < 3 {
-        return Err(FitError::TooFewPoints {
+        return Err(GeomError::TooFewPoints {
             shape: "plane",
             needed: 3,
             found: points.len(),
@@ -122,7 +98,7 @@ pub fn fit_plane(points: &[Point3<f64>]) -> Result<Plane, FitError> {
     }
     let (c, vals, vecs) = scatter(points);
     if vals[1] <= 1e-24 * vals[2].max(f64::MIN_POSITIVE) || vals[2] == 0.0 {
-        return Err(FitError::Degenerate {
+        return Err(GeomError::Degenerate {
             shape: "plane",
             why: "they are collinear or all equal",
         });
@@ -138,9 +114,9 @@ pub fn fit_plane(points: &[Point3<f64>]) -> Result<Plane, FitError> {
 ///
 /// # Errors
 /// Too few points, or all points equal.
-pub fn fit_line(points: &[Point3<f64>]) -> Result<FittedLine, FitError> {
+pub fn fit_line(points: &[Point3<f64>]) -> Result<FittedLine, GeomError> {
     if points.len() < 2 {
-        return Err(FitError::TooFewPoints {
+        return Err(GeomError::TooFewPoints {
             shape: "line",
             needed: 2,
             found: points.len(),
@@ -148,7 +124,7 @@ pub fn fit_line(points: &[Point3<f64>]) -> Result<FittedLine, FitError> {
     }
     let (c, vals, vecs) = scatter(points);
     if vals[2] == 0.0 {
-        return Err(FitError::Degenerate {
+        return Err(GeomError::Degenerate {
             shape: "line",
             why: "they are all equal",
         });
@@ -287,10 +263,10 @@ pub fn refine_circle(
     center: Point3<f64>,
     normal: Vector3<f64>,
     radius: f64,
-) -> Result<Circle, FitError> {
+) -> Result<Circle, GeomError> {
     let m = points.len();
     if m < 3 {
-        return Err(FitError::TooFewPoints {
+        return Err(GeomError::TooFewPoints {
             shape: "circle",
             needed: 3,
             found: m,
@@ -337,15 +313,15 @@ pub fn refine_circle(
 /// let c = fit_circle(&pts).unwrap();
 /// assert!((c.radius - 0.5).abs() < 1e-12 && c.normal.z.abs() > 1.0 - 1e-12);
 /// ```
-pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
+pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, GeomError> {
     if points.len() < 3 {
-        return Err(FitError::TooFewPoints {
+        return Err(GeomError::TooFewPoints {
             shape: "circle",
             needed: 3,
             found: points.len(),
         });
     }
-    let plane = fit_plane(points).map_err(|_| FitError::Degenerate {
+    let plane = fit_plane(points).map_err(|_| GeomError::Degenerate {
         shape: "circle",
         why: "they are collinear or all equal",
     })?;
@@ -364,14 +340,14 @@ pub fn fit_circle(points: &[Point3<f64>]) -> Result<Circle, FitError> {
         ata += row * row.transpose();
         atb += row * -(u * u + v * v);
     }
-    let sol = ata.lu().solve(&atb).ok_or(FitError::Degenerate {
+    let sol = ata.lu().solve(&atb).ok_or(GeomError::Degenerate {
         shape: "circle",
         why: "the algebraic fit is singular",
     })?;
     let (cu, cv) = (-sol[0] / 2.0, -sol[1] / 2.0);
     let r2 = cu * cu + cv * cv - sol[2];
     if r2.is_nan() || r2 <= 0.0 {
-        return Err(FitError::Degenerate {
+        return Err(GeomError::Degenerate {
             shape: "circle",
             why: "no real circle fits",
         });
@@ -405,7 +381,7 @@ pub fn fit_coaxial_circles(
     circles: &[Vec<Point3<f64>>],
     point: Point3<f64>,
     direction: Vector3<f64>,
-) -> Result<CoaxialFit, FitError> {
+) -> Result<CoaxialFit, GeomError> {
     fit_coaxial_circles_weighted(circles, &[], point, direction)
 }
 
@@ -420,7 +396,7 @@ pub fn fit_coaxial_circles_weighted(
     weights: &[f64],
     point: Point3<f64>,
     direction: Vector3<f64>,
-) -> Result<CoaxialFit, FitError> {
+) -> Result<CoaxialFit, GeomError> {
     // the circles that tell the most (weight times points) carry the fit; beyond 8 more add
     // cost, not accuracy
     let mut weighted: Vec<(&Vec<Point3<f64>>, f64)> = circles
@@ -437,7 +413,7 @@ pub fn fit_coaxial_circles_weighted(
     let circles: Vec<&Vec<Point3<f64>>> = weighted.iter().map(|c| c.0).collect();
     let k = circles.len();
     if k == 0 {
-        return Err(FitError::TooFewPoints {
+        return Err(GeomError::TooFewPoints {
             shape: "circle",
             needed: 3,
             found: 0,
@@ -709,11 +685,11 @@ mod tests {
         let line: Vec<_> = (0..5).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
         assert!(matches!(
             fit_circle(&line),
-            Err(FitError::Degenerate { .. })
+            Err(GeomError::Degenerate { .. })
         ));
         assert!(matches!(
             fit_circle(&line[..2]),
-            Err(FitError::TooFewPoints { found: 2, .. })
+            Err(GeomError::TooFewPoints { found: 2, .. })
         ));
         let l = fit_line(&line).unwrap();
         assert!(l.direction.x.abs() > 1.0 - 1e-12 && l.rms < 1e-15);

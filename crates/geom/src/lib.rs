@@ -40,9 +40,9 @@ pub use disjoint_sets::DisjointSets;
 pub use dual::{Dual, DualVector};
 pub use error::GeomError;
 pub use fit::{
-    Circle, CoaxialFit, FitError, FittedLine, Plane, circle_through, fit_circle,
-    fit_coaxial_circles, fit_coaxial_circles_weighted, fit_line, fit_plane, orthonormal_basis,
-    refine_circle, register_points,
+    Circle, CoaxialFit, FittedLine, Plane, circle_through, fit_circle, fit_coaxial_circles,
+    fit_coaxial_circles_weighted, fit_line, fit_plane, orthonormal_basis, refine_circle,
+    register_points,
 };
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};

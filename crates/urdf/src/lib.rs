@@ -38,6 +38,4 @@ pub use io::{read_urdf, write_urdf};
 pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 pub use note::UrdfNote;
 pub use to_urdf::dh_to_urdf;
-pub use visuals::{
-    VisualScene, chain_bodies, chain_body_of, resolve_mesh, visual_parts, visual_parts_of,
-};
+pub use visuals::{VisualScene, chain_bodies, chain_body_of, visual_parts, visual_parts_of};

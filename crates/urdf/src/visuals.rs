@@ -225,7 +225,7 @@ pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Ve
 ///
 /// # Errors
 /// A message naming where it was looked for.
-pub fn resolve_mesh(
+pub(crate) fn resolve_mesh(
     filename: &str,
     urdf_dir: &Path,
     package_path: &[PathBuf],
