@@ -228,3 +228,51 @@ fn mating_circles_drawn_apart_fail_as_misaligned() {
     assert_eq!(code, 0, "{v}");
     assert_eq!(v["joints"][0]["verdict"], "agrees", "{v}");
 }
+
+/// A base frame hung off the first body by a fixed joint (turned and moved, as UR's `base`
+/// is): the chain goes up to the first body, the visuals are moved into the base's frame
+/// with it, and every joint still agrees with its meshes, at the URDF axis seen from there.
+#[test]
+fn a_base_reached_up_a_fixed_joint_checks_in_its_own_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = crate::harness::root().join("assets/check/mated_arm");
+    std::fs::create_dir(dir.path().join("meshes")).unwrap();
+    for e in std::fs::read_dir(src.join("meshes")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), dir.path().join("meshes").join(e.file_name())).unwrap();
+    }
+    let text = std::fs::read_to_string(src.join("mated_arm.urdf")).unwrap();
+    let text = text.replace(
+        "</robot>",
+        r#"<link name="frame"/><joint name="to_frame" type="fixed"><origin xyz="0.1 -0.2 0.05" rpy="0.3 0 2.5"/><parent link="body0"/><child link="frame"/></joint></robot>"#,
+    );
+    let urdf = dir.path().join("framed.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let r = run(&[
+        "check",
+        urdf.to_str().unwrap(),
+        "--base",
+        "frame",
+        "-f",
+        "json",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["base"], "frame");
+    let (_, plain) = report(ARM);
+    for (j, p) in v["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(plain["joints"].as_array().unwrap())
+    {
+        assert_eq!(j["verdict"], "agrees", "{j}");
+        assert!(j["offset"].as_f64().unwrap() < 1e-6, "{j}");
+        // the URDF axis is another line in the new frame, the meshes' with it
+        let d = |v: &serde_json::Value| v["urdf_axis"]["point"][0].as_f64().unwrap();
+        assert!(
+            (d(j) - d(p)).abs() > 1e-3,
+            "the axes were not moved into the base's frame"
+        );
+    }
+}

@@ -152,10 +152,17 @@ fn the_written_urdf_moves_as_the_original() {
 }
 
 #[test]
-fn an_ambiguous_tip_lists_the_candidates_and_chains_shows_the_tree() {
-    let r = run(&["extract", "assets/robots/ur5_gripper.urdf"]);
-    assert_eq!(r.code, 3);
-    assert!(r.stderr.contains("finger_left, finger_right") && r.stderr.contains("--tip"));
+fn a_gripper_is_left_out_of_the_default_chain_and_chains_shows_the_tree() {
+    // the fingers branch off the arm's last body: the arm ends at its tool frame
+    let doc = extract_json("ur5_gripper", None, &[]);
+    assert_eq!(doc.chain.as_ref().unwrap().tip, "tool0");
+    assert!(
+        doc.choices
+            .iter()
+            .any(|c| c.contains("finger_left, finger_right")),
+        "{:?}",
+        doc.choices
+    );
     let t = run(&["chains", "assets/robots/ur5_gripper.urdf"]);
     assert_eq!(t.code, 0);
     assert!(
@@ -293,7 +300,7 @@ fn bad_urdfs_are_named_errors() {
     check_bad(
         &urdf(J1),
         &["--base", "b", "--tip", "a"],
-        &["\"a\" is not below link \"b\""],
+        &["crosses the movable joints \"j1\""],
     );
     let floating = format!(
         "{J1}\n<joint name=\"f\" type=\"floating\"><parent link=\"b\"/><child link=\"c\"/></joint>"
@@ -386,4 +393,175 @@ fn real_world_urdf_quirks_are_read_or_refused_by_name() {
     );
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["joints"][0]["verdict"], "agrees", "{v}");
+}
+
+/// The bundled UR5 with UR's own `base` frame (a fixed child of `base_link`, turned by π)
+/// and `tool0`, as UR's descriptions have them.
+fn ur5_with_base_and_tool0() -> String {
+    let text = std::fs::read_to_string(root().join("assets/robots/ur5.urdf")).unwrap();
+    text.replace(
+        "</robot>",
+        r#"<link name="base"/>
+  <joint name="base_link-base_fixed_joint" type="fixed"><origin rpy="0 0 -3.14159265359" xyz="0 0 0"/>
+    <parent link="base_link"/><child link="base"/></joint>
+  <link name="tool0"/>
+  <joint name="wrist_3_link-tool0_fixed_joint" type="fixed"><origin rpy="-1.57079632679 0 0" xyz="0 0.0823 0"/>
+    <parent link="wrist_3_link"/><child link="tool0"/></joint>
+</robot>"#,
+    )
+}
+
+/// `--base base --tip tool0` goes up the fixed joint from `base` to `base_link` first, and
+/// gives Universal Robots' published table with the tool at frame 6; its FK is the
+/// `base_link` chain's seen from `base` (an independent route through the fixed joint).
+#[test]
+fn a_base_beside_the_tip_is_reached_up_its_fixed_joints() {
+    let (_dir, path) = temp_file("ur5_base.urdf", &ur5_with_base_and_tool0());
+    let path = path.to_str().unwrap();
+    let from = |base: &str| {
+        let r = run(&[
+            "extract", path, "--base", base, "--tip", "tool0", "-f", "json",
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        read_dh(&r.stdout).unwrap()
+    };
+    let doc = from("base");
+    assert_eq!(doc.chain.as_ref().unwrap().base, "base");
+    // without --tip too: the arm is looked for from the link the base frame hangs from
+    let r = run(&["extract", path, "--base", "base", "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(read_dh(&r.stdout).unwrap().chain.unwrap().tip, "tool0");
+    let table = doc.table().unwrap();
+    let text = std::fs::read_to_string(root().join("assets/published-dh.json")).unwrap();
+    let published: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let ur5 = published["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "ur5")
+        .unwrap();
+    // the file writes pi/2 as 1.570796325 and pi as 3.14159265359: 2e-9 rad off
+    let tol = 1e-8;
+    for (i, (row, want)) in table
+        .rows
+        .iter()
+        .zip(ur5["joints"].as_array().unwrap())
+        .enumerate()
+    {
+        let w = |k: &str| want[k].as_f64().unwrap();
+        assert!((row.d - w("d")).abs() < tol, "row {}: d {}", i + 1, row.d);
+        assert!((row.a - w("a")).abs() < tol, "row {}: a {}", i + 1, row.a);
+        assert!(
+            fold_twist(row.alpha - w("alpha")).abs() < tol,
+            "row {}: alpha {}",
+            i + 1,
+            row.alpha
+        );
+        assert!(
+            fold_twist(row.theta - w("theta")).abs() < tol,
+            "row {}",
+            i + 1
+        );
+    }
+    let off = |p: &dhx_extract::Pose| (p.to_homogeneous() - nalgebra::Matrix4::identity()).norm();
+    assert!(
+        off(&table.base) < tol && off(&table.tool) < tol,
+        "UR's tool0 is DH frame 6: base {:?}, tool {:?}",
+        table.base,
+        table.tool
+    );
+    // independently: base_link's chain, seen from base (the fixed joint's rotation by -pi)
+    let below = from("base_link").table().unwrap();
+    let turn = dhx_extract::Pose::from_parts(
+        nalgebra::Translation3::identity(),
+        // the angle as the URDF writes it, not pi
+        nalgebra::Rotation3::from_axis_angle(
+            &nalgebra::Vector3::z_axis(),
+            "-3.14159265359".parse::<f64>().unwrap(),
+        ),
+    );
+    for q in joint_samples(6, 20, 11) {
+        let want = turn.inverse() * below.fk(&q);
+        let got = table.fk(&q);
+        let gap = (want.to_homogeneous() - got.to_homogeneous()).norm();
+        assert!(gap < 1e-12, "{gap:e} at {q:?}");
+    }
+}
+
+/// Where a base hangs off the tree by a movable joint, the chain cannot go up it: the
+/// error names the joint and its line.
+#[test]
+fn a_base_above_a_movable_joint_is_refused_by_name() {
+    let (_dir, path) = temp_file("ur5_base.urdf", &ur5_with_base_and_tool0());
+    let r = run(&[
+        "extract",
+        path.to_str().unwrap(),
+        "--base",
+        "wrist_3_link",
+        "--tip",
+        "shoulder_link",
+    ]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("crosses the movable joints \"wrist_3_joint\", \"wrist_2_joint\""),
+        "{}",
+        r.stderr
+    );
+}
+
+/// An arm whose last body carries `ee_link`, `tool0` and a two-finger gripper: with no
+/// `--tip`, the fingers are left out and `tool0` is the tip, said in `choices`. A robot with
+/// two equal arms is still ambiguous, the error listing both chains.
+#[test]
+fn the_default_tip_is_the_arms_tool_frame_not_a_finger() {
+    // one arm, its links and joints named with `p`, on the link `base`
+    let arm = |p: &str| {
+        let j = |name: &str, kind: &str, parent: &str, child: &str, xyz: &str| {
+            format!(
+                r#"<link name="{p}{child}"/><joint name="{p}{name}" type="{kind}"><parent link="{parent}"/><child link="{p}{child}"/><origin xyz="{xyz}"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+            )
+        };
+        let l = |n: &str| format!("{p}{n}");
+        [
+            j("j1", "revolute", "base", "l1", "0 0 0.3"),
+            j("j2", "revolute", &l("l1"), "l2", "0 0 0.4"),
+            j("j3", "revolute", &l("l2"), "l3", "0 0 0.4"),
+            j("ee", "fixed", &l("l3"), "ee_link", "0 0 0.1"),
+            j("t0", "fixed", &l("l3"), "tool0", "0 0 0.12"),
+            j("fl", "prismatic", &l("l3"), "finger_l", "0 0.02 0.15"),
+            j("fr", "prismatic", &l("l3"), "finger_r", "0 -0.02 0.15"),
+        ]
+        .concat()
+    };
+    let text = format!(
+        r#"<robot name="arm"><link name="base"/>{}</robot>"#,
+        arm("")
+    );
+    let (_dir, path) = temp_file("arm.urdf", &text);
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = read_dh(&r.stdout).unwrap();
+    assert_eq!(doc.chain.as_ref().unwrap().tip, "tool0");
+    assert_eq!(doc.table().unwrap().rows.len(), 3);
+    let said = doc
+        .choices
+        .iter()
+        .find(|c| c.starts_with("tip \"tool0\""))
+        .expect("the tip choice");
+    assert!(said.contains("finger_l, finger_r"), "{said}");
+    // two equal arms on one base
+    let dual = format!(
+        r#"<robot name="dual"><link name="base"/>{}{}</robot>"#,
+        arm("left_"),
+        arm("right_")
+    );
+    let (_dir2, path) = temp_file("dual.urdf", &dual);
+    let r = run(&["extract", path.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("base → left_tool0") && r.stderr.contains("base → right_tool0"),
+        "{}",
+        r.stderr
+    );
 }

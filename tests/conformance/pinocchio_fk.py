@@ -31,6 +31,10 @@ CHAINS = [
     ("ur_description/urdf/ur5_joint_limited_robot.urdf", None, "tool0"),
     ("ur_description/urdf/ur10_joint_limited_robot.urdf", None, "tool0"),
     ("ur_description/urdf/ur5_gripper.urdf", None, "tool0"),
+    # UR's `base` frame, a fixed child of `base_link`: the chain goes up to base_link first
+    ("ur_description/urdf/ur3_robot.urdf", "base", "tool0"),
+    ("ur_description/urdf/ur5_robot.urdf", "base", "tool0"),
+    ("ur_description/urdf/ur10_robot.urdf", "base", "tool0"),
     ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp"),
     ("panda_description/urdf/panda.urdf", None, "panda_leftfinger"),
     ("panda_description/urdf/panda_collision.urdf", None, "panda_hand_tcp"),
@@ -68,6 +72,26 @@ CHAINS = [
     ("repo:assets/robots/rounded.urdf", None, None),
     ("repo:assets/robots/iiwa14.urdf", None, None),
 ]
+
+# With no --base and no --tip, the chain dhx chooses for every arm (pinned: base, tip).
+DEFAULT_CHAINS = [
+    ("ur_description/urdf/ur3_robot.urdf", "world", "tool0"),
+    ("ur_description/urdf/ur5_robot.urdf", "world", "tool0"),
+    ("ur_description/urdf/ur10_robot.urdf", "world", "tool0"),
+    ("ur_description/urdf/ur5_gripper.urdf", "world", "tool0"),
+    ("panda_description/urdf/panda.urdf", "panda_link0", "panda_hand_tcp"),
+    ("kinova_description/robots/kinova.urdf", "base", "j2s6s200_end_effector"),
+    ("xarm_description/urdf/xarm7.urdf", "world", "link_eef"),
+    ("z1_description/urdf/z1.urdf", "world", "gripperMover"),
+    ("so_arm_description/urdf/so100.urdf", "base", "jaw"),
+    ("so_arm_description/urdf/so101.urdf", "base_link", "moving_jaw_so101_v1_link"),
+    ("talos_data/robots/talos_left_arm.urdf", "arm_left_1_link", "gripper_left_motor_double_link"),
+    ("tiago_description/robots/tiago_no_hand.urdf", "base_footprint", "wrist_ft_tool_link"),
+    ("b1_description/urdf/b1-z1.urdf", "base", "gripperMover"),
+]
+
+# UR's published table (assets/published-dh.json) from UR's own URDF, base to tool0
+PUBLISHED = [("ur_description/urdf/ur5_robot.urdf", "base", "tool0", "ur5")]
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
@@ -191,7 +215,16 @@ def check(dhx, root, rel, base, tip, convention):
         p, r = errors(robot.fkine(q).A, pin_fk(model, data, names, base_link, tip_link, q))
         rtb_p, rtb_r = max(rtb_p, p), max(rtb_r, r)
     ok = max(worst_p, worst_r, rtb_p, rtb_r) <= TOL
-    return ok, f"{len(names)} joints to {tip_link}: dhx {worst_p:.1e} m {worst_r:.1e} rad; toolbox {rtb_p:.1e} m {rtb_r:.1e} rad"
+    return ok, f"{len(names)} joints to {tip_link}: dhx {worst_p:.1e} m {worst_r:.1e} rad; toolbox {rtb_p:.1e} m {rtb_r:.1e} rad", doc
+
+
+def published_rows(name):
+    doc = json.loads((REPO / "assets/published-dh.json").read_text())
+    return next(r for r in doc["robots"] if r["name"] == name)["joints"]
+
+
+def fold(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def main():
@@ -202,12 +235,41 @@ def main():
         for convention in ("standard", "modified"):
             label = f"{rel} [{tip or 'default tip'}, {convention}]"
             try:
-                ok, what = check(dhx, root, rel, base, tip, convention)
+                ok, what, _ = check(dhx, root, rel, base, tip, convention)
             except Exception as e:  # a failure of one robot never stops the rest
                 ok, what = False, f"{type(e).__name__}: {e}"
             print(f"{'ok  ' if ok else 'FAIL'} {label}: {what}")
             passed += ok
             failed += not ok
+    for rel, base, tip in DEFAULT_CHAINS:
+        label = f"{rel} [no --base, no --tip]"
+        try:
+            ok, what, doc = check(dhx, root, rel, None, None, "standard")
+            chose = (doc["chain"]["base"], doc["chain"]["tip"])
+            if chose != (base, tip):
+                ok, what = False, f"chose {chose[0]} -> {chose[1]}, pinned {base} -> {tip}"
+            elif not doc["verification"]["passed"]:
+                ok, what = False, "the table did not verify"
+        except Exception as e:
+            ok, what = False, f"{type(e).__name__}: {e}"
+        print(f"{'ok  ' if ok else 'FAIL'} {label}: {what}")
+        passed += ok
+        failed += not ok
+    for rel, base, tip, name in PUBLISHED:
+        label = f"{rel} [{base} -> {tip}] against the published {name} table"
+        try:
+            _, _, doc = check(dhx, root, rel, base, tip, "standard")
+            worst = max(
+                max(abs(j["d"] - w["d"]), abs(j["a"] - w["a"]),
+                    abs(fold(j["alpha"] - w["alpha"])), abs(fold(j["theta"] - w["theta"])))
+                for j, w in zip(doc["joints"], published_rows(name), strict=True)
+            )
+            ok, what = worst <= TOL, f"largest difference {worst:.1e}"
+        except Exception as e:
+            ok, what = False, f"{type(e).__name__}: {e}"
+        print(f"{'ok  ' if ok else 'FAIL'} {label}: {what}")
+        passed += ok
+        failed += not ok
     print(f"conformance: {passed} passed, {failed} failed")
     sys.exit(0 if failed == 0 else 1)
 

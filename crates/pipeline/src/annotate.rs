@@ -117,7 +117,7 @@ pub fn annotated_gltf(
         }
         Source::Assembly { parts, .. } => SceneSource::Parts(parts),
         Source::Urdf { model, chain, .. } => {
-            let scene = dhx_urdf::visual_parts(model, &chain.base, input, package_path);
+            let scene = dhx_urdf::chain_visual_parts(model, chain, input, package_path, |_| true);
             notes = scene.notes;
             visuals = scene.parts;
             SceneSource::Parts(&visuals)

@@ -169,7 +169,7 @@ pub fn mesh_evidence(
         .map_err(urdf_err)?;
     // only the chain's bodies are read: a whole robot's other meshes would be wasted work
     let body_of = dhx_urdf::chain_body_of(&model, &chain);
-    let scene = dhx_urdf::visual_parts_of(&model, &chain.base, path, package_path, |l| {
+    let scene = dhx_urdf::chain_visual_parts(&model, &chain, path, package_path, |l| {
         body_of.contains_key(l)
     });
     let bodies = dhx_urdf::chain_bodies(&model, &chain, &scene);

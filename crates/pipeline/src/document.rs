@@ -104,6 +104,9 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         .extend(loaded.notes.iter().map(ToString::to_string));
     match &loaded.source {
         Source::Urdf { chain, snap, .. } => {
+            if let Some(rule @ dhx_urdf::TipRule::ToolFrame { .. }) = &chain.tip_rule {
+                document.choices.push(rule.describe(&chain.tip));
+            }
             document.snap.clone_from(snap);
             document.chain = Some(ChainEntry {
                 base: chain.base.clone(),

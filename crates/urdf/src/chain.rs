@@ -16,18 +16,72 @@ pub struct Chain {
     pub base: String,
     /// The tip link.
     pub tip: String,
-    /// Every joint from base to tip.
+    /// Every joint from the chain's root (the base, or the link above it where base and tip
+    /// branch apart) to the tip.
     pub joints: Vec<UrdfJoint>,
+    /// The fixed joints from the root down to the base, when the base is not above the tip
+    /// (UR's `base` frame is a fixed child of `base_link`): the chain goes up them first.
+    pub up: Vec<UrdfJoint>,
+    /// How the tip was chosen, when it was not given.
+    pub tip_rule: Option<TipRule>,
+}
+
+/// How a default tip was chosen (`docs/conventions.md` §5, "The chain of a URDF").
+#[derive(Debug, Clone, PartialEq)]
+pub enum TipRule {
+    /// The one leaf at the end of the longest chain.
+    OnlyLeaf,
+    /// Several frames are fixed to the arm's last moving body; `link` was taken by rule
+    /// `rule` among `candidates`.
+    ToolFrame {
+        /// The rule that picked it (`tool0`, `flange`, a TCP-like name, the only leaf, the
+        /// body itself).
+        rule: &'static str,
+        /// The body's links it chose from.
+        candidates: Vec<String>,
+        /// Branches below the body that were left out (fingers of a gripper), by the link
+        /// they start at.
+        branches: Vec<String>,
+    },
+}
+
+impl TipRule {
+    /// The choice in words, for the document's `choices`.
+    pub fn describe(&self, tip: &str) -> String {
+        match self {
+            TipRule::OnlyLeaf => {
+                format!("tip {tip:?}: the one end of the longest chain (no --tip given)")
+            }
+            TipRule::ToolFrame {
+                rule,
+                candidates,
+                branches,
+            } => {
+                let left = if branches.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; the branches below it ({}) are shorter than the arm and left out, as a gripper's",
+                        branches.join(", ")
+                    )
+                };
+                format!(
+                    "tip {tip:?}: of the frames fixed to the arm's last moving body ({}), the one {rule} (no --tip given){left}",
+                    candidates.join(", ")
+                )
+            }
+        }
+    }
 }
 
 /// Chooses the chain from `base` (default: the root of the tip's tree, or the one root
-/// link) to `tip` (default: the one leaf at the end of the longest chain, counted in movable
-/// joints).
+/// link) to `tip` (default: where the arm ends, by the rule of `docs/conventions.md` §5). The
+/// base may hang off the tip's tree by fixed joints (the chain then goes up them first).
 ///
 /// # Errors
 /// Unknown links, several roots without `base`, an ambiguous default tip (the message lists
-/// the candidates), a tip not below the base, a floating/planar/spherical joint in the chain,
-/// or a chain without movable joints.
+/// the chains), a tip not reachable from the base through fixed joints up and any joints
+/// down, a floating/planar/spherical joint in the chain, or a chain without movable joints.
 pub fn select_chain(
     model: &UrdfModel,
     base: Option<&str>,
@@ -60,25 +114,65 @@ pub fn select_chain(
             }
         }
     };
-    let tip = match tip {
-        Some(t) => t.to_string(),
-        None => default_tip(model, &base)?,
+    let (tip, tip_rule) = match tip {
+        Some(t) => (t.to_string(), None),
+        None => {
+            // a base frame with nothing moving below it (UR's `base`) looks for the arm
+            // from the link its fixed joints hang from
+            let mut from = base.as_str();
+            while depth_below(model, from) == 0 {
+                match model.parent_of(from) {
+                    Some(j) if j.kind == UrdfJointKind::Fixed => from = &j.parent,
+                    _ => break,
+                }
+            }
+            let (t, rule) = default_tip(model, from)?;
+            (t, Some(rule))
+        }
     };
+    // the tip's ancestors, tip first
+    let mut above_tip = vec![tip.as_str()];
+    while let Some(j) = model.parent_of(above_tip[above_tip.len() - 1]) {
+        above_tip.push(&j.parent);
+    }
+    // up from the base to the first of them, through fixed joints only
+    let mut up = Vec::new();
+    let mut root = base.as_str();
+    while !above_tip.contains(&root) {
+        let Some(j) = model.parent_of(root) else {
+            return Err(UrdfError::NotBelow {
+                base: base.clone(),
+                tip: tip.clone(),
+            });
+        };
+        up.push(j.clone());
+        root = &j.parent;
+    }
+    let moving: Vec<&UrdfJoint> = up
+        .iter()
+        .filter(|j| j.kind != UrdfJointKind::Fixed)
+        .collect();
+    if let Some(first) = moving.first() {
+        return Err(UrdfError::MovingAbove {
+            base: base.clone(),
+            tip: tip.clone(),
+            joints: moving
+                .iter()
+                .map(|j| format!("{:?}", j.name))
+                .collect::<Vec<_>>()
+                .join(", "),
+            line: first.line,
+        });
+    }
+    up.reverse();
     let mut joints = Vec::new();
     let mut at = tip.as_str();
-    while at != base {
-        match model.parent_of(at) {
-            Some(j) => {
-                joints.push(j.clone());
-                at = &j.parent;
-            }
-            None => {
-                return Err(UrdfError::NotBelow {
-                    base: base.clone(),
-                    tip: tip.clone(),
-                });
-            }
-        }
+    while at != root {
+        let j = model
+            .parent_of(at)
+            .expect("the root is an ancestor of the tip");
+        joints.push(j.clone());
+        at = &j.parent;
     }
     joints.reverse();
     for j in &joints {
@@ -93,43 +187,182 @@ pub fn select_chain(
     if !joints.iter().any(|j| j.kind.is_movable()) {
         return Err(UrdfError::NoMovableJoint { base, tip });
     }
-    Ok(Chain { base, tip, joints })
+    Ok(Chain {
+        base,
+        tip,
+        joints,
+        up,
+        tip_rule,
+    })
 }
 
-/// The leaves below `base` with their movable-joint depth.
-fn leaves(model: &UrdfModel, base: &str) -> Vec<(String, usize)> {
-    let mut out = Vec::new();
-    let mut stack = vec![(base.to_string(), 0usize)];
-    while let Some((link, depth)) = stack.pop() {
-        let mut any = false;
-        for j in model.children_of(&link) {
-            any = true;
-            stack.push((j.child.clone(), depth + usize::from(j.kind.is_movable())));
-        }
-        if !any {
-            out.push((link, depth));
-        }
-    }
-    out
-}
-
-fn default_tip(model: &UrdfModel, base: &str) -> Result<String, UrdfError> {
-    let leaves = leaves(model, base);
-    let best = leaves.iter().map(|l| l.1).max().unwrap_or(0);
-    let mut candidates: Vec<&str> = leaves
+/// The most movable joints on a path from `link` down to a leaf.
+fn depth_below(model: &UrdfModel, link: &str) -> usize {
+    model
+        .children_of(link)
         .iter()
-        .filter(|l| l.1 == best)
-        .map(|l| l.0.as_str())
-        .collect();
-    candidates.sort_unstable();
-    match candidates.as_slice() {
-        [one] => Ok(one.to_string()),
-        _ => Err(UrdfError::AmbiguousTip {
-            count: candidates.len(),
-            joints: best,
-            candidates: candidates.join(", "),
-        }),
+        .map(|j| usize::from(j.kind.is_movable()) + depth_below(model, &j.child))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Where the arm below `base` ends. Down from the base, a single branch with movable
+/// joints is followed; where several branch off, they are a gripper's fingers if each is
+/// shorter (in movable joints) than the arm above them, and the arm ends there; otherwise
+/// the one longest branch is followed, and several equally long ones are genuinely
+/// different arms (an error listing them). The tip is then one of the frames fixed to the
+/// arm's last moving body ([`tool_frame`]).
+fn default_tip(model: &UrdfModel, base: &str) -> Result<(String, TipRule), UrdfError> {
+    // the last moving body so far: the link a movable joint moves, and the arm's depth
+    let mut body = base.to_string();
+    let mut depth = 0usize;
+    let mut at = base.to_string();
+    let mut fixed_path: Vec<String> = Vec::new();
+    loop {
+        let children = model.children_of(&at);
+        // each child's branch with its movable joints (its own joint included)
+        let moving: Vec<(&UrdfJoint, usize)> = children
+            .iter()
+            .map(|j| {
+                (
+                    *j,
+                    usize::from(j.kind.is_movable()) + depth_below(model, &j.child),
+                )
+            })
+            .filter(|(_, d)| *d > 0)
+            .collect();
+        let next = match moving.as_slice() {
+            [] => None,
+            [(j, _)] => Some(*j),
+            several => {
+                if depth > 0 && several.iter().all(|(_, d)| *d < depth) {
+                    // a gripper's fingers: the arm ends at this body
+                    let branches = several.iter().map(|(j, _)| j.child.clone()).collect();
+                    return Ok(tool_frame(model, &body, branches));
+                }
+                let best = several.iter().map(|(_, d)| *d).max().unwrap_or(0);
+                let longest: Vec<&UrdfJoint> = several
+                    .iter()
+                    .filter(|(_, d)| *d == best)
+                    .map(|(j, _)| *j)
+                    .collect();
+                match longest.as_slice() {
+                    [one] => Some(*one),
+                    _ => {
+                        // genuinely different arms: name each one's own default tip
+                        let mut chains: Vec<String> = longest
+                            .iter()
+                            .map(|j| {
+                                let tip = default_tip(model, &j.child)
+                                    .map(|(t, _)| t)
+                                    .unwrap_or_else(|_| j.child.clone());
+                                format!("{at} → {tip}")
+                            })
+                            .collect();
+                        chains.sort();
+                        return Err(UrdfError::AmbiguousTip {
+                            count: chains.len(),
+                            joints: depth + best,
+                            candidates: chains.join(", "),
+                        });
+                    }
+                }
+            }
+        };
+        let Some(j) = next else {
+            // the end of the arm: no movable joint below
+            return Ok(
+                if fixed_path.is_empty() && model.children_of(&at).is_empty() {
+                    (at, TipRule::OnlyLeaf)
+                } else {
+                    tool_frame(model, &body, Vec::new())
+                },
+            );
+        };
+        if j.kind.is_movable() {
+            depth += 1;
+            body = j.child.clone();
+            fixed_path.clear();
+        } else {
+            fixed_path.push(j.child.clone());
+        }
+        at = j.child.clone();
     }
+}
+
+/// Names that mark a tool frame, in order of preference: ROS-Industrial's `tool0` and
+/// `flange`, then common TCP and end-effector names.
+const TOOL_NAMES: [(&str, &str); 2] = [
+    ("tool0", "named tool0 (ROS-Industrial)"),
+    ("flange", "named flange (ROS-Industrial)"),
+];
+
+/// Parts of names that mark a tool point.
+const TOOL_WORDS: [&str; 6] = [
+    "tcp",
+    "end_effector",
+    "endeffector",
+    "eef",
+    "ee_link",
+    "tool",
+];
+
+/// The tool frame among the links fixed to `body` (the arm's last moving link and every
+/// link it reaches down through fixed joints): `tool0`, then `flange`, then a link whose
+/// name holds a TCP or end-effector word (the deepest such), then the body's only leaf,
+/// else the body's own link.
+fn tool_frame(model: &UrdfModel, body: &str, branches: Vec<String>) -> (String, TipRule) {
+    // the body's links with their depth below it, breadth first (file order within a level)
+    let mut links: Vec<(String, usize)> = vec![(body.to_string(), 0)];
+    let mut i = 0;
+    while i < links.len() {
+        let (link, d) = links[i].clone();
+        for j in model.children_of(&link) {
+            if j.kind == UrdfJointKind::Fixed {
+                links.push((j.child.clone(), d + 1));
+            }
+        }
+        i += 1;
+    }
+    let candidates: Vec<String> = links.iter().map(|l| l.0.clone()).collect();
+    let rule = |rule: &'static str, link: &str| {
+        (
+            link.to_string(),
+            TipRule::ToolFrame {
+                rule,
+                candidates: candidates.clone(),
+                branches: branches.clone(),
+            },
+        )
+    };
+    for (name, why) in TOOL_NAMES {
+        if let Some((l, _)) = links.iter().find(|(l, _)| l == name) {
+            return rule(why, l);
+        }
+    }
+    let lower = |l: &str| l.to_ascii_lowercase();
+    if let Some((l, _)) = links
+        .iter()
+        .filter(|(l, _)| TOOL_WORDS.iter().any(|w| lower(l).contains(w)))
+        .max_by_key(|(_, d)| *d)
+    {
+        return rule(
+            "whose name marks a tool point (tcp, end_effector, eef, ee_link, tool; the deepest)",
+            l,
+        );
+    }
+    let leaves: Vec<&String> = links
+        .iter()
+        .map(|(l, _)| l)
+        .filter(|l| model.children_of(l).is_empty())
+        .collect();
+    if let [one] = leaves.as_slice() {
+        return rule("that ends it (its only leaf)", one);
+    }
+    rule(
+        "that moves (the body's own link: no frame stands out)",
+        body,
+    )
 }
 
 /// The tree below each root, one link a line, with its movable-joint depth; leaves are
@@ -160,6 +393,17 @@ pub fn tree_text(model: &UrdfModel) -> String {
 }
 
 impl Chain {
+    /// The link the joints start from: the base, or the link above it where the chain goes
+    /// up to first.
+    pub fn root(&self) -> &str {
+        self.joints.first().map_or(&self.tip, |j| &j.parent)
+    }
+
+    /// The base link's pose in the root's frame: the fixed joints up to it composed.
+    pub fn base_pose(&self) -> Pose {
+        self.up.iter().fold(Pose::identity(), |t, j| t * j.origin())
+    }
+
     /// The movable joints, base to tip.
     pub fn movable(&self) -> impl Iterator<Item = &UrdfJoint> {
         self.joints.iter().filter(|j| j.kind.is_movable())
@@ -168,7 +412,7 @@ impl Chain {
     /// The joint axes at the home pose (all q = 0) in the base link frame, and the tip link's
     /// pose as the tool frame. The URDF axis direction is the DH Z direction.
     pub fn axes(&self) -> RobotAxes {
-        let mut t = Pose::identity();
+        let mut t = self.base_pose().inverse();
         let mut axes = Vec::new();
         for j in &self.joints {
             t *= j.origin();
@@ -198,7 +442,7 @@ impl Chain {
     /// # Panics
     /// If `q` does not have one value per movable joint.
     pub fn fk(&self, q: &[f64]) -> Pose {
-        let mut t = Pose::identity();
+        let mut t = self.base_pose().inverse();
         let mut qs = q.iter();
         for j in &self.joints {
             t *= j.origin();
@@ -296,6 +540,8 @@ impl Chain {
                 base: self.base.clone(),
                 tip: self.tip.clone(),
                 joints,
+                up: self.up.clone(),
+                tip_rule: self.tip_rule.clone(),
             },
             count,
         )
@@ -328,6 +574,8 @@ mod tests {
         assert!((written_unit(3.141592653) - 1e-9).abs() < 1e-24);
         assert!((written_unit(-0.000123) - 1e-6).abs() < 1e-21);
         let chain = |rpys: &[[f64; 3]]| Chain {
+            up: Vec::new(),
+            tip_rule: None,
             base: "b".into(),
             tip: "t".into(),
             joints: rpys

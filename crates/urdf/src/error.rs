@@ -81,12 +81,26 @@ pub enum UrdfError {
         known: String,
     },
     /// The tip is not below the base.
-    #[error("link {tip:?} is not below link {base:?}: choose a --tip in the subtree of the base")]
+    #[error("link {tip:?} is not in the tree of link {base:?}: choose a --tip in the same tree")]
     NotBelow {
         /// The base link.
         base: String,
         /// The tip link.
         tip: String,
+    },
+    /// The base hangs off the tip's tree by a movable joint: the chain cannot go up it.
+    #[error(
+        "link {base:?} is not above {tip:?}, and the way up from it to the tip's branch crosses the movable joints {joints}{}: a chain goes up fixed joints only; choose a --base above the tip or on fixed joints beside it", at(*.line)
+    )]
+    MovingAbove {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+        /// The movable joints on the way up, quoted, from the base up.
+        joints: String,
+        /// The first one's line.
+        line: Option<usize>,
     },
     /// Several root links: say which is the base.
     #[error("the URDF has several root links ({roots}): choose one with --base")]

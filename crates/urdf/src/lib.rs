@@ -32,10 +32,12 @@ mod note;
 mod to_urdf;
 mod visuals;
 
-pub use chain::{Chain, select_chain, tree_text};
+pub use chain::{Chain, TipRule, select_chain, tree_text};
 pub use error::UrdfError;
 pub use io::{read_urdf, write_urdf};
 pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 pub use note::UrdfNote;
 pub use to_urdf::dh_to_urdf;
-pub use visuals::{VisualScene, chain_bodies, chain_body_of, visual_parts, visual_parts_of};
+pub use visuals::{
+    VisualScene, chain_bodies, chain_body_of, chain_visual_parts, visual_parts, visual_parts_of,
+};

@@ -151,13 +151,38 @@ pub fn visual_parts_of(
     out
 }
 
+/// [`visual_parts_of`] for a chain, in its base link's frame: the visuals of the tree below
+/// the chain's root (the base, or the link above it that the chain goes up to first), moved
+/// into the frame the chain's axes and DH frames are in.
+pub fn chain_visual_parts(
+    model: &UrdfModel,
+    chain: &Chain,
+    urdf: &Path,
+    package_path: &[PathBuf],
+    wanted: impl Fn(&str) -> bool,
+) -> VisualScene {
+    let mut scene = visual_parts_of(model, chain.root(), urdf, package_path, wanted);
+    if !chain.up.is_empty() {
+        let to_base = chain.base_pose().inverse();
+        for v in scene
+            .parts
+            .iter_mut()
+            .flat_map(|p| p.meshes.iter_mut())
+            .flat_map(|m| m.positions.iter_mut())
+        {
+            *v = to_base * *v;
+        }
+    }
+    scene
+}
+
 /// The body (0 = base, k = moved by movable joint k) of every link that belongs to one, as
 /// [`chain_bodies`] groups them.
 pub fn chain_body_of(model: &UrdfModel, chain: &Chain) -> HashMap<String, usize> {
     let movable: Vec<&str> = chain.movable().map(|j| j.child.as_str()).collect();
     // the body of each chain link: the number of movable chain joints above it
     let mut body_of: HashMap<String, usize> = HashMap::new();
-    body_of.insert(chain.base.clone(), 0);
+    body_of.insert(chain.root().to_string(), 0);
     let mut k = 0;
     for j in &chain.joints {
         if movable.contains(&j.child.as_str()) {
