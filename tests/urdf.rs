@@ -565,3 +565,82 @@ fn the_default_tip_is_the_arms_tool_frame_not_a_finger() {
         r.stderr
     );
 }
+
+/// What a new user meets first is named for what it is: a typo'd link gets the nearest
+/// name, a comment that mentions a xacro include is only a comment (a real include is
+/// refused), MJCF and SDF files are named as such, and a folder holding a URDF says so.
+#[test]
+fn first_mistakes_get_messages_that_say_what_to_do() {
+    let (_dir, path) = temp_file("ur5_base.urdf", &ur5_with_base_and_tool0());
+    let r = run(&["extract", path.to_str().unwrap(), "--tip", "tool9"]);
+    assert_eq!(r.code, 3);
+    assert!(
+        r.stderr
+            .contains("there is no link \"tool9\"; did you mean \"tool0\"?")
+            && r.stderr.contains("10 links"),
+        "{}",
+        r.stderr
+    );
+    // far from every name: no guess
+    let r = run(&["extract", path.to_str().unwrap(), "--tip", "gripper"]);
+    assert!(!r.stderr.contains("did you mean"), "{}", r.stderr);
+
+    let plain = std::fs::read_to_string(root().join("assets/robots/ur5.urdf"))
+        .unwrap()
+        .replacen(
+            "<link",
+            "<!-- expanded from <xacro:include filename=\"ur5.urdf.xacro\"/> --><link",
+            1,
+        );
+    let (_d1, p1) = temp_file("expanded.urdf", &plain);
+    let r = run(&["extract", p1.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "a comment is no macro: {}", r.stderr);
+    let macro_file = plain
+        .replacen(
+            "<robot name=\"ur5\"",
+            "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"ur5\"",
+            1,
+        )
+        .replacen("<link", "<xacro:include filename=\"arm.xacro\"/><link", 1);
+    let (_d2, p2) = temp_file("macro.urdf", &macro_file);
+    let r = run(&["extract", p2.to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(r.stderr.contains("xacro macro file"), "{}", r.stderr);
+
+    for (name, text, what) in [
+        (
+            "arm.xml",
+            "<mujoco model=\"arm\"><worldbody/></mujoco>",
+            "a MuJoCo (MJCF) model",
+        ),
+        (
+            "arm.sdf",
+            "<sdf version=\"1.7\"><model name=\"arm\"/></sdf>",
+            "an SDFormat (Gazebo) model",
+        ),
+    ] {
+        let (_d, p) = temp_file(name, text);
+        let r = run(&["extract", p.to_str().unwrap()]);
+        assert_eq!(r.code, 3, "{name}");
+        assert!(
+            r.stderr.contains(what) && r.stderr.contains("not a URDF"),
+            "{}",
+            r.stderr
+        );
+    }
+
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        root().join("assets/robots/ur5.urdf"),
+        dir.path().join("ur5.urdf"),
+    )
+    .unwrap();
+    let r = run(&["extract", dir.path().to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(
+        r.stderr
+            .contains("it holds ur5.urdf: give that file instead"),
+        "{}",
+        r.stderr
+    );
+}

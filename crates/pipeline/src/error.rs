@@ -15,7 +15,7 @@ pub enum PipelineError {
     },
     /// Not a kind of file dhx reads.
     #[error(
-        "{file}: not a file dhx reads: give a URDF (.urdf), measured traces (.csv) or an axes JSON file (.json)"
+        "{file}: not a file dhx reads: give a URDF (.urdf), a CAD assembly (a folder of STL, OBJ, glTF or COLLADA parts, or one .glb/.gltf), measured traces (.csv) or an axes JSON file (.json)"
     )]
     UnknownKind {
         /// The file.

@@ -104,14 +104,45 @@ fn read_assembly(
         });
     }
     if path.is_dir() {
-        dhx_mesh::load_folder(path, o.units)
+        dhx_mesh::load_folder(path, o.units).map_err(|source| {
+            // a robot description's folder, given for its URDF
+            let urdfs = robot_files(path);
+            match (&source, urdfs.as_slice()) {
+                (dhx_mesh::MeshError::TooFewParts { .. }, [_, ..]) => PipelineError::Options {
+                    file: file.to_string(),
+                    why: format!(
+                        "a folder is read as a CAD assembly (its STL, OBJ, glTF and COLLADA parts), and this one has too few; it holds {}: give that file instead",
+                        urdfs.join(", ")
+                    ),
+                },
+                _ => PipelineError::Mesh {
+                    file: file.to_string(),
+                    source,
+                },
+            }
+        })
     } else {
-        dhx_mesh::load_gltf_assembly(path, o.units)
+        dhx_mesh::load_gltf_assembly(path, o.units).map_err(|source| PipelineError::Mesh {
+            file: file.to_string(),
+            source,
+        })
     }
-    .map_err(|source| PipelineError::Mesh {
-        file: file.to_string(),
-        source,
-    })
+}
+
+/// The robot descriptions (`.urdf`, `.xacro`) directly in a folder, by name.
+fn robot_files(dir: &Path) -> Vec<String> {
+    let mut found: Vec<String> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xacro"))
+        })
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    found.sort();
+    found
 }
 
 /// The robot an assembly is: its folder's name, or its file's stem.

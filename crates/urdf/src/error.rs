@@ -19,6 +19,14 @@ pub enum UrdfError {
         /// The file name.
         file: String,
     },
+    /// Another robot-description format, recognised by its root element.
+    #[error("this is {what} (root element <{root}>), not a URDF: dhx reads URDF robots")]
+    OtherFormat {
+        /// What it is.
+        what: &'static str,
+        /// Its root element.
+        root: String,
+    },
     /// The robot has no links.
     #[error("the URDF has no <link> elements")]
     NoLinks,
@@ -73,10 +81,17 @@ pub enum UrdfError {
         line: Option<usize>,
     },
     /// A named link does not exist.
-    #[error("there is no link {link:?} (links: {known})")]
+    #[error(
+        "there is no link {link:?}{} ({count} links: {known}; `dhx chains FILE` shows them all in their tree)",
+        nearest.as_ref().map(|n| format!("; did you mean {n:?}?")).unwrap_or_default()
+    )]
     NoSuchLink {
         /// The name asked for.
         link: String,
+        /// The nearest link name, when one is close (a typo).
+        nearest: Option<String>,
+        /// How many links there are.
+        count: usize,
         /// Some of the links that exist.
         known: String,
     },

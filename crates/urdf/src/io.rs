@@ -21,14 +21,30 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
     if file.ends_with(".xacro") {
         return Err(xacro());
     }
-    // includes and macro definitions are gone from an expanded file; a file that still has
-    // them reads as a robot of one link, which is no robot of it
-    if text.contains("<xacro:include") || text.contains("<xacro:macro") {
-        return Err(xacro());
-    }
     let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
     let (declared, mut notes) = declare_prefixes(text);
     let text = declared.as_str();
+    if let Ok(doc) = roxmltree::Document::parse(text) {
+        let root = doc.root_element();
+        if let Some(what) = other_format(root.tag_name().name()) {
+            return Err(UrdfError::OtherFormat {
+                what,
+                root: root.tag_name().name().to_string(),
+            });
+        }
+        // includes and macro definitions are gone from an expanded file; a file that still
+        // has them (elements, not a comment that mentions them) reads as a robot of one
+        // link, which is no robot of it
+        let is_xacro = |n: &roxmltree::Node| {
+            n.tag_name()
+                .namespace()
+                .is_some_and(|ns| ns.contains("xacro"))
+                && matches!(n.tag_name().name(), "include" | "macro")
+        };
+        if doc.descendants().any(|n| n.is_element() && is_xacro(&n)) {
+            return Err(xacro());
+        }
+    }
     let mut dropped = None;
     let robot = match urdf_rs::read_from_string(text) {
         Ok(r) => r,
@@ -274,6 +290,16 @@ fn declare_prefixes(text: &str) -> (String, Vec<UrdfNote>) {
         });
     }
     (out, notes)
+}
+
+/// What a robot description that is not URDF is, by its root element.
+fn other_format(root: &str) -> Option<&'static str> {
+    match root {
+        "mujoco" => Some("a MuJoCo (MJCF) model"),
+        "sdf" => Some("an SDFormat (Gazebo) model"),
+        "COLLADA" => Some("a COLLADA mesh"),
+        _ => None,
+    }
 }
 
 /// The byte offset just after the root element's name.

@@ -378,9 +378,52 @@ impl UrdfModel {
         if self.links.len() > 12 {
             known.push("...");
         }
+        // a typo: the closest name, if it is within a third of the name's length
+        let nearest = self
+            .links
+            .iter()
+            .map(|l| (edit_distance(&l.to_lowercase(), &link.to_lowercase()), l))
+            .min_by_key(|(d, l)| (*d, l.len()))
+            .filter(|(d, _)| *d <= (link.chars().count() / 3).max(2))
+            .map(|(_, l)| l.clone());
         UrdfError::NoSuchLink {
             link: link.to_string(),
+            nearest,
+            count: self.links.len(),
             known: known.join(", "),
         }
+    }
+}
+
+/// Levenshtein distance between two names (insertions, deletions and substitutions of
+/// characters).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod edit_distance_tests {
+    use super::edit_distance;
+
+    #[test]
+    fn distances_count_edits() {
+        assert_eq!(edit_distance("tool0", "tool0"), 0);
+        assert_eq!(edit_distance("tool0", "tol0"), 1);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("flange", "flagne"), 2);
     }
 }
