@@ -258,6 +258,12 @@ pub struct BatchArgs {
     /// Run only shard I of N (1-based), for splitting a batch over CI jobs.
     #[arg(long, value_name = "I/N", value_parser = shard)]
     pub shard: Option<(usize, usize)>,
+    /// Every URDF's base link (before a folder's dhx-batch.toml and the expectations).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// Every URDF's tip link (before a folder's dhx-batch.toml and the expectations).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
     #[command(flatten)]
     pub engine: EngineArgs,
 }

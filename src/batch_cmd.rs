@@ -65,7 +65,17 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
             .map(|(_, r)| r)
             .collect();
     }
+    // each searched folder's dhx-batch.toml
+    let mut configs = Vec::new();
+    for p in a.paths.iter().filter(|p| p.is_dir()) {
+        if let Some(c) = dhx_batch::BatchConfig::load(p).map_err(|e| Failure::input(anyhow!(e)))? {
+            configs.push((p.clone(), c));
+        }
+    }
     let opts = BatchOptions {
+        base: a.base.clone(),
+        tip: a.tip.clone(),
+        configs,
         config: config(&a.engine),
         written_angles: a.engine.angular_tol.is_some(),
         expect: a.expect.clone(),

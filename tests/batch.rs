@@ -166,3 +166,124 @@ fn batch_finds_changes_explains_them_and_reports() {
         .unwrap();
     assert_eq!(puma["status"], "differs", "{puma}");
 }
+
+/// A dual-arm URDF: two equal 3-axis arms on `base`, their tool frames `left_tool0` and
+/// `right_tool0` (the default tip is ambiguous between them).
+fn dual_arm() -> String {
+    let arm = |p: &str| {
+        let j = |name: &str, kind: &str, parent: &str, child: &str, xyz: &str| {
+            format!(
+                r#"<link name="{p}{child}"/><joint name="{p}{name}" type="{kind}"><parent link="{parent}"/><child link="{p}{child}"/><origin xyz="{xyz}"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+            )
+        };
+        [
+            j("j1", "revolute", "base", "l1", "0 0.2 0.3"),
+            j("j2", "revolute", &format!("{p}l1"), "l2", "0 0 0.4"),
+            j("j3", "revolute", &format!("{p}l2"), "l3", "0.1 0 0.4"),
+            j("t0", "fixed", &format!("{p}l3"), "tool0", "0 0 0.12"),
+        ]
+        .concat()
+    };
+    format!(
+        r#"<robot name="dual"><link name="base"/>{}{}</robot>"#,
+        arm("left_"),
+        arm("right_")
+    )
+}
+
+/// A batch of mixed robots (URDFs, a dual-arm URDF, an axes file, a CAD part folder) runs
+/// green with a dhx-batch.toml that pins the one ambiguous chain, and no expectation written
+/// by hand; the report says which chain each URDF used and what chose it. `--tip` applies to
+/// every URDF, and a typo in the file is an error naming it.
+#[test]
+fn a_batch_config_pins_chains_without_expectations() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(robots.join("duals")).unwrap();
+    copy("robots/ur5_gripper.urdf", &robots);
+    copy("robots/puma560.urdf", &robots);
+    copy("axes/kuka_kr5_arc.axes.json", &robots);
+    let parts = robots.join("puma_parts");
+    std::fs::create_dir(&parts).unwrap();
+    for e in std::fs::read_dir(root().join("assets/assemblies/puma560")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), parts.join(e.file_name())).unwrap();
+    }
+    std::fs::write(robots.join("duals/dual.urdf"), dual_arm()).unwrap();
+    let report = dir.path().join("r.json");
+    let batch = |extra: &[&str]| {
+        let mut args = vec![
+            "batch",
+            robots.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let r = run(&args);
+        let v: Option<Value> = std::fs::read_to_string(&report)
+            .ok()
+            .map(|t| serde_json::from_str(&t).unwrap());
+        (r, v)
+    };
+    // without the file the dual arm is ambiguous, and the message says how to pin it
+    let (r, _) = batch(&[]);
+    assert_eq!(r.code, 5, "{}", r.stderr);
+    assert!(r.stderr.contains("dhx-batch.toml"), "{}", r.stderr);
+
+    std::fs::write(
+        robots.join("dhx-batch.toml"),
+        "[[robots]]\nmatch = \"duals/*.urdf\"\ntip = \"right_tool0\"\n",
+    )
+    .unwrap();
+    let (r, v) = batch(&[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v = v.unwrap();
+    let robot = |id: &str| {
+        v["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["id"] == id)
+            .unwrap_or_else(|| panic!("{id} in {v}"))
+            .clone()
+    };
+    assert_eq!(v["summary"]["total"], 5, "{v}");
+    let dual = robot("duals/dual.urdf");
+    assert_eq!(dual["status"], "pass");
+    assert_eq!(dual["chain"]["tip"], "right_tool0");
+    assert_eq!(dual["chain"]["from"], "dhx-batch.toml robots[0]");
+    let gripper = robot("ur5_gripper.urdf");
+    assert_eq!(gripper["chain"]["tip"], "tool0");
+    assert_eq!(gripper["chain"]["from"], "default");
+    // not URDFs: no chain to choose
+    assert!(robot("kuka_kr5_arc.axes.json")["chain"].is_null());
+    assert_eq!(robot("puma_parts")["status"], "pass");
+
+    // --tip for every URDF, before the file
+    let (r, v) = batch(&["--tip", "base"]);
+    assert_ne!(r.code, 0);
+    let v = v.unwrap();
+    let dual = v["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "duals/dual.urdf")
+        .unwrap()
+        .clone();
+    assert!(
+        dual["message"]
+            .as_str()
+            .unwrap()
+            .contains("no revolute or prismatic joint"),
+        "{dual}"
+    );
+
+    std::fs::write(robots.join("dhx-batch.toml"), "tipp = \"tool0\"\n").unwrap();
+    let (r, _) = batch(&[]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("dhx-batch.toml") && r.stderr.contains("tipp"),
+        "{}",
+        r.stderr
+    );
+}

@@ -39,6 +39,9 @@ fn bench(c: &mut Criterion) {
         },
         jobs,
         written_angles: false,
+        base: None,
+        tip: None,
+        configs: Vec::new(),
     };
     // write the expectations once
     let first = BatchOptions {

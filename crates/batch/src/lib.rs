@@ -7,11 +7,15 @@
 //! kinematics differ or only the representation); [`BatchReport`] writes the JSON and JUnit
 //! reports.
 
+mod config;
 mod diff;
 mod discover;
 mod report;
 mod run;
 
+pub use config::{
+    BatchConfig, BatchError, CONFIG_FILE, ChainPick, ChainUsed, RobotRule, glob_match,
+};
 pub use diff::{Comparison, Difference, FK_SAMPLES, Tolerances, Verdict, compare};
 pub use discover::{Found, discover};
 pub use report::{BatchReport, Summary};

@@ -1,10 +1,11 @@
 //! Running many robots in parallel, each independently: one bad file never stops the rest.
 
+use crate::config::{BatchConfig, CONFIG_FILE, ChainPick, ChainUsed};
 use crate::diff::{Comparison, Tolerances, Verdict, compare};
 use crate::discover::Found;
 use dhx_extract::Config;
 use dhx_formats::{DhDocument, read_dh};
-use dhx_pipeline::{PipelineError, SourceOptions, extract_file};
+use dhx_pipeline::{InputKind, PipelineError, SourceOptions, extract_file, input_kind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -25,6 +26,12 @@ pub struct BatchOptions {
     pub jobs: usize,
     /// Take URDFs' rounded right angles as written (the user gave an angular tolerance).
     pub written_angles: bool,
+    /// `--base`: every URDF's base link.
+    pub base: Option<String>,
+    /// `--tip`: every URDF's tip link.
+    pub tip: Option<String>,
+    /// Each searched folder's `dhx-batch.toml`, by folder: the chains of its URDFs.
+    pub configs: Vec<(PathBuf, BatchConfig)>,
 }
 
 /// The result of one robot.
@@ -72,6 +79,9 @@ pub struct RobotResult {
     /// The comparison with the expectation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub comparison: Option<Comparison>,
+    /// The chain a URDF was extracted with, and what chose it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<ChainUsed>,
     /// The extracted table.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<DhDocument>,
@@ -142,6 +152,7 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         message: String::new(),
         expected: None,
         comparison: None,
+        chain: None,
         table: None,
         milliseconds: 0.0,
     };
@@ -154,21 +165,53 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
                 .map_err(|e| format!("{}: {e}", p.display()))
         });
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());
-    // an expected table of a URDF names its chain: extract the same one
     let mut options = SourceOptions {
         written_angles: opts.written_angles,
         ..SourceOptions::default()
     };
-    if let Some(Ok(doc)) = &expected
-        && let Some(chain) = &doc.chain
-    {
-        options.base = Some(chain.base.clone());
-        options.tip = Some(chain.tip.clone());
+    // a URDF's chain: --base/--tip, else its folder's dhx-batch.toml, else the expected
+    // table's (extract the same one), else dhx's rule
+    let urdf = input_kind(&found.path, "") == Some(InputKind::Urdf);
+    let given = (opts.base.is_some() || opts.tip.is_some()).then(|| ChainPick {
+        base: opts.base.clone(),
+        tip: opts.tip.clone(),
+        from: "option".into(),
+    });
+    let configured = || {
+        opts.configs
+            .iter()
+            .filter(|(root, _)| found.path.starts_with(root))
+            .find_map(|(_, c)| c.chain_for(&found.id))
+    };
+    let mut from = "default".to_string();
+    if urdf {
+        if let Some(pick) = given.or_else(configured) {
+            options.base = pick.base;
+            options.tip = pick.tip;
+            from = pick.from;
+        } else if let Some(Ok(doc)) = &expected
+            && let Some(chain) = &doc.chain
+        {
+            options.base = Some(chain.base.clone());
+            options.tip = Some(chain.tip.clone());
+            from = "expectation".into();
+        }
     }
     let outcome = extract_file(&found.path, &options, &opts.config);
+    let chain_of = |doc: &DhDocument| {
+        doc.chain.as_ref().map(|c| ChainUsed {
+            base: c.base.clone(),
+            tip: c.tip.clone(),
+            from: from.clone(),
+        })
+    };
     let doc = match outcome {
-        Ok(o) => o.document,
+        Ok(o) => {
+            result.chain = chain_of(&o.document);
+            o.document
+        }
         Err(PipelineError::Verification { outcome, .. }) => {
+            result.chain = chain_of(&outcome.document);
             result.status = Status::Unverified;
             result.message = outcome.extraction.verification.summary();
             result.table = Some(outcome.document);
@@ -181,13 +224,18 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
                 source: dhx_urdf::UrdfError::AmbiguousTip { .. },
                 ..
             } = &e
-                && let Some(dir) = &opts.expect
             {
                 result.message += &format!(
-                    "; pin the chain by writing its expectation: dhx extract {} --tip LINK -f json -o {}",
-                    found.path.display(),
-                    expected_path(dir, &found.id).display()
+                    "; pin the chain with an entry in the batch folder's {CONFIG_FILE} ([[robots]] match = \"{}\", tip = \"LINK\")",
+                    found.id
                 );
+                if let Some(dir) = &opts.expect {
+                    result.message += &format!(
+                        ", or by writing its expectation: dhx extract {} --tip LINK -f json -o {}",
+                        found.path.display(),
+                        expected_path(dir, &found.id).display()
+                    );
+                }
             }
             result.milliseconds = start.elapsed().as_secs_f64() * 1e3;
             return result;

@@ -1,0 +1,217 @@
+//! `dhx-batch.toml`: which chain each robot of a batch folder is, so that a batch of mixed
+//! robots runs without an expectation written by hand for each ambiguous one (`docs/ci.md`).
+//!
+//! ```toml
+//! tip = "tool0"                      # every robot, unless an entry below matches
+//!
+//! [[robots]]
+//! match = "baxter_description/**"    # a glob over the robot's id (its path in the folder)
+//! base = "torso"
+//! tip = "right_hand_link"
+//! ```
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The file's name, at the root of a searched folder.
+pub const CONFIG_FILE: &str = "dhx-batch.toml";
+
+/// Why a batch configuration could not be used.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// `dhx-batch.toml` is unreadable, not TOML, or has a key dhx does not know.
+    #[error("{file}: {why}")]
+    Config {
+        /// The file.
+        file: String,
+        /// What is wrong (the TOML reader's message names the line and key).
+        why: String,
+    },
+}
+
+/// A batch folder's `dhx-batch.toml`; any other key is an error, so that a typo is not
+/// silently ignored.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatchConfig {
+    /// The base link of every robot no entry matches.
+    #[serde(default)]
+    pub base: Option<String>,
+    /// The tip link of every robot no entry matches.
+    #[serde(default)]
+    pub tip: Option<String>,
+    /// Per group of robots, their chain; the first entry that matches a robot is its.
+    #[serde(default)]
+    pub robots: Vec<RobotRule>,
+}
+
+/// One `[[robots]]` entry.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotRule {
+    /// A glob over robot ids: `*` is any run of characters but `/`, `**` any run at all,
+    /// `?` one character.
+    #[serde(rename = "match")]
+    pub pattern: String,
+    /// The base link.
+    #[serde(default)]
+    pub base: Option<String>,
+    /// The tip link.
+    #[serde(default)]
+    pub tip: Option<String>,
+}
+
+/// The chain a robot was extracted with and what chose it, as the report shows it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChainUsed {
+    /// The base link.
+    pub base: String,
+    /// The tip link.
+    pub tip: String,
+    /// `option` (`--base`/`--tip`), `dhx-batch.toml` or `dhx-batch.toml robots[i]`,
+    /// `expectation` (the expected table's chain), or `default` (dhx's rule).
+    pub from: String,
+}
+
+/// A chain asked for: either end may be left to dhx.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainPick {
+    /// The base link, if given.
+    pub base: Option<String>,
+    /// The tip link, if given.
+    pub tip: Option<String>,
+    /// What gave it (as [`ChainUsed::from`]).
+    pub from: String,
+}
+
+impl BatchConfig {
+    /// Reads `dir/dhx-batch.toml`, if there is one.
+    ///
+    /// # Errors
+    /// [`BatchError::Config`] naming the file.
+    pub fn load(dir: &Path) -> Result<Option<BatchConfig>, BatchError> {
+        let path: PathBuf = dir.join(CONFIG_FILE);
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let bad = |why: String| BatchError::Config {
+            file: path.display().to_string(),
+            why,
+        };
+        let text = std::fs::read_to_string(&path).map_err(|e| bad(e.to_string()))?;
+        let config: BatchConfig = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        if let Some(i) = config.robots.iter().position(|r| r.pattern.is_empty()) {
+            return Err(bad(format!("robots[{i}]: `match` is empty")));
+        }
+        Ok(Some(config))
+    }
+
+    /// The chain the file gives the robot `id`: its first matching entry, else the
+    /// top-level `base` and `tip`, else none.
+    ///
+    /// ```
+    /// let config: dhx_batch::BatchConfig = toml::from_str(r#"
+    ///     tip = "tool0"
+    ///     [[robots]]
+    ///     match = "panda/**"
+    ///     tip = "panda_hand"
+    /// "#).unwrap();
+    /// assert_eq!(config.chain_for("panda/urdf/panda.urdf").unwrap().tip.as_deref(), Some("panda_hand"));
+    /// assert_eq!(config.chain_for("ur5.urdf").unwrap().tip.as_deref(), Some("tool0"));
+    /// ```
+    pub fn chain_for(&self, id: &str) -> Option<ChainPick> {
+        if let Some((i, r)) = self
+            .robots
+            .iter()
+            .enumerate()
+            .find(|(_, r)| glob_match(&r.pattern, id))
+        {
+            return Some(ChainPick {
+                base: r.base.clone(),
+                tip: r.tip.clone(),
+                from: format!("{CONFIG_FILE} robots[{i}]"),
+            });
+        }
+        (self.base.is_some() || self.tip.is_some()).then(|| ChainPick {
+            base: self.base.clone(),
+            tip: self.tip.clone(),
+            from: CONFIG_FILE.into(),
+        })
+    }
+}
+
+/// Whether `text` matches the glob `pattern` (`*` within a path segment, `**` across
+/// segments, `**/` also none, `?` one character but `/`). Memoised: quadratic at worst.
+pub fn glob_match(pattern: &str, text: &str) -> bool {
+    let p: Vec<char> = pattern.chars().collect();
+    let t: Vec<char> = text.chars().collect();
+    let mut memo = vec![None; (p.len() + 1) * (t.len() + 1)];
+    glob_at(&p, &t, 0, 0, &mut memo)
+}
+
+fn glob_at(p: &[char], t: &[char], i: usize, j: usize, memo: &mut [Option<bool>]) -> bool {
+    let key = i * (t.len() + 1) + j;
+    if let Some(v) = memo[key] {
+        return v;
+    }
+    let v = match p.get(i) {
+        None => j == t.len(),
+        Some('*') if p.get(i + 1) == Some(&'*') => {
+            let rest = i + 2;
+            (p.get(rest) == Some(&'/') && glob_at(p, t, rest + 1, j, memo))
+                || (j..=t.len()).any(|k| glob_at(p, t, rest, k, memo))
+        }
+        Some('*') => {
+            let end = t[j..]
+                .iter()
+                .position(|&c| c == '/')
+                .map_or(t.len(), |k| j + k);
+            (j..=end).any(|k| glob_at(p, t, i + 1, k, memo))
+        }
+        Some('?') => j < t.len() && t[j] != '/' && glob_at(p, t, i + 1, j + 1, memo),
+        Some(&c) => j < t.len() && t[j] == c && glob_at(p, t, i + 1, j + 1, memo),
+    };
+    memo[key] = Some(v);
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn globs_match_as_documented() {
+        for (p, t, want) in [
+            ("*.urdf", "ur5.urdf", true),
+            ("*.urdf", "ur/ur5.urdf", false),
+            ("**/*.urdf", "ur/urdf/ur5.urdf", true),
+            ("**/*.urdf", "ur5.urdf", true),
+            (
+                "ur_description/**",
+                "ur_description/urdf/ur5_robot.urdf",
+                true,
+            ),
+            ("ur_description/**", "ur_other/x.urdf", false),
+            ("ur?_robot.urdf", "ur5_robot.urdf", true),
+            ("ur?_robot.urdf", "ur10_robot.urdf", false),
+            ("a/**/b.urdf", "a/b.urdf", true),
+            ("a/**/b.urdf", "a/x/y/b.urdf", true),
+            ("a/**/b.urdf", "ab.urdf", false),
+            ("exact.urdf", "exact.urdf", true),
+            ("exact.urdf", "exact.urdfx", false),
+        ] {
+            assert_eq!(glob_match(p, t), want, "{p} ~ {t}");
+        }
+    }
+
+    #[test]
+    fn unknown_keys_are_errors_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(CONFIG_FILE), "tipp = \"tool0\"\n").unwrap();
+        let e = BatchConfig::load(dir.path()).unwrap_err().to_string();
+        assert!(e.contains(CONFIG_FILE) && e.contains("tipp"), "{e}");
+        assert_eq!(BatchConfig::load(&dir.path().join("none")).unwrap(), None);
+    }
+}
