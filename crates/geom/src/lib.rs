@@ -35,6 +35,7 @@ mod levenberg_marquardt;
 mod line;
 mod line_pair;
 mod tolerance;
+mod weld;
 
 pub use disjoint_sets::DisjointSets;
 pub use dual::{Dual, DualVector};
@@ -47,3 +48,4 @@ pub use fit::{
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};
 pub use tolerance::Tolerance;
+pub use weld::weld_points;

@@ -34,9 +34,12 @@ fn main() -> std::io::Result<()> {
             .map(|(i, &(t, d, a, al))| DhRow::new(format!("J{}", i + 1), r, t, d, a, al))
             .collect(),
     };
+    // `make_traces ROWS_PER_JOINT OUT.csv` writes a large file for the benchmarks instead
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let count = args.first().and_then(|a| a.parse().ok()).unwrap_or(36);
     let sim = Simulation {
         span: 70f64.to_radians(),
-        count: 36,
+        count,
         noise: 20e-6,
         outliers: 0.03,
         outlier_size: 2e-3,
@@ -48,9 +51,12 @@ fn main() -> std::io::Result<()> {
 # a PUMA 560 whose geometry departs from its published table by tenths of a millimetre and\n\
 # hundredths of a degree, one joint moved at a time through 70 degrees about home, 20 um noise,\n\
 # 3% bad shots. Metres and radians; the tracker's frame is not the robot's.\n";
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/traces/puma560_tracker.csv"
+    let path = args.get(1).map_or(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/traces/puma560_tracker.csv"
+        ),
+        String::as_str,
     );
     std::fs::write(path, format!("{header}{}", to_csv(&traces)))?;
     println!("wrote {path}");

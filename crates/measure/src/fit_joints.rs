@@ -69,6 +69,10 @@ pub struct Measured {
     pub warnings: Vec<MeasureNote>,
 }
 
+/// Most points the least-median-of-squares search looks at: beyond this the median is no
+/// better determined, and the search would cost time in proportion to the rows.
+const LMEDS_SAMPLE: usize = 2000;
+
 /// Points farther than this many standard deviations from the fit are outliers: for a
 /// residual of two Gaussian components (across the circle's plane and radially) 99.9% of
 /// good points lie within √χ²₂(0.999) = 3.72 σ.
@@ -88,22 +92,33 @@ fn robust_circle(
     if m < 7 {
         return Ok((fit(points)?, vec![true; m]));
     }
+    // the least median of squares is found on at most LMEDS_SAMPLE points, evenly spaced
+    // through the rows (a trace is in acquisition order, so they span the whole arc); the
+    // refits below use every point
+    let sample: Vec<Point3<f64>> = if m > LMEDS_SAMPLE {
+        (0..LMEDS_SAMPLE)
+            .map(|k| points[k * m / LMEDS_SAMPLE])
+            .collect()
+    } else {
+        points.to_vec()
+    };
+    let s = sample.len();
     let mut best: Option<(f64, Point3<f64>, Vector3<f64>, f64)> = None;
-    let mut d2 = vec![0.0; m];
+    let mut d2 = vec![0.0; s];
     for _ in 0..400 {
         let (a, b, c) = (
-            rng.random_range(0..m),
-            rng.random_range(0..m),
-            rng.random_range(0..m),
+            rng.random_range(0..s),
+            rng.random_range(0..s),
+            rng.random_range(0..s),
         );
         if a == b || b == c || a == c {
             continue;
         }
-        let Some((center, normal, radius)) = circle_through(&points[a], &points[b], &points[c])
+        let Some((center, normal, radius)) = circle_through(&sample[a], &sample[b], &sample[c])
         else {
             continue;
         };
-        for (d, p) in d2.iter_mut().zip(points) {
+        for (d, p) in d2.iter_mut().zip(&sample) {
             let v = p - center;
             let h = v.dot(&normal);
             let rho = (v - normal * h).norm();
@@ -127,7 +142,7 @@ fn robust_circle(
     };
     let floor = 1e-12 * (1.0 + center.coords.norm() + radius);
     // Rousseeuw and Leroy's small-sample correction of the median scale
-    let sigma = (1.0 + 5.0 / (m as f64 - 3.0)) * (med / MEDIAN_CHI2_2).sqrt();
+    let sigma = (1.0 + 5.0 / (s as f64 - 3.0)) * (med / MEDIAN_CHI2_2).sqrt();
     let seed = Circle {
         center,
         normal,
@@ -240,12 +255,7 @@ fn fit_joint(
     // repeated positions (a tracker logging while the joint holds still) would make any
     // circle through them look perfect to the robust step: it sees each position once
     let scale = pts.iter().map(|p| p.coords.norm()).fold(1.0, f64::max);
-    let mut distinct: Vec<Point3<f64>> = Vec::with_capacity(pts.len());
-    for p in &pts {
-        if !distinct.iter().any(|q| (q - p).norm() <= 1e-12 * scale) {
-            distinct.push(*p);
-        }
-    }
+    let (distinct, _) = dhx_geom::weld_points(&pts, 1e-12 * scale);
     let has_q = joint.points.iter().all(|p| p.q.is_some());
     let (axis, fit) = if prismatic {
         let (line, keep) = robust_line(&pts).map_err(err)?;

@@ -61,24 +61,46 @@ fn split_header(h: &str) -> (String, Option<String>) {
     (h, None)
 }
 
-/// The 1-based line of the record that starts parsing at byte `at`: the csv crate's own line
-/// count and offsets include the comment and blank lines it skipped before the record.
-fn line_of(text: &str, at: usize) -> u64 {
-    let mut at = at.min(text.len());
-    loop {
-        let rest = &text[at..];
-        let end = rest.find('\n').map_or(rest.len(), |e| e + 1);
-        let line = rest[..end].trim();
-        if !(line.is_empty() || line.starts_with('#')) || end == rest.len() {
-            break;
+/// Lines of records, counted as the reader goes: each call counts only the newlines since
+/// the previous record, so naming every row's line is linear in the file, not quadratic.
+struct LineCounter<'a> {
+    text: &'a str,
+    /// A byte offset already counted up to, and the 1-based line it is on.
+    at: usize,
+    line: u64,
+}
+
+impl<'a> LineCounter<'a> {
+    fn new(text: &'a str) -> Self {
+        Self {
+            text,
+            at: 0,
+            line: 1,
         }
-        at += end;
     }
-    text.as_bytes()[..at]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count() as u64
-        + 1
+
+    /// The 1-based line of the record that starts parsing at byte `at` (never before the
+    /// previous one's): the csv crate's offsets include the comment and blank lines it
+    /// skipped before the record.
+    fn line_of(&mut self, at: usize) -> u64 {
+        let text = self.text;
+        let mut at = at.clamp(self.at, text.len());
+        loop {
+            let rest = &text[at..];
+            let end = rest.find('\n').map_or(rest.len(), |e| e + 1);
+            let line = rest[..end].trim();
+            if !(line.is_empty() || line.starts_with('#')) || end == rest.len() {
+                break;
+            }
+            at += end;
+        }
+        self.line += text.as_bytes()[self.at..at]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count() as u64;
+        self.at = at;
+        self.line
+    }
 }
 
 /// Reads traces. Lengths are converted to metres: the unit in the x, y, z headers (e.g.
@@ -136,11 +158,12 @@ pub fn read_traces(text: &str, units: Option<f64>) -> Result<Traces, MeasureErro
         }
     };
     let mut joints: Vec<TraceJoint> = Vec::new();
+    let mut lines = LineCounter::new(text);
     for record in reader.records() {
         let record = record.map_err(csv_err)?;
         let line = record
             .position()
-            .map_or(0, |p| line_of(text, p.byte() as usize));
+            .map_or(0, |p| lines.line_of(p.byte() as usize));
         if record.iter().all(str::is_empty) {
             continue;
         }

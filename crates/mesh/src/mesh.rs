@@ -1,7 +1,6 @@
 //! Triangle meshes of parts, in metres, world coordinates (f64; files' f32 promoted at load).
 
 use nalgebra::{Point3, Vector3};
-use std::collections::HashMap;
 
 /// One triangle mesh (a shell, a primitive, a whole file).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -53,56 +52,10 @@ impl Part {
 
 impl Mesh {
     /// Merges vertices closer than `tol` (exporters split vertices at sharp edges and seams,
-    /// and STL stores every triangle's corners apart), and drops triangles that collapse.
-    /// Grid hashing with cells of 4 `tol`: a vertex is compared with the vertices of its own
-    /// cell and of the neighbours it lies within `tol` of (3.4 cells on average, not 27).
+    /// and STL stores every triangle's corners apart; [`dhx_geom::weld_points`]), and drops
+    /// triangles that collapse.
     pub fn welded(&self, tol: f64) -> Mesh {
-        let cell = (4.0 * tol).max(f64::MIN_POSITIVE);
-        let key = |p: &Point3<f64>| {
-            [
-                (p.x / cell).floor() as i64,
-                (p.y / cell).floor() as i64,
-                (p.z / cell).floor() as i64,
-            ]
-        };
-        let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-        let mut positions: Vec<Point3<f64>> = Vec::new();
-        let mut remap = Vec::with_capacity(self.positions.len());
-        for p in &self.positions {
-            let k = key(p);
-            let near = |v: f64, k: i64| -> (i64, i64) {
-                let f = v / cell - k as f64;
-                (
-                    if f * cell < tol { -1 } else { 0 },
-                    if (1.0 - f) * cell < tol { 1 } else { 0 },
-                )
-            };
-            let (x0, x1) = near(p.x, k[0]);
-            let (y0, y1) = near(p.y, k[1]);
-            let (z0, z1) = near(p.z, k[2]);
-            let mut found = None;
-            'search: for dx in x0..=x1 {
-                for dy in y0..=y1 {
-                    for dz in z0..=z1 {
-                        if let Some(list) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
-                            for &i in list {
-                                if (positions[i as usize] - p).norm() <= tol {
-                                    found = Some(i);
-                                    break 'search;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-            let idx = found.unwrap_or_else(|| {
-                let i = positions.len() as u32;
-                positions.push(*p);
-                grid.entry(k).or_default().push(i);
-                i
-            });
-            remap.push(idx);
-        }
+        let (positions, remap) = dhx_geom::weld_points(&self.positions, tol);
         let triangles = self
             .triangles
             .iter()
