@@ -349,7 +349,7 @@ fn pad4(b: &mut Vec<u8>) {
 /// URIs rebased onto the output's folder.
 fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>, Value), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("not a valid glTF file: {e}"))?;
+    let gltf = dhx_mesh::parse_gltf(&bytes)?;
     let original: Value = if bytes.starts_with(b"glTF") {
         let glb = gltf::binary::Glb::from_slice(&bytes).map_err(|e| e.to_string())?;
         serde_json::from_slice(&glb.json)

@@ -40,6 +40,17 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     // dae-parser holds files to the schema; many real exports break it in their metadata
     // (MeshLab writes <up_axis> before <created>, old Blender exporters say version 1.4.0):
     // those are read by mesh-loader, which places nodes itself (see `lenient`)
+    // dae-parser and mesh-loader recurse once per level: a file nested deeper than any mesh
+    // would overflow the stack
+    if let Ok(text) = std::fs::read_to_string(path) {
+        let depth = crate::xml_depth(&text);
+        if depth > crate::MAX_XML_DEPTH {
+            return Err(format!(
+                "its elements nest {depth} deep, more than a mesh file has ({})",
+                crate::MAX_XML_DEPTH
+            ));
+        }
+    }
     let doc = match Document::from_file(path) {
         Ok(doc) => doc,
         Err(refused) => {

@@ -24,6 +24,58 @@ pub fn is_frames_node(name: Option<&str>, extras: Option<&str>) -> bool {
             .unwrap_or(false)
 }
 
+/// Parses and validates a glTF or GLB file's bytes. The `gltf` crate's validation indexes
+/// a primitive's POSITION accessor without a bounds check (a file naming an accessor that
+/// does not exist makes it panic): those indices are checked here first.
+///
+/// # Errors
+/// The reason, naming the JSON element at fault.
+pub fn parse_gltf(bytes: &[u8]) -> Result<gltf::Gltf, String> {
+    // the gltf crate subtracts the header's size from the length the header claims
+    // without a check (an overflow where overflow checks are on)
+    if bytes.starts_with(b"glTF") {
+        let length = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        match length {
+            Some(l) if l >= 12 && l <= bytes.len() => {}
+            _ => {
+                return Err(format!(
+                    "not a valid GLB file: its header gives a length of {} bytes, the file has {}",
+                    length.map_or("no".into(), |l| l.to_string()),
+                    bytes.len()
+                ));
+            }
+        }
+    }
+    let raw = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| format!("not a valid glTF file: {e}"))?;
+    let json = raw.document.as_json();
+    for (i, mesh) in json.meshes.iter().enumerate() {
+        for (j, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, accessor) in &prim.attributes {
+                if accessor.value() >= json.accessors.len() {
+                    let name = match semantic {
+                        gltf::json::validation::Checked::Valid(s) => s.to_string(),
+                        gltf::json::validation::Checked::Invalid => "?".into(),
+                    };
+                    return Err(format!(
+                        "not a valid glTF file: meshes[{i}].primitives[{j}].attributes.{name} names accessor {}, but the file has {}",
+                        accessor.value(),
+                        json.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    let document = gltf::Document::from_json(raw.document.into_json())
+        .map_err(|e| format!("not a valid glTF file: {e}"))?;
+    Ok(gltf::Gltf {
+        document,
+        blob: raw.blob,
+    })
+}
+
 /// A node's local transform in f64 (the file's f32 promoted before composing).
 fn local(node: &gltf::Node) -> Matrix4<f64> {
     match node.transform() {
@@ -174,8 +226,7 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
         why,
     };
     let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
-    let gltf =
-        gltf::Gltf::from_slice(&bytes).map_err(|e| err(format!("not a valid glTF file: {e}")))?;
+    let gltf = parse_gltf(&bytes).map_err(err)?;
     let json_bytes: Option<Vec<u8>> = if bytes.starts_with(b"glTF") {
         gltf::binary::Glb::from_slice(&bytes)
             .ok()
@@ -241,4 +292,31 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
         }
     }
     Ok(parts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Files that made the `gltf` crate panic are errors naming what is wrong.
+    #[test]
+    fn malformed_files_are_errors_not_panics() {
+        let missing = br#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":7}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]}"#;
+        let e = parse_gltf(missing).unwrap_err();
+        assert!(
+            e.contains("meshes[0].primitives[0].attributes.POSITION names accessor 7"),
+            "{e}"
+        );
+        let json = br#"{"asset":{"version":"2.0"}}  "#;
+        for claimed in [0u32, 11, 10_000] {
+            let mut glb = b"glTF".to_vec();
+            glb.extend(2u32.to_le_bytes());
+            glb.extend(claimed.to_le_bytes());
+            glb.extend((json.len() as u32).to_le_bytes());
+            glb.extend(b"JSON");
+            glb.extend(json);
+            let e = parse_gltf(&glb).unwrap_err();
+            assert!(e.contains(&format!("a length of {claimed} bytes")), "{e}");
+        }
+    }
 }

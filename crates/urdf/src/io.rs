@@ -21,6 +21,17 @@ pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
     if file.ends_with(".xacro") {
         return Err(xacro());
     }
+    // every XML reader recurses once per level: a file nested deeper than any robot would
+    // overflow the stack
+    let depth = dhx_mesh::xml_depth(text);
+    if depth > dhx_mesh::MAX_XML_DEPTH {
+        return Err(UrdfError::Parse {
+            message: format!(
+                "its elements nest {depth} deep, more than a robot description has ({})",
+                dhx_mesh::MAX_XML_DEPTH
+            ),
+        });
+    }
     let unexpanded = |s: &str| s.contains("${") || s.contains("$(");
     let (declared, mut notes) = declare_prefixes(text);
     let text = declared.as_str();
