@@ -167,6 +167,17 @@ fn batch_finds_changes_explains_them_and_reports() {
     assert_eq!(puma["status"], "differs", "{puma}");
 }
 
+/// The report's entry of robot `id`.
+fn entry(report: &Value, id: &str) -> Value {
+    report["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == id)
+        .unwrap_or_else(|| panic!("{id} in {report}"))
+        .clone()
+}
+
 /// A dual-arm URDF: two equal 3-axis arms on `base`, their tool frames `left_tool0` and
 /// `right_tool0` (the default tip is ambiguous between them).
 fn dual_arm() -> String {
@@ -238,20 +249,16 @@ fn a_batch_config_pins_chains_without_expectations() {
     let (r, v) = batch(&[]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let v = v.unwrap();
-    let robot = |id: &str| {
-        v["robots"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|r| r["id"] == id)
-            .unwrap_or_else(|| panic!("{id} in {v}"))
-            .clone()
-    };
+    let robot = |id: &str| entry(&v, id);
     assert_eq!(v["summary"]["total"], 5, "{v}");
     let dual = robot("duals/dual.urdf");
     assert_eq!(dual["status"], "pass");
     assert_eq!(dual["chain"]["tip"], "right_tool0");
-    assert_eq!(dual["chain"]["from"], "dhx-batch.toml robots[0]");
+    // end by end: the file gave the tip, dhx's rule the base
+    assert_eq!(
+        dual["chain"]["from"],
+        "base: default, tip: dhx-batch.toml robots[0]"
+    );
     let gripper = robot("ur5_gripper.urdf");
     assert_eq!(gripper["chain"]["tip"], "tool0");
     assert_eq!(gripper["chain"]["from"], "default");
@@ -259,17 +266,20 @@ fn a_batch_config_pins_chains_without_expectations() {
     assert!(robot("kuka_kr5_arc.axes.json")["chain"].is_null());
     assert_eq!(robot("puma_parts")["status"], "pass");
 
+    // --base for every URDF keeps the file's tip (the URDFs without a link `base` fail)
+    let (_, v) = batch(&["--base", "base"]);
+    let v = v.unwrap();
+    let dual = entry(&v, "duals/dual.urdf");
+    assert_eq!(dual["status"], "pass", "{dual}");
+    assert_eq!(
+        dual["chain"]["from"], "base: option, tip: dhx-batch.toml robots[0]",
+        "{dual}"
+    );
     // --tip for every URDF, before the file
     let (r, v) = batch(&["--tip", "base"]);
     assert_ne!(r.code, 0);
     let v = v.unwrap();
-    let dual = v["robots"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["id"] == "duals/dual.urdf")
-        .unwrap()
-        .clone();
+    let dual = entry(&v, "duals/dual.urdf");
     assert!(
         dual["message"]
             .as_str()

@@ -639,7 +639,7 @@ fn first_mistakes_get_messages_that_say_what_to_do() {
     assert_eq!(r.code, 3);
     assert!(
         r.stderr
-            .contains("it holds ur5.urdf: give that file instead"),
+            .contains("it holds ur5.urdf: give a robot description file instead"),
         "{}",
         r.stderr
     );

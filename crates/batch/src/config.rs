@@ -71,19 +71,42 @@ pub struct ChainUsed {
     /// The tip link.
     pub tip: String,
     /// `option` (`--base`/`--tip`), `dhx-batch.toml` or `dhx-batch.toml robots[i]`,
-    /// `expectation` (the expected table's chain), or `default` (dhx's rule).
+    /// `expectation` (the expected table's chain), or `default` (dhx's rule); where the two
+    /// ends came from different places, `base: …, tip: …`.
     pub from: String,
 }
 
-/// A chain asked for: either end may be left to dhx.
-#[derive(Debug, Clone, PartialEq)]
+/// A chain asked for, end by end: each end a link and what gave it (as
+/// [`ChainUsed::from`]), or left to the next source.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ChainPick {
-    /// The base link, if given.
-    pub base: Option<String>,
-    /// The tip link, if given.
-    pub tip: Option<String>,
-    /// What gave it (as [`ChainUsed::from`]).
-    pub from: String,
+    /// The base link and its source, if given.
+    pub base: Option<(String, String)>,
+    /// The tip link and its source, if given.
+    pub tip: Option<(String, String)>,
+}
+
+impl ChainPick {
+    /// Each end from `self`, else from `other`.
+    pub fn or(self, other: ChainPick) -> ChainPick {
+        ChainPick {
+            base: self.base.or(other.base),
+            tip: self.tip.or(other.tip),
+        }
+    }
+
+    /// What gave the ends, for the report: one source, or each end's.
+    pub fn from(&self) -> String {
+        let of = |e: &Option<(String, String)>| {
+            e.as_ref().map_or("default".to_string(), |(_, f)| f.clone())
+        };
+        let (b, t) = (of(&self.base), of(&self.tip));
+        if b == t {
+            b
+        } else {
+            format!("base: {b}, tip: {t}")
+        }
+    }
 }
 
 impl BatchConfig {
@@ -108,8 +131,8 @@ impl BatchConfig {
         Ok(Some(config))
     }
 
-    /// The chain the file gives the robot `id`: its first matching entry, else the
-    /// top-level `base` and `tip`, else none.
+    /// The chain the file gives the robot `id`, end by end: the first matching entry that
+    /// gives that end, else the top-level key.
     ///
     /// ```
     /// let config: dhx_batch::BatchConfig = toml::from_str(r#"
@@ -118,27 +141,27 @@ impl BatchConfig {
     ///     match = "panda/**"
     ///     tip = "panda_hand"
     /// "#).unwrap();
-    /// assert_eq!(config.chain_for("panda/urdf/panda.urdf").unwrap().tip.as_deref(), Some("panda_hand"));
-    /// assert_eq!(config.chain_for("ur5.urdf").unwrap().tip.as_deref(), Some("tool0"));
+    /// let tip = |id| config.chain_for(id).tip.map(|t| t.0);
+    /// assert_eq!(tip("panda/urdf/panda.urdf").as_deref(), Some("panda_hand"));
+    /// assert_eq!(tip("ur5.urdf").as_deref(), Some("tool0"));
     /// ```
-    pub fn chain_for(&self, id: &str) -> Option<ChainPick> {
-        if let Some((i, r)) = self
-            .robots
-            .iter()
-            .enumerate()
-            .find(|(_, r)| glob_match(&r.pattern, id))
-        {
-            return Some(ChainPick {
-                base: r.base.clone(),
-                tip: r.tip.clone(),
-                from: format!("{CONFIG_FILE} robots[{i}]"),
-            });
+    pub fn chain_for(&self, id: &str) -> ChainPick {
+        let end = |get: fn(&RobotRule) -> &Option<String>, top: &Option<String>| {
+            self.robots
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| glob_match(&r.pattern, id))
+                .find_map(|(i, r)| {
+                    get(r)
+                        .clone()
+                        .map(|l| (l, format!("{CONFIG_FILE} robots[{i}]")))
+                })
+                .or_else(|| top.clone().map(|l| (l, CONFIG_FILE.to_string())))
+        };
+        ChainPick {
+            base: end(|r| &r.base, &self.base),
+            tip: end(|r| &r.tip, &self.tip),
         }
-        (self.base.is_some() || self.tip.is_some()).then(|| ChainPick {
-            base: self.base.clone(),
-            tip: self.tip.clone(),
-            from: CONFIG_FILE.into(),
-        })
     }
 }
 

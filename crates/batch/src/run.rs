@@ -171,31 +171,33 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
     };
     // a URDF's chain: --base/--tip, else its folder's dhx-batch.toml, else the expected
     // table's (extract the same one), else dhx's rule
+    // (end by end: a config that gives only the tip leaves the base to the expectation)
     let urdf = input_kind(&found.path, "") == Some(InputKind::Urdf);
-    let given = (opts.base.is_some() || opts.tip.is_some()).then(|| ChainPick {
-        base: opts.base.clone(),
-        tip: opts.tip.clone(),
-        from: "option".into(),
-    });
-    let configured = || {
-        opts.configs
-            .iter()
-            .filter(|(root, _)| found.path.starts_with(root))
-            .find_map(|(_, c)| c.chain_for(&found.id))
+    let option = |l: &Option<String>| l.clone().map(|l| (l, "option".to_string()));
+    let mut pick = ChainPick {
+        base: option(&opts.base),
+        tip: option(&opts.tip),
     };
-    let mut from = "default".to_string();
+    for (_, c) in opts
+        .configs
+        .iter()
+        .filter(|(root, _)| found.path.starts_with(root))
+    {
+        pick = pick.or(c.chain_for(&found.id));
+    }
+    if let Some(Ok(doc)) = &expected
+        && let Some(chain) = &doc.chain
+    {
+        let expected = |l: &str| Some((l.to_string(), "expectation".to_string()));
+        pick = pick.or(ChainPick {
+            base: expected(&chain.base),
+            tip: expected(&chain.tip),
+        });
+    }
+    let from = pick.from();
     if urdf {
-        if let Some(pick) = given.or_else(configured) {
-            options.base = pick.base;
-            options.tip = pick.tip;
-            from = pick.from;
-        } else if let Some(Ok(doc)) = &expected
-            && let Some(chain) = &doc.chain
-        {
-            options.base = Some(chain.base.clone());
-            options.tip = Some(chain.tip.clone());
-            from = "expectation".into();
-        }
+        options.base = pick.base.map(|b| b.0);
+        options.tip = pick.tip.map(|t| t.0);
     }
     let outcome = extract_file(&found.path, &options, &opts.config);
     let chain_of = |doc: &DhDocument| {
@@ -220,6 +222,10 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         }
         Err(e) => {
             result.message = e.to_string();
+            if urdf && from != "default" {
+                // a pinned chain that fails says where it was pinned
+                result.message += &format!(" (the chain's ends from {from})");
+            }
             if let PipelineError::Urdf {
                 source: dhx_urdf::UrdfError::AmbiguousTip { .. },
                 ..

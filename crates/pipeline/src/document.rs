@@ -104,7 +104,7 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         .extend(loaded.notes.iter().map(ToString::to_string));
     match &loaded.source {
         Source::Urdf { chain, snap, .. } => {
-            if let Some(rule @ dhx_urdf::TipRule::ToolFrame { .. }) = &chain.tip_rule {
+            if let Some(rule) = &chain.tip_rule {
                 document.choices.push(rule.describe(&chain.tip));
             }
             document.snap.clone_from(snap);

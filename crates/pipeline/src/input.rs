@@ -65,6 +65,20 @@ pub fn input_kind(path: &Path, text: &str) -> Option<InputKind> {
 /// # Errors
 /// [`PipelineError::Read`].
 pub fn read_text(path: &Path) -> Result<String, PipelineError> {
+    if path.is_dir() {
+        let urdfs = robot_files(path);
+        return Err(PipelineError::Options {
+            file: path.display().to_string(),
+            why: if urdfs.is_empty() {
+                "a folder, where a robot description file is wanted".into()
+            } else {
+                format!(
+                    "a folder, where a robot description file is wanted: it holds {}",
+                    urdfs.join(", ")
+                )
+            },
+        });
+    }
     std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
         file: path.display().to_string(),
         source,
@@ -111,7 +125,7 @@ fn read_assembly(
                 (dhx_mesh::MeshError::TooFewParts { .. }, [_, ..]) => PipelineError::Options {
                     file: file.to_string(),
                     why: format!(
-                        "a folder is read as a CAD assembly (its STL, OBJ, glTF and COLLADA parts), and this one has too few; it holds {}: give that file instead",
+                        "a folder is read as a CAD assembly (its STL, OBJ, glTF and COLLADA parts), and this one has too few; it holds {}: give a robot description file instead",
                         urdfs.join(", ")
                     ),
                 },
@@ -129,17 +143,29 @@ fn read_assembly(
     }
 }
 
-/// The robot descriptions (`.urdf`, `.xacro`) directly in a folder, by name.
+/// The robot descriptions (`.urdf`, `.xacro`) in a folder or in its `urdf/` and `robots/`
+/// subfolders (a ROS description package's layout), by path under it.
 fn robot_files(dir: &Path) -> Vec<String> {
-    let mut found: Vec<String> = std::fs::read_dir(dir)
-        .into_iter()
-        .flatten()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xacro"))
+    let mut found: Vec<String> = ["", "urdf", "robots"]
+        .iter()
+        .flat_map(|sub| {
+            std::fs::read_dir(dir.join(sub))
+                .into_iter()
+                .flatten()
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.is_file()
+                        && p.extension().is_some_and(|e| {
+                            e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xacro")
+                        })
+                })
+                .filter_map(|p| {
+                    p.strip_prefix(dir)
+                        .ok()
+                        .map(|r| r.to_string_lossy().into_owned())
+                })
+                .collect::<Vec<_>>()
         })
-        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
         .collect();
     found.sort();
     found

@@ -213,11 +213,18 @@ fn depth_below(model: &UrdfModel, link: &str) -> usize {
 /// different arms (an error listing them). The tip is then one of the frames fixed to the
 /// arm's last moving body ([`tool_frame`]).
 fn default_tip(model: &UrdfModel, base: &str) -> Result<(String, TipRule), UrdfError> {
-    // the last moving body so far: the link a movable joint moves, and the arm's depth
-    let mut body = base.to_string();
-    let mut depth = 0usize;
-    let mut at = base.to_string();
-    let mut fixed_path: Vec<String> = Vec::new();
+    descend(model, base.to_string(), base.to_string(), 0).map(|(tip, rule, _)| (tip, rule))
+}
+
+/// [`default_tip`] from `at`, with `body` the last moving link above it and `depth` the
+/// movable joints from the base to it; gives the tip, its rule, and the tip's depth.
+fn descend(
+    model: &UrdfModel,
+    mut at: String,
+    mut body: String,
+    mut depth: usize,
+) -> Result<(String, TipRule, usize), UrdfError> {
+    let mut fixed_path = false;
     loop {
         let children = model.children_of(&at);
         // each child's branch with its movable joints (its own joint included)
@@ -238,7 +245,8 @@ fn default_tip(model: &UrdfModel, base: &str) -> Result<(String, TipRule), UrdfE
                 if depth > 0 && several.iter().all(|(_, d)| *d < depth) {
                     // a gripper's fingers: the arm ends at this body
                     let branches = several.iter().map(|(j, _)| j.child.clone()).collect();
-                    return Ok(tool_frame(model, &body, branches));
+                    let (tip, rule) = tool_frame(model, &body, branches);
+                    return Ok((tip, rule, depth));
                 }
                 let best = several.iter().map(|(_, d)| *d).max().unwrap_or(0);
                 let longest: Vec<&UrdfJoint> = several
@@ -249,21 +257,35 @@ fn default_tip(model: &UrdfModel, base: &str) -> Result<(String, TipRule), UrdfE
                 match longest.as_slice() {
                     [one] => Some(*one),
                     _ => {
-                        // genuinely different arms: name each one's own default tip
-                        let mut chains: Vec<String> = longest
+                        // genuinely different arms: each one's own end, as this rule
+                        // continues down it (its fingers shorter than it, not than zero)
+                        let mut ends: Vec<(String, usize)> = longest
                             .iter()
                             .map(|j| {
-                                let tip = default_tip(model, &j.child)
-                                    .map(|(t, _)| t)
-                                    .unwrap_or_else(|_| j.child.clone());
-                                format!("{at} → {tip}")
+                                let (b, d) = if j.kind.is_movable() {
+                                    (j.child.clone(), depth + 1)
+                                } else {
+                                    (body.clone(), depth)
+                                };
+                                match descend(model, j.child.clone(), b, d) {
+                                    Ok((tip, _, d)) => {
+                                        (format!("{at} → {tip} ({d} movable joints)"), d)
+                                    }
+                                    Err(_) => {
+                                        (format!("{at} → {} (branching again below)", j.child), d)
+                                    }
+                                }
                             })
                             .collect();
-                        chains.sort();
+                        ends.sort();
                         return Err(UrdfError::AmbiguousTip {
-                            count: chains.len(),
-                            joints: depth + best,
-                            candidates: chains.join(", "),
+                            count: ends.len(),
+                            joints: ends.iter().map(|e| e.1).max().unwrap_or(depth),
+                            candidates: ends
+                                .into_iter()
+                                .map(|e| e.0)
+                                .collect::<Vec<_>>()
+                                .join(", "),
                         });
                     }
                 }
@@ -271,20 +293,19 @@ fn default_tip(model: &UrdfModel, base: &str) -> Result<(String, TipRule), UrdfE
         };
         let Some(j) = next else {
             // the end of the arm: no movable joint below
-            return Ok(
-                if fixed_path.is_empty() && model.children_of(&at).is_empty() {
-                    (at, TipRule::OnlyLeaf)
-                } else {
-                    tool_frame(model, &body, Vec::new())
-                },
-            );
+            let (tip, rule) = if !fixed_path && model.children_of(&at).is_empty() {
+                (at, TipRule::OnlyLeaf)
+            } else {
+                tool_frame(model, &body, Vec::new())
+            };
+            return Ok((tip, rule, depth));
         };
         if j.kind.is_movable() {
             depth += 1;
             body = j.child.clone();
-            fixed_path.clear();
+            fixed_path = false;
         } else {
-            fixed_path.push(j.child.clone());
+            fixed_path = true;
         }
         at = j.child.clone();
     }

@@ -125,12 +125,12 @@ pub enum UrdfError {
     },
     /// The longest chain is not unique: say which tip.
     #[error(
-        "the tip is ambiguous: {count} chains of {joints} movable joints end at {candidates}; choose one with --tip LINK (`dhx chains FILE` shows the tree)"
+        "the tip is ambiguous: {count} arms branch apart: {candidates}; choose one with --tip LINK (`dhx chains FILE` shows the tree)"
     )]
     AmbiguousTip {
         /// How many candidates.
         count: usize,
-        /// Their movable joint count.
+        /// The most movable joints of them.
         joints: usize,
         /// The candidate links.
         candidates: String,
