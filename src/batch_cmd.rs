@@ -72,6 +72,29 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
             configs.push((p.clone(), c));
         }
     }
+    // what the files say that nothing uses is a warning, not silence (a shard sees only
+    // some of the robots an entry is for)
+    for (root, c) in configs.iter().filter(|_| a.shard.is_none()) {
+        let under: Vec<&dhx_batch::Found> =
+            robots.iter().filter(|r| r.path.starts_with(root)).collect();
+        for i in c.unmatched(under.iter().map(|r| r.id.as_str())) {
+            eprintln!(
+                "dhx: warning: {}: robots[{i}] (match = {:?}) matches no robot",
+                root.join(dhx_batch::CONFIG_FILE).display(),
+                c.robots[i].pattern
+            );
+        }
+    }
+    for root in a.paths.iter().filter(|p| p.is_dir()) {
+        for stray in dhx_batch::stray_configs(root, robots.iter().map(|r| r.path.as_path())) {
+            eprintln!(
+                "dhx: warning: {} is not read: only the {} at the top of a searched folder ({}) is",
+                stray.display(),
+                dhx_batch::CONFIG_FILE,
+                root.display()
+            );
+        }
+    }
     let opts = BatchOptions {
         base: a.base.clone(),
         tip: a.tip.clone(),

@@ -288,6 +288,32 @@ fn a_batch_config_pins_chains_without_expectations() {
         "{dual}"
     );
 
+    // an entry that matches nothing, and a file in a subfolder, are warnings
+    std::fs::write(
+        robots.join("dhx-batch.toml"),
+        "[[robots]]\nmatch = \"duals/*.urdf\"\ntip = \"right_tool0\"\n[[robots]]\nmatch = \"dulas/*.urdf\"\ntip = \"x\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        robots.join("duals/dhx-batch.toml"),
+        "tip = \"left_tool0\"\n",
+    )
+    .unwrap();
+    let (r, _) = batch(&[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("robots[1] (match = \"dulas/*.urdf\") matches no robot"),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr.contains("duals/dhx-batch.toml is not read"),
+        "{}",
+        r.stderr
+    );
+    std::fs::remove_file(robots.join("duals/dhx-batch.toml")).unwrap();
+
     std::fs::write(robots.join("dhx-batch.toml"), "tipp = \"tool0\"\n").unwrap();
     let (r, _) = batch(&[]);
     assert_eq!(r.code, 3, "{}", r.stderr);

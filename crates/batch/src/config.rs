@@ -165,6 +165,40 @@ impl BatchConfig {
     }
 }
 
+impl BatchConfig {
+    /// The entries that match none of `ids` (a typo in a glob, a robot renamed): each is a
+    /// warning, not silence.
+    pub fn unmatched<'a>(&self, ids: impl Iterator<Item = &'a str> + Clone) -> Vec<usize> {
+        (0..self.robots.len())
+            .filter(|&i| {
+                !ids.clone()
+                    .any(|id| glob_match(&self.robots[i].pattern, id))
+            })
+            .collect()
+    }
+}
+
+/// The `dhx-batch.toml` files below `root` but not at it, on the way to the robots found
+/// (they are not read: only a searched folder's own is).
+pub fn stray_configs<'a>(root: &Path, robots: impl Iterator<Item = &'a Path>) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = Vec::new();
+    for path in robots {
+        let mut dir = path.parent();
+        while let Some(d) = dir {
+            if d == root || !d.starts_with(root) {
+                break;
+            }
+            let file = d.join(CONFIG_FILE);
+            if file.is_file() && !out.contains(&file) {
+                out.push(file);
+            }
+            dir = d.parent();
+        }
+    }
+    out.sort();
+    out
+}
+
 /// Whether `text` matches the glob `pattern` (`*` within a path segment, `**` across
 /// segments, `**/` also none, `?` one character but `/`). Memoised: quadratic at worst.
 pub fn glob_match(pattern: &str, text: &str) -> bool {

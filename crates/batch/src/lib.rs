@@ -15,6 +15,7 @@ mod run;
 
 pub use config::{
     BatchConfig, BatchError, CONFIG_FILE, ChainPick, ChainUsed, RobotRule, glob_match,
+    stray_configs,
 };
 pub use diff::{Comparison, Difference, FK_SAMPLES, Tolerances, Verdict, compare};
 pub use discover::{Found, discover};
