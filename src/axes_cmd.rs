@@ -24,7 +24,7 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
         &found.tool,
     );
     match &a.output {
-        Some(file) => output::write_atomic(file, &text)?,
+        Some(file) => output::write_or_print(file, &text)?,
         None => output::print(&text)?,
     }
     Ok(())
@@ -130,7 +130,7 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
         &urdf.tool,
     );
     match &a.output {
-        Some(file) => output::write_atomic(file, &text)?,
+        Some(file) => output::write_or_print(file, &text)?,
         None => output::print(&text)?,
     }
     Ok(())

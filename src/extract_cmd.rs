@@ -144,7 +144,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         output::write_atomic_bytes(glb, &annotated.bytes)?;
     }
     match &a.output {
-        Some(file) => output::write_atomic(file, &text)?,
+        Some(file) => output::write_or_print(file, &text)?,
         None => output::print(&text)?,
     }
     match failure {

@@ -10,8 +10,32 @@ pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
     write_atomic_bytes(path, text.as_bytes())
 }
 
-/// [`write_atomic`] for binary contents (GLB files).
+/// [`write_atomic`] for binary contents (GLB files). Only a regular file is replaced: a
+/// device, FIFO, folder or symbolic link at `path`, a read-only file, or one with other hard
+/// links is refused (renaming over them would replace the device node, break the link or
+/// override the permission), naming what it is.
 pub fn write_atomic_bytes(path: &Path, text: &[u8]) -> anyhow::Result<()> {
+    if let Ok(meta) = std::fs::symlink_metadata(path) {
+        let what = if meta.file_type().is_symlink() {
+            Some("a symbolic link")
+        } else if meta.is_dir() {
+            Some("a folder")
+        } else if !meta.is_file() {
+            Some("not a regular file (a device, FIFO or socket)")
+        } else if meta.permissions().readonly() {
+            Some("read-only")
+        } else if hard_links(&meta) > 1 {
+            Some("a file with other hard links")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(anyhow!(
+                "cannot write {}: it is {what}, which dhx does not replace; write to a new file",
+                path.display()
+            ));
+        }
+    }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -27,6 +51,29 @@ pub fn write_atomic_bytes(path: &Path, text: &[u8]) -> anyhow::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
+}
+
+/// How many names the file has (1 where the platform does not say).
+fn hard_links(meta: &std::fs::Metadata) -> u64 {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        meta.nlink()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        1
+    }
+}
+
+/// Writes `text` to `path`, or to standard output when `path` is `-` (the Unix habit).
+pub fn write_or_print(path: &Path, text: &str) -> anyhow::Result<()> {
+    if path == Path::new("-") {
+        print(text)
+    } else {
+        write_atomic(path, text)
+    }
 }
 
 /// Prints to standard output.

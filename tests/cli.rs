@@ -183,3 +183,68 @@ fn units_are_converted_to_metres() {
     assert_eq!(t.joints[0].a, 0.5);
     assert!((t.joints[1].a - 0.3).abs() < 1e-15);
 }
+
+/// `-o -` is standard output; `-o` replaces only a regular file of its own: a symbolic link,
+/// a FIFO, a folder, a read-only file or one with other hard links is refused by name and
+/// left as it was.
+#[test]
+fn outputs_go_to_stdout_on_dash_and_never_over_what_is_not_a_plain_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = crate::harness::dhx()
+        .current_dir(dir.path())
+        .args(["extract"])
+        .arg(crate::harness::root().join(PUMA))
+        .args(["-f", "json", "-o", "-"])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(0));
+    assert!(read_dh(&String::from_utf8_lossy(&r.stdout)).is_ok());
+    assert!(!dir.path().join("-").exists(), "no file named -");
+
+    let target = dir.path().join("target.json");
+    std::fs::write(&target, "keep").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let hard = dir.path().join("hard.json");
+    std::fs::write(&hard, "keep").unwrap();
+    std::fs::hard_link(&hard, dir.path().join("hard2.json")).unwrap();
+    let readonly = dir.path().join("readonly.json");
+    std::fs::write(&readonly, "keep").unwrap();
+    let mut perm = std::fs::metadata(&readonly).unwrap().permissions();
+    perm.set_readonly(true);
+    std::fs::set_permissions(&readonly, perm).unwrap();
+    let fifo = dir.path().join("fifo");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    for (path, what) in [
+        (&link, "a symbolic link"),
+        (&hard, "other hard links"),
+        (&readonly, "read-only"),
+        (&fifo, "not a regular file"),
+        (&dir.path().to_path_buf(), "a folder"),
+    ] {
+        let r = run(&["extract", PUMA, "-f", "json", "-o", path.to_str().unwrap()]);
+        assert_eq!(r.code, 1, "{}: {}", path.display(), r.stderr);
+        assert!(r.stderr.contains(what), "{}: {}", path.display(), r.stderr);
+    }
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_to_string(&hard).unwrap(), "keep");
+    assert_eq!(std::fs::read_to_string(&readonly).unwrap(), "keep");
+    // a plain file of its own is replaced
+    let plain = dir.path().join("plain.json");
+    std::fs::write(&plain, "old").unwrap();
+    let r = run(&["extract", PUMA, "-f", "json", "-o", plain.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(read_dh(&std::fs::read_to_string(&plain).unwrap()).is_ok());
+}
