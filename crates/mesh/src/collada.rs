@@ -40,23 +40,22 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     // dae-parser holds files to the schema; many real exports break it in their metadata
     // (MeshLab writes <up_axis> before <created>, old Blender exporters say version 1.4.0):
     // those are read by mesh-loader, which places nodes itself (see `lenient`)
+    // the file is read once, for the depth guard, dae-parser and the fallback's check
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let text = String::from_utf8_lossy(&bytes);
     // dae-parser and mesh-loader recurse once per level: a file nested deeper than any mesh
     // would overflow the stack
-    if let Ok(text) = std::fs::read_to_string(path) {
-        let depth = crate::xml_depth(&text);
-        if depth > crate::MAX_XML_DEPTH {
-            return Err(format!(
-                "its elements nest {depth} deep, more than a mesh file has ({})",
-                crate::MAX_XML_DEPTH
-            ));
-        }
+    let depth = crate::xml_depth(&text);
+    if depth > crate::MAX_XML_DEPTH {
+        return Err(format!(
+            "its elements nest {depth} deep, more than a mesh file has ({})",
+            crate::MAX_XML_DEPTH
+        ));
     }
-    let doc = match Document::from_file(path) {
+    let doc = match Document::from_reader(&bytes[..]) {
         Ok(doc) => doc,
         Err(refused) => {
-            if let Ok(text) = std::fs::read_to_string(path)
-                && let Some(why) = misplaced_by_fallback(&text)
-            {
+            if let Some(why) = misplaced_by_fallback(&text) {
                 return Err(format!(
                     "dae-parser refuses it ({refused:?}), and the fallback reader (mesh-loader) would misplace it: {why}"
                 ));

@@ -29,5 +29,5 @@ pub use error::MeshError;
 pub use gltf_buffers::decode_data_uri;
 pub use gltf_read::{FRAMES_NODE, is_frames_node, load_gltf, parse_gltf};
 pub use mesh::{Mesh, Part, WeldedMesh};
-pub use part_file::{load_part, validate};
+pub use part_file::load_part;
 pub use xml_depth::{MAX_XML_DEPTH, xml_depth};
