@@ -256,9 +256,47 @@ fn check_bad(text: &str, args: &[&str], expect: &[&str]) {
 #[test]
 fn bad_urdfs_are_named_errors() {
     check_bad(
-        "<robot name=\"r\"><link name=\"a\">",
+        "<robot name=\"r\">\n<link name=\"a\">",
         &[],
-        &["not a valid URDF"],
+        &["not a valid URDF", "ends at line 2", "cut short"],
+    );
+    check_bad(
+        &urdf(&J1.replace("xyz=\"0 0 0.1\"", "xyz=\"0 0.1\"")),
+        &[],
+        &[
+            "line 5: <origin> of joint \"j1\"",
+            "\"0 0.1\": 2 numbers where URDF has 3",
+        ],
+    );
+    check_bad(
+        &urdf(&J1.replace("xyz=\"0 0 1\"", "xyz=\"0 0 z\"")),
+        &[],
+        &["line 5: <axis> of joint \"j1\"", "\"z\" is not a number"],
+    );
+    check_bad(
+        &urdf(&J1.replace("revolute", "revolut")),
+        &[],
+        &["line 5: <joint>", "type \"revolut\""],
+    );
+    check_bad(
+        &urdf(&J1.replace("<child link=\"b\"/>", "")),
+        &[],
+        &["line 5: <joint>", "\"j1\" has no <child> element"],
+    );
+    check_bad(
+        &urdf(&J1.replace("<parent link=\"a\"/>", "<parent name=\"a\"/>")),
+        &[],
+        &["line 5: <parent> of joint \"j1\"", "no `link` attribute"],
+    );
+    check_bad(
+        "<robot name=\"r\">\n<link/>\n</robot>",
+        &[],
+        &["line 2: <link>", "no `name` attribute"],
+    );
+    check_bad(
+        "<?xml version=\"1.0\"?>\n<robots name=\"r\"><link name=\"a\"/></robots>",
+        &[],
+        &["line 2: <robots>", "a URDF's is <robot>"],
     );
     check_bad(
         &urdf(&J1.replace("child link=\"b\"", "child link=\"zz\"")),
@@ -328,7 +366,9 @@ fn bad_urdfs_are_named_errors() {
 
 /// What real URDFs carry beyond the format: a macro file named `.urdf` is refused as xacro
 /// (not read as a robot of one link); Drake's undeclared `drake:` prefix is declared and
-/// named, the robot read; a colour of five numbers costs the materials, not the geometry.
+/// named, the robot read; a colour of five numbers costs nothing (materials are not read); a
+/// visual without its file costs that visual, named by line, and limits that are no range
+/// are named too.
 #[test]
 fn real_world_urdf_quirks_are_read_or_refused_by_name() {
     let macro_file = r#"<robot name="fr3" xmlns:xacro="http://www.ros.org/wiki/xacro">
@@ -377,22 +417,47 @@ fn real_world_urdf_quirks_are_read_or_refused_by_name() {
         ),
     )
     .unwrap();
-    let colour = r#"<robot name="t"><material name="m"><color rgba="0.15 0.15 0.15 0 1"/></material>
+    let colour = r#"<robot name="t"><material name="m"><color rgba="0.15 0.15 0.15 0 1"/><texture/></material>
 <link name="l0"><visual><geometry><mesh filename="box.stl"/></geometry></visual></link>
-<link name="l1"><visual><geometry><mesh filename="box.stl"/></geometry><material name="m"/></visual></link>
+<link name="l1"><visual><geometry><mesh filename="box.stl"/></geometry><material name="m"/></visual>
+<visual><geometry><mesh scale="1 1 1"/></geometry></visual></link>
 <joint name="j" type="revolute"><parent link="l0"/><child link="l1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
     let path = dir.path().join("colour.urdf");
     std::fs::write(&path, colour).unwrap();
     let r = run(&["check", path.to_str().unwrap(), "-f", "json"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("rgba"), "{}", r.stderr);
     assert!(
-        r.stderr
-            .contains("line 1: <color rgba=\"0.15 0.15 0.15 0 1\">"),
+        r.stderr.contains(
+            "line 4: link \"l1\": a visual left out: <mesh> of a visual of link \"l1\" has no `filename` attribute"
+        ),
         "{}",
         r.stderr
     );
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["joints"][0]["verdict"], "agrees", "{v}");
+
+    let inverted = urdf(&J1.replace("lower=\"-1\" upper=\"1\"", "lower=\"1\" upper=\"-1\""));
+    let (_d3, path) = temp_file("inverted.urdf", &inverted);
+    let r = run(&[
+        "extract",
+        path.to_str().unwrap(),
+        "--tip",
+        "b",
+        "-f",
+        "json",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = read_dh(&r.stdout).unwrap();
+    assert_eq!(doc.joints[0].limits, None);
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w
+                .starts_with("line 5: joint \"j1\": <limit lower=\"1\" upper=\"-1\"> is no range")),
+        "{:?}",
+        doc.warnings
+    );
 }
 
 /// The bundled UR5 with UR's own `base` frame (a fixed child of `base_link`, turned by π)

@@ -11,6 +11,16 @@ pub enum UrdfError {
         /// The parser's message.
         message: String,
     },
+    /// An element without what URDF requires of it, or with numbers that are not numbers.
+    #[error("line {line}: {element} {why}")]
+    Malformed {
+        /// Its line.
+        line: usize,
+        /// The element, and the link or joint it is in (`<origin> of joint "j2"`).
+        element: String,
+        /// What is wrong (`` `xyz` is "1 2": 2 numbers where URDF has 3 ``).
+        why: String,
+    },
     /// A `.xacro` file: expand it first (`xacro robot.urdf.xacro > robot.urdf`).
     #[error(
         "this is a xacro macro file, not a URDF: expand it first with `xacro {file} > robot.urdf`"

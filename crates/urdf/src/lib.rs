@@ -1,8 +1,8 @@
 //! URDF robots for dhx: URDF text in, joint axes and the chain's own kinematics out, and a
 //! DH table back out as URDF.
 //!
-//! [`read_urdf`] parses and validates a URDF (through `urdf-rs`, in one module only)
-//! into a [`UrdfModel`]; [`select_chain`] picks the serial chain from a base link to a tip
+//! [`read_urdf`] parses and validates a URDF (one pass of roxmltree, every error naming
+//! its line) into a [`UrdfModel`]; [`select_chain`] picks the serial chain from a base link to a tip
 //! link; [`Chain::axes`] gives the joint axes at the home pose in the base link frame for the
 //! DH engine, and [`Chain::fk`] the chain's own forward kinematics to verify the table
 //! against. [`visual_parts`] poses the visual geometry at the home pose (meshes read through
@@ -26,18 +26,20 @@
 
 mod chain;
 mod error;
-mod io;
 mod model;
 mod note;
+mod read;
 mod to_urdf;
 mod visuals;
+mod write;
 
 pub use chain::{Chain, TipRule, select_chain, tree_text};
 pub use error::UrdfError;
-pub use io::{read_urdf, write_urdf};
 pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 pub use note::UrdfNote;
+pub use read::read_urdf;
 pub use to_urdf::dh_to_urdf;
 pub use visuals::{
     VisualScene, chain_bodies, chain_body_of, chain_visual_parts, visual_parts, visual_parts_of,
 };
+pub use write::write_urdf;

@@ -175,8 +175,8 @@ pub struct UrdfModel {
     /// child link → index of the joint above it.
     parent_joint: HashMap<String, usize>,
     visuals: Vec<UrdfVisual>,
-    /// Why the visuals could not be read, when they could not.
-    visuals_dropped: Option<String>,
+    /// Visuals that could not be read, each named.
+    visual_notes: Vec<UrdfNote>,
     reading_notes: Vec<UrdfNote>,
 }
 
@@ -259,7 +259,7 @@ impl UrdfModel {
             joints,
             parent_joint,
             visuals: Vec::new(),
-            visuals_dropped: None,
+            visual_notes: Vec::new(),
             reading_notes: Vec::new(),
         };
         for link in &model.links {
@@ -279,25 +279,21 @@ impl UrdfModel {
         Ok(model)
     }
 
-    /// The model with its links' visuals; `dropped` says why they are missing, if they are.
-    pub(crate) fn with_visuals(
-        mut self,
-        visuals: Vec<UrdfVisual>,
-        dropped: Option<String>,
-    ) -> Self {
+    /// The model with its links' visuals, and a note for each that could not be read.
+    pub(crate) fn with_visuals(mut self, visuals: Vec<UrdfVisual>, notes: Vec<UrdfNote>) -> Self {
         self.visuals = visuals;
-        self.visuals_dropped = dropped;
+        self.visual_notes = notes;
         self
     }
 
-    /// The model with what reading it took (a namespace declared, materials ignored).
+    /// The model with what reading it took (a namespace declared, limits ignored).
     pub(crate) fn with_notes(mut self, notes: Vec<UrdfNote>) -> Self {
         self.reading_notes = notes;
         self
     }
 
     /// What reading the file took beyond its text as written: undeclared namespace prefixes
-    /// declared, unreadable `<material>` elements ignored. Each names what and why.
+    /// declared, joint limits that are no range ignored. Each names what, where and why.
     pub fn reading_notes(&self) -> &[UrdfNote] {
         &self.reading_notes
     }
@@ -307,9 +303,11 @@ impl UrdfModel {
         &self.visuals
     }
 
-    /// Why the visuals could not be read (urdf-rs refused them), when they could not.
-    pub fn visuals_dropped(&self) -> Option<&str> {
-        self.visuals_dropped.as_deref()
+    /// The `<visual>` elements that could not be read (a mesh without a file, a box of two
+    /// numbers), each naming its link, line and fault: they cost the pictures and the mesh
+    /// checks, never the kinematics.
+    pub fn visual_notes(&self) -> &[UrdfNote] {
+        &self.visual_notes
     }
 
     /// Every link's pose at the home position (all joints at 0) in the frame of `base`,

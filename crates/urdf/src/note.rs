@@ -8,12 +8,17 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum UrdfNote {
-    /// The `<material>` elements could not be read and were left out.
-    MaterialsIgnored {
-        /// The first `<color rgba>` that is not four numbers: its line and value.
-        bad_colour: Option<(usize, String)>,
-        /// urdf-rs's message.
-        why: String,
+    /// A `<limit>` whose `lower` and `upper` are no range (inverted, equal, not numbers): the
+    /// joint is taken as unlimited.
+    LimitsIgnored {
+        /// The joint.
+        joint: String,
+        /// The joint's line.
+        line: usize,
+        /// `lower` as written (`0` when missing, URDF's default).
+        lower: String,
+        /// `upper` as written.
+        upper: String,
     },
     /// A namespace prefix used without a declaration was declared to read the file.
     UndeclaredPrefix {
@@ -40,11 +45,13 @@ pub enum UrdfNote {
         /// The note.
         note: Box<UrdfNote>,
     },
-    /// No visual could be shown.
-    VisualsNotShown {
-        /// The URDF.
-        file: String,
-        /// Why (urdf-rs could not read the geometry).
+    /// A `<visual>` that could not be read was left out.
+    VisualUnreadable {
+        /// The link.
+        link: String,
+        /// The line of the element at fault.
+        line: usize,
+        /// The element and its fault.
         why: String,
     },
     /// A visual mesh that could not be read.
@@ -68,18 +75,15 @@ pub enum UrdfNote {
 impl fmt::Display for UrdfNote {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            UrdfNote::MaterialsIgnored { bad_colour, why } => {
-                if let Some((line, rgba)) = bad_colour {
-                    write!(
-                        f,
-                        "line {line}: <color rgba=\"{rgba}\"> is not four numbers; "
-                    )?;
-                }
-                write!(
-                    f,
-                    "its <material> elements are ignored: urdf-rs cannot read them ({why})"
-                )
-            }
+            UrdfNote::LimitsIgnored {
+                joint,
+                line,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "line {line}: joint {joint:?}: <limit lower=\"{lower}\" upper=\"{upper}\"> is no range (lower must be below upper, both finite); the joint is taken as unlimited"
+            ),
             UrdfNote::UndeclaredPrefix { prefix, line } => write!(
                 f,
                 "line {line}: the XML namespace prefix \"{prefix}:\" is used without being declared; it was declared to read the file (URDF gives it no meaning)"
@@ -94,8 +98,8 @@ impl fmt::Display for UrdfNote {
                 "joint {joint:?} mimics {leader:?} (q = {multiplier} * q({leader}) + {offset}): its DH row is an independent joint variable; drive it with that q"
             ),
             UrdfNote::InFile { file, note } => write!(f, "{file}: {note}"),
-            UrdfNote::VisualsNotShown { file, why } => {
-                write!(f, "{file}: visuals not shown: {why}")
+            UrdfNote::VisualUnreadable { link, line, why } => {
+                write!(f, "line {line}: link {link:?}: a visual left out: {why}")
             }
             UrdfNote::MeshSkipped {
                 link,

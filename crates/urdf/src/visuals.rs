@@ -55,16 +55,10 @@ pub fn visual_parts_of(
     let mut poses = model.home_poses(base);
     poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
-    for n in model.reading_notes() {
+    for n in model.reading_notes().iter().chain(model.visual_notes()) {
         out.notes.push(UrdfNote::InFile {
             file: urdf.display().to_string(),
             note: Box::new(n.clone()),
-        });
-    }
-    if let Some(why) = model.visuals_dropped() {
-        out.notes.push(UrdfNote::VisualsNotShown {
-            file: urdf.display().to_string(),
-            why: why.to_string(),
         });
     }
     // a mesh file is often used by several links: read each once
