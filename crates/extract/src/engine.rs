@@ -32,9 +32,10 @@ impl Extraction {
         samples: usize,
     ) -> Result<Self, ExtractError> {
         let table = &self.table;
+        let kinematics = table.kinematics();
         let check = crate::verify::compare_fk(
             &crate::verify::ranges(table),
-            &|q| table.fk(q),
+            &|q| kinematics.fk(q),
             source_fk,
             samples,
             self.scale,

@@ -56,6 +56,6 @@ pub use error::ExtractError;
 pub use extraction::Extraction;
 pub use pose::Pose;
 pub use screw::poe_fk;
-pub use table::{DhRow, DhTable, RowRelation};
+pub use table::{DhKinematics, DhRow, DhTable, RowRelation};
 pub use verify::{JointRange, SourceCheck, Verification, compare_fk};
 pub use warning::{Warning, WarningKind};

@@ -87,17 +87,48 @@ impl DhRow {
     /// assert!((t.translation.vector - nalgebra::Vector3::new(0.0, 0.5, 0.1)).norm() < 1e-15);
     /// ```
     pub fn transform(&self, convention: Convention, q: f64) -> Pose {
+        RowFk::new(self, convention).transform(q)
+    }
+}
+
+/// A row with what does not change with `q` worked out once (the twist's sines and
+/// cosines): the same arithmetic as [`DhRow::transform`], so the same bits.
+#[derive(Debug, Clone, Copy)]
+struct RowFk {
+    convention: Convention,
+    kind: JointKind,
+    theta: f64,
+    d: f64,
+    a: f64,
+    sign: f64,
+    twist: Rotation3<f64>,
+}
+
+impl RowFk {
+    fn new(row: &DhRow, convention: Convention) -> Self {
+        let rx = rot_x(row.alpha);
+        Self {
+            convention,
+            kind: row.kind,
+            theta: row.theta,
+            d: row.d,
+            a: row.a,
+            sign: row.sign,
+            twist: match row.beta {
+                Some(beta) => rx * rot_y(beta),
+                None => rx,
+            },
+        }
+    }
+
+    fn transform(&self, q: f64) -> Pose {
         let (theta, d) = match self.kind {
             JointKind::Revolute => (self.theta + self.sign * q, self.d),
             JointKind::Prismatic => (self.theta, self.d + self.sign * q),
         };
         let rz = rot_z(theta);
-        let rx = rot_x(self.alpha);
-        let twist = match self.beta {
-            Some(beta) => rx * rot_y(beta),
-            None => rx,
-        };
-        match convention {
+        let twist = self.twist;
+        match self.convention {
             Convention::Standard => {
                 let rzt = rz * Vector3::new(self.a, 0.0, 0.0) + Vector3::new(0.0, 0.0, d);
                 Pose::from_parts(Translation3::from(rzt), rz * twist)
@@ -107,6 +138,68 @@ impl DhRow {
                 Pose::from_parts(Translation3::from(t), twist * rz)
             }
         }
+    }
+}
+
+/// A table's forward kinematics with each row's fixed part (the twist) worked out once:
+/// what the verification's hundreds of poses call, at one sine and cosine a row instead of
+/// two. Its poses are those of [`DhTable::fk`] to rounding.
+///
+/// ```
+/// use dhx_extract::{DhTable, JointKind::Revolute};
+/// let t = DhTable::standard(&[(Revolute, 0.1, 0.2, 0.5, 1.0), (Revolute, 0.0, 0.0, 0.3, -0.4)]);
+/// let (a, b) = (t.kinematics().fk(&[0.3, -1.2]), t.fk(&[0.3, -1.2]));
+/// assert!((a.translation.vector - b.translation.vector).norm() < 1e-15);
+/// assert!((a.rotation.matrix() - b.rotation.matrix()).norm() < 1e-15);
+/// ```
+#[derive(Debug, Clone)]
+pub struct DhKinematics {
+    base: Pose,
+    tool: Pose,
+    rows: Vec<RowFk>,
+}
+
+impl DhKinematics {
+    /// The tip pose at joint positions `q` (one per row).
+    ///
+    /// Each row is composed into the pose so far column by column, without forming its
+    /// matrix: `R·Rz(θ)` is two columns mixed by cos θ and sin θ, so a row costs one sine and
+    /// cosine and one 3×3 product.
+    ///
+    /// # Panics
+    /// If `q.len()` differs from the number of rows (a programming error).
+    pub fn fk(&self, q: &[f64]) -> Pose {
+        assert_eq!(q.len(), self.rows.len(), "one joint position per DH row");
+        let mut r = *self.base.rotation.matrix();
+        let mut p = self.base.translation.vector;
+        for (row, &qi) in self.rows.iter().zip(q) {
+            let (theta, d) = match row.kind {
+                JointKind::Revolute => (row.theta + row.sign * qi, row.d),
+                JointKind::Prismatic => (row.theta, row.d + row.sign * qi),
+            };
+            let (s, c) = theta.sin_cos();
+            let twist = row.twist.matrix();
+            match row.convention {
+                Convention::Standard => {
+                    // Rz(θ) Tz(d) Tx(a) Rx(α)[Ry(β)]
+                    let x = r.column(0) * c + r.column(1) * s;
+                    let y = r.column(1) * c - r.column(0) * s;
+                    p += x * row.a + r.column(2) * d;
+                    let rz = Matrix3::from_columns(&[x, y, r.column(2).into_owned()]);
+                    r = rz * twist;
+                }
+                Convention::Modified => {
+                    // Rx(α)[Ry(β)] Tx(a) Rz(θ) Tz(d)
+                    p += r.column(0) * row.a;
+                    let rt = r * twist;
+                    p += rt.column(2) * d;
+                    let x = rt.column(0) * c + rt.column(1) * s;
+                    let y = rt.column(1) * c - rt.column(0) * s;
+                    r = Matrix3::from_columns(&[x, y, rt.column(2).into_owned()]);
+                }
+            }
+        }
+        Pose::from_parts(p.into(), Rotation3::from_matrix_unchecked(r)) * self.tool
     }
 }
 
@@ -179,6 +272,19 @@ impl DhTable {
         t * self.tool
     }
 
+    /// The forward kinematics prepared for many poses (see [`DhKinematics`]).
+    pub fn kinematics(&self) -> DhKinematics {
+        DhKinematics {
+            base: self.base,
+            tool: self.tool,
+            rows: self
+                .rows
+                .iter()
+                .map(|r| RowFk::new(r, self.convention))
+                .collect(),
+        }
+    }
+
     /// The world pose, at `q`, of the DH frame whose Z is joint i's axis, for each joint:
     /// standard frames 1..n, modified frames 1..n.
     pub fn joint_frames(&self, q: &[f64]) -> Vec<Pose> {
@@ -227,6 +333,47 @@ impl DhTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        /// The prepared FK (rows composed column by column) against the product of each
+        /// row's own transform, in both conventions, with prismatic rows, signs −1 and
+        /// Hayati β, under a random base and tool.
+        #[test]
+        fn prepared_fk_equals_the_product_of_row_transforms(
+            v in proptest::collection::vec(-3.0f64..3.0, 80),
+            n in 1usize..8,
+            modified: bool,
+        ) {
+            let mut it = v.iter().cycle().copied();
+            let mut x = || it.next().unwrap();
+            let convention = if modified { Convention::Modified } else { Convention::Standard };
+            let rows: Vec<DhRow> = (0..n)
+                .map(|i| DhRow {
+                    kind: if x() > 1.0 { JointKind::Prismatic } else { JointKind::Revolute },
+                    beta: (i % 3 == 1).then(&mut x),
+                    sign: if x() > 0.0 { 1.0 } else { -1.0 },
+                    ..DhRow::new("J", JointKind::Revolute, x(), x(), x(), x())
+                })
+                .collect();
+            let pose = |x: &mut dyn FnMut() -> f64| {
+                Pose::from_parts(
+                    Translation3::new(x(), x(), x()),
+                    Rotation3::from_euler_angles(x(), x(), x()),
+                )
+            };
+            let table = DhTable { convention, base: pose(&mut x), tool: pose(&mut x), rows };
+            let q: Vec<f64> = (0..n).map(|_| x()).collect();
+            let mut plain = table.base;
+            for (row, &qi) in table.rows.iter().zip(&q) {
+                plain *= row.transform(convention, qi);
+            }
+            plain *= table.tool;
+            let fast = table.kinematics().fk(&q);
+            let scale = 1.0 + plain.translation.vector.norm();
+            proptest::prop_assert!((fast.translation.vector - plain.translation.vector).norm() < 1e-13 * scale);
+            proptest::prop_assert!((fast.rotation.matrix() - plain.rotation.matrix()).norm() < 1e-13);
+        }
+    }
 
     fn row(theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
         DhRow::new("J", JointKind::Revolute, theta, d, a, alpha)

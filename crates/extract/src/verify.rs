@@ -238,9 +238,10 @@ pub(crate) fn verify(
     let (mut fk_position, mut fk_angle): (f64, f64) = (0.0, 0.0);
     let samples = cfg.samples();
     let joint_ranges = ranges(table);
+    let kinematics = table.kinematics();
     for _ in 0..samples {
         sample_joints(&mut rng, &joint_ranges, scale, &mut q);
-        let dh = table.fk(&q);
+        let dh = kinematics.fk(&q);
         let poe = poe_fk(&joints, &q, &tip_home);
         fk_position = worst(
             fk_position,

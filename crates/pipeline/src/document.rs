@@ -91,11 +91,14 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         Err(e) => return Err(engine(e)),
     };
     let (extraction, failed) = match (loaded.chain(), failed) {
-        (Some(chain), false) => match extraction.check_source(&|q| chain.fk(q), SOURCE_SAMPLES) {
-            Ok(x) => (x, false),
-            Err(ExtractError::VerificationFailed(x)) => (*x, true),
-            Err(e) => return Err(engine(e)),
-        },
+        (Some(chain), false) => {
+            let kinematics = chain.kinematics();
+            match extraction.check_source(&|q| kinematics.fk(q), SOURCE_SAMPLES) {
+                Ok(x) => (x, false),
+                Err(ExtractError::VerificationFailed(x)) => (*x, true),
+                Err(e) => return Err(engine(e)),
+            }
+        }
         (_, failed) => (extraction, failed),
     };
     let mut document = DhDocument::new(&loaded.robot, &loaded.file, &extraction);

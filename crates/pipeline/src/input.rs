@@ -339,10 +339,11 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                     let axes = chain.axes();
                     let ranges: Vec<JointRange> =
                         axes.axes.iter().map(|x| (x.kind, x.limits)).collect();
+                    let (before, after) = (chain.kinematics(), snapped.kinematics());
                     let d = compare_fk(
                         &ranges,
-                        &|q| chain.fk(q),
-                        &|q| snapped.fk(q),
+                        &|q| before.fk(q),
+                        &|q| after.fk(q),
                         SOURCE_SAMPLES,
                         model_size(&axes),
                     );

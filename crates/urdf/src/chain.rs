@@ -5,7 +5,7 @@ use crate::UrdfError;
 use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
 use crate::note::UrdfNote;
 use dhx_extract::{JointAxis, JointKind, Pose, RobotAxes, Tool};
-use nalgebra::Point3;
+use nalgebra::{Matrix3, Point3, Rotation3, Translation3, Vector3};
 use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
 
@@ -463,17 +463,38 @@ impl Chain {
     /// # Panics
     /// If `q` does not have one value per movable joint.
     pub fn fk(&self, q: &[f64]) -> Pose {
-        let mut t = self.base_pose().inverse();
-        let mut qs = q.iter();
-        for j in &self.joints {
-            t *= j.origin();
-            if j.kind.is_movable() {
-                let qi = qs.next().expect("one joint position per movable joint");
-                t *= j.motion(*qi);
-            }
+        self.kinematics().fk(q)
+    }
+
+    /// The chain's forward kinematics prepared for many poses (see [`ChainKinematics`]).
+    pub fn kinematics(&self) -> ChainKinematics {
+        ChainKinematics {
+            start: self.base_pose().inverse(),
+            steps: self
+                .joints
+                .iter()
+                .map(|j| {
+                    let origin = j.origin();
+                    let o = *origin.rotation.matrix();
+                    match j.kind {
+                        UrdfJointKind::Revolute | UrdfJointKind::Continuous => {
+                            let k = j.unit_axis().cross_matrix();
+                            Step::Turn {
+                                at: origin.translation,
+                                o,
+                                ok: o * k,
+                                okk: o * k * k,
+                            }
+                        }
+                        UrdfJointKind::Prismatic => Step::Slide {
+                            origin,
+                            along: origin.rotation * j.unit_axis(),
+                        },
+                        _ => Step::Fixed(origin),
+                    }
+                })
+                .collect(),
         }
-        assert!(qs.next().is_none(), "one joint position per movable joint");
-        t
     }
 
     /// Messages about joints the DH table can only express as independent rows.
@@ -642,5 +663,108 @@ mod tests {
                 .is_some()
         );
         assert_eq!(chain(&[[1.5711, 0.0, 0.0]]).right_angle_rounding(), None);
+    }
+
+    proptest::proptest! {
+        /// The prepared FK (Rodrigues folded into each origin) against composing each
+        /// joint's origin and motion the URDF way, on random chains of every joint kind,
+        /// with the base above the first joint by fixed joints.
+        #[test]
+        fn prepared_fk_equals_the_urdf_composition(
+            seed in proptest::collection::vec(-3.0f64..3.0, 64),
+            kinds in proptest::collection::vec(0usize..4, 1..8),
+        ) {
+            let mut v = seed.iter().cycle().copied();
+            let mut next3 = || [v.next().unwrap(), v.next().unwrap(), v.next().unwrap()];
+            let joint = |name: String, kind, xyz, rpy, axis: [f64; 3]| UrdfJoint {
+                name, kind, parent: "p".into(), child: "c".into(), xyz, rpy,
+                axis: if axis.iter().all(|a| a.abs() < 0.1) { [0.0, 0.0, 1.0] } else { axis },
+                limits: None, mimic: None, line: None,
+            };
+            let kinds_of = [
+                crate::UrdfJointKind::Revolute,
+                crate::UrdfJointKind::Continuous,
+                crate::UrdfJointKind::Prismatic,
+                crate::UrdfJointKind::Fixed,
+            ];
+            let joints: Vec<UrdfJoint> = kinds
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| joint(format!("j{i}"), kinds_of[k], next3(), next3(), next3()))
+                .collect();
+            let up = vec![joint("u".into(), crate::UrdfJointKind::Fixed, next3(), next3(), [1.0, 0.0, 0.0])];
+            let q: Vec<f64> = joints.iter().filter(|j| j.kind.is_movable()).map(|_| next3()[0]).collect();
+            let chain = Chain { up, tip_rule: None, base: "b".into(), tip: "t".into(), joints };
+            let mut plain = chain.base_pose().inverse();
+            let mut qs = q.iter();
+            for j in &chain.joints {
+                plain *= j.origin();
+                if j.kind.is_movable() {
+                    plain *= j.motion(*qs.next().unwrap());
+                }
+            }
+            let fast = chain.kinematics().fk(&q);
+            let scale = 1.0 + plain.translation.vector.norm();
+            proptest::prop_assert!((fast.translation.vector - plain.translation.vector).norm() < 1e-13 * scale);
+            proptest::prop_assert!((fast.rotation.matrix() - plain.rotation.matrix()).norm() < 1e-13);
+        }
+    }
+}
+
+/// One joint of a chain, with what does not change with its position worked out once.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    Fixed(Pose),
+    /// Origin `[O | at]` then a turn about unit axis `k`: by Rodrigues' formula
+    /// `O·R(k, q) = O + sin q · O[k]× + (1 − cos q) · O[k]×²`.
+    Turn {
+        at: Translation3<f64>,
+        o: Matrix3<f64>,
+        ok: Matrix3<f64>,
+        okk: Matrix3<f64>,
+    },
+    /// Origin then a slide along `along` (the unit axis in the parent frame).
+    Slide {
+        origin: Pose,
+        along: Vector3<f64>,
+    },
+}
+
+/// A chain's forward kinematics prepared for many poses: each joint's origin (three sines
+/// and cosines) and axis are worked out once, and a turn costs one sine and cosine and one
+/// matrix product (Rodrigues' formula folded into the origin), where composing
+/// [`UrdfJoint::origin`] and [`UrdfJoint::motion`] costs four and two. The verification's
+/// hundreds of poses call it.
+#[derive(Debug, Clone)]
+pub struct ChainKinematics {
+    start: Pose,
+    steps: Vec<Step>,
+}
+
+impl ChainKinematics {
+    /// The tip link's pose in the base link frame at movable-joint positions `q`.
+    ///
+    /// # Panics
+    /// If `q` does not have one value per movable joint.
+    pub fn fk(&self, q: &[f64]) -> Pose {
+        let mut t = self.start;
+        let mut qs = q.iter();
+        let mut next = || *qs.next().expect("one joint position per movable joint");
+        for step in &self.steps {
+            match step {
+                Step::Fixed(origin) => t *= origin,
+                Step::Turn { at, o, ok, okk } => {
+                    let (s, c) = next().sin_cos();
+                    let m = o + ok * s + okk * (1.0 - c);
+                    t *= Pose::from_parts(*at, Rotation3::from_matrix_unchecked(m));
+                }
+                Step::Slide { origin, along } => {
+                    let v = origin.translation.vector + along * next();
+                    t *= Pose::from_parts(v.into(), origin.rotation);
+                }
+            }
+        }
+        assert!(qs.next().is_none(), "one joint position per movable joint");
+        t
     }
 }

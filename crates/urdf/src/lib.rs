@@ -33,7 +33,7 @@ mod to_urdf;
 mod visuals;
 mod write;
 
-pub use chain::{Chain, TipRule, select_chain, tree_text};
+pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
 pub use error::UrdfError;
 pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 pub use note::UrdfNote;
