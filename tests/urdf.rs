@@ -672,27 +672,17 @@ fn first_mistakes_get_messages_that_say_what_to_do() {
     assert_eq!(r.code, 3);
     assert!(r.stderr.contains("xacro macro file"), "{}", r.stderr);
 
-    for (name, text, what) in [
-        (
-            "arm.xml",
-            "<mujoco model=\"arm\"><worldbody/></mujoco>",
-            "a MuJoCo (MJCF) model",
-        ),
-        (
-            "arm.sdf",
-            "<sdf version=\"1.7\"><model name=\"arm\"/></sdf>",
-            "an SDFormat (Gazebo) model",
-        ),
-    ] {
-        let (_d, p) = temp_file(name, text);
-        let r = run(&["extract", p.to_str().unwrap()]);
-        assert_eq!(r.code, 3, "{name}");
-        assert!(
-            r.stderr.contains(what) && r.stderr.contains("not a URDF"),
-            "{}",
-            r.stderr
-        );
-    }
+    let (_d3, p3) = temp_file(
+        "arm.sdf",
+        "<sdf version=\"1.7\"><model name=\"arm\"/></sdf>",
+    );
+    let r = run(&["extract", p3.to_str().unwrap()]);
+    assert_eq!(r.code, 3);
+    assert!(
+        r.stderr.contains("an SDFormat (Gazebo) model") && r.stderr.contains("not a URDF"),
+        "{}",
+        r.stderr
+    );
 
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(

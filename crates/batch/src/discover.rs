@@ -22,9 +22,10 @@ const SKIP: &[&str] = &[
     "__pycache__",
 ];
 
-/// Whether a file is a robot dhx reads: a URDF, a traces CSV (its first data line names
-/// `joint`), or an axes JSON file (a `dhx` document with `axes`). DH tables and other JSON
-/// files are not robots.
+/// Whether a file is a robot dhx reads: a URDF, a MuJoCo model (an `.xml` whose root is
+/// `<mujoco>` with a `<worldbody>`: the files models include have none), a traces CSV (its
+/// first data line names `joint`), or an axes JSON file (a `dhx` document with `axes`). DH
+/// tables and other JSON or XML files are not robots.
 fn is_robot(path: &Path) -> bool {
     let ext = path
         .extension()
@@ -32,6 +33,8 @@ fn is_robot(path: &Path) -> bool {
         .unwrap_or_default();
     match ext.as_str() {
         "urdf" | "glb" | "gltf" => true,
+        "xml" => std::fs::read_to_string(path)
+            .is_ok_and(|t| dhx_mjcf::is_mjcf(&t) && t.contains("<worldbody")),
         "csv" => std::fs::read_to_string(path).is_ok_and(|t| {
             t.lines()
                 .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))

@@ -15,19 +15,23 @@
 //! ```
 
 mod assembly;
+mod attribute_numbers;
 mod collada;
 mod error;
 mod gltf_buffers;
 mod gltf_read;
+mod line_index;
 mod mesh;
 mod part_file;
 pub mod primitives;
 mod xml_depth;
 
 pub use assembly::{Assembly, JointSpec, Manifest, ManifestJoint, load_folder, load_gltf_assembly};
+pub use attribute_numbers::attribute_numbers;
 pub use error::MeshError;
 pub use gltf_buffers::decode_data_uri;
 pub use gltf_read::{FRAMES_NODE, is_frames_node, load_gltf, parse_gltf};
+pub use line_index::LineIndex;
 pub use mesh::{Mesh, Part, WeldedMesh};
 pub use part_file::load_part;
 pub use xml_depth::{MAX_XML_DEPTH, xml_depth};

@@ -45,6 +45,14 @@ pub enum PipelineError {
         /// What is wrong.
         source: dhx_urdf::UrdfError,
     },
+    /// A bad MuJoCo model (the message names the file at fault: an included one, or this).
+    #[error("{}", mjcf_message(file, source))]
+    Mjcf {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        source: dhx_mjcf::MjcfError,
+    },
     /// An unreadable part file or assembly.
     #[error("{file}: {source}")]
     Mesh {
@@ -103,5 +111,14 @@ impl PipelineError {
     /// Whether the input itself is at fault (rather than the verification).
     pub fn is_input(&self) -> bool {
         !matches!(self, PipelineError::Verification { .. })
+    }
+}
+
+/// An MJCF error's message, starting with the file: the reader names the file (an included
+/// one where it is at fault) in all but the model checks.
+fn mjcf_message(file: &str, source: &dhx_mjcf::MjcfError) -> String {
+    match source {
+        dhx_mjcf::MjcfError::Model(e) => format!("{file}: {e}"),
+        e => e.to_string(),
     }
 }

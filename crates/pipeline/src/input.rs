@@ -60,6 +60,19 @@ pub fn input_kind(path: &Path, text: &str) -> Option<InputKind> {
     }
 }
 
+/// Reads a robot description: a MuJoCo model (root element `<mujoco>`) or a URDF.
+///
+/// # Errors
+/// [`PipelineError::Mjcf`] or [`PipelineError::Urdf`], naming the file.
+pub fn read_description(text: &str, path: &Path) -> Result<dhx_urdf::UrdfModel, PipelineError> {
+    let file = path.display().to_string();
+    if dhx_mjcf::is_mjcf(text) {
+        dhx_mjcf::read_mjcf(text, path).map_err(|source| PipelineError::Mjcf { file, source })
+    } else {
+        dhx_urdf::read_urdf(text, &file).map_err(|source| PipelineError::Urdf { file, source })
+    }
+}
+
 /// Reads a whole file, naming it in the error.
 ///
 /// # Errors
@@ -323,7 +336,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 file: file.clone(),
                 source,
             };
-            let model = dhx_urdf::read_urdf(&text, &file).map_err(urdf_err)?;
+            let model = read_description(&text, path)?;
             let chain = dhx_urdf::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
                 .map_err(urdf_err)?;
             let mut notes: Vec<Note> = model

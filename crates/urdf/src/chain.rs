@@ -521,7 +521,8 @@ impl Chain {
     /// (`1.6`) is no rounded right angle, whatever its digits.
     pub fn right_angle_rounding(&self) -> Option<f64> {
         let mut worst: Option<f64> = None;
-        for j in &self.joints {
+        // pose-written origins (MJCF) have no rounded digits of rpy to measure
+        for j in self.joints.iter().filter(|j| j.exact_origin.is_none()) {
             let mut sum = 0.0;
             for v in j.rpy {
                 let k = (v / FRAC_PI_2).round();
@@ -549,6 +550,8 @@ impl Chain {
         let mut count = 0;
         let mut joints = self.joints.clone();
         for j in &mut joints {
+            // a pose-written origin is snapped through its rpy, which then stand for it
+            j.exact_origin = None;
             for v in &mut j.rpy {
                 let k = (*v / FRAC_PI_2).round();
                 if (*v - k * FRAC_PI_2).abs() <= angle && *v != k * FRAC_PI_2 {
@@ -633,6 +636,7 @@ mod tests {
                     limits: None,
                     mimic: None,
                     line: None,
+                    exact_origin: None,
                 })
                 .collect(),
         };
@@ -679,7 +683,7 @@ mod tests {
             let joint = |name: String, kind, xyz, rpy, axis: [f64; 3]| UrdfJoint {
                 name, kind, parent: "p".into(), child: "c".into(), xyz, rpy,
                 axis: if axis.iter().all(|a| a.abs() < 0.1) { [0.0, 0.0, 1.0] } else { axis },
-                limits: None, mimic: None, line: None,
+                limits: None, mimic: None, line: None, exact_origin: None,
             };
             let kinds_of = [
                 crate::UrdfJointKind::Revolute,

@@ -82,11 +82,21 @@ pub struct UrdfJoint {
     pub mimic: Option<Mimic>,
     /// 1-based line of the element in its file, when known.
     pub line: Option<usize>,
+    /// The origin as a pose, when the description writes it as one (MJCF's quaternions and
+    /// axes): [`UrdfJoint::origin`] is then this, exactly, and `xyz`, `rpy` are derived from
+    /// it for display and URDF output (rpy loses up to 1e-8 rad near pitch ±90°, which
+    /// MJCF's quarter turns about Y are). `None` for a URDF joint, whose numbers are its
+    /// origin.
+    pub exact_origin: Option<Pose>,
 }
 
 impl UrdfJoint {
-    /// The joint frame in the parent link frame: `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`.
+    /// The joint frame in the parent link frame: `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`
+    /// (or [`UrdfJoint::exact_origin`] where the description gives one).
     pub fn origin(&self) -> Pose {
+        if let Some(o) = self.exact_origin {
+            return o;
+        }
         let [r, p, y] = self.rpy;
         let [x, yy, z] = self.xyz;
         Pose::from_parts(
@@ -280,14 +290,14 @@ impl UrdfModel {
     }
 
     /// The model with its links' visuals, and a note for each that could not be read.
-    pub(crate) fn with_visuals(mut self, visuals: Vec<UrdfVisual>, notes: Vec<UrdfNote>) -> Self {
+    pub fn with_visuals(mut self, visuals: Vec<UrdfVisual>, notes: Vec<UrdfNote>) -> Self {
         self.visuals = visuals;
         self.visual_notes = notes;
         self
     }
 
     /// The model with what reading it took (a namespace declared, limits ignored).
-    pub(crate) fn with_notes(mut self, notes: Vec<UrdfNote>) -> Self {
+    pub fn with_notes(mut self, notes: Vec<UrdfNote>) -> Self {
         self.reading_notes = notes;
         self
     }

@@ -85,26 +85,16 @@ fn parse_error(e: &roxmltree::Error, text: &str, file: &str) -> UrdfError {
     UrdfError::Parse { message }
 }
 
-/// The 1-based line of byte offsets in a text, by binary search over its line starts.
-struct Lines {
-    starts: Vec<usize>,
-}
+/// Line numbers of elements.
+struct Lines(dhx_mesh::LineIndex);
 
 impl Lines {
     fn new(text: &str) -> Self {
-        let starts = std::iter::once(0)
-            .chain(
-                text.bytes()
-                    .enumerate()
-                    .filter(|(_, b)| *b == b'\n')
-                    .map(|(i, _)| i + 1),
-            )
-            .collect();
-        Self { starts }
+        Self(dhx_mesh::LineIndex::new(text))
     }
 
     fn of(&self, node: &Node) -> usize {
-        self.starts.partition_point(|&s| s <= node.range().start)
+        self.0.line_of(node.range().start)
     }
 }
 
@@ -195,28 +185,12 @@ impl<'input> Reader<'_, 'input> {
 
 /// Exactly `N` finite numbers separated by white space.
 fn numbers<const N: usize>(value: &str) -> Result<[f64; N], String> {
-    let mut out = [0.0; N];
-    let mut count = 0;
-    for word in value.split_ascii_whitespace() {
-        let v: f64 = word
-            .parse()
-            .map_err(|_| format!("is {value:?}: {word:?} is not a number"))?;
-        if !v.is_finite() {
-            return Err(format!("is {value:?}: {word:?} is not finite"));
-        }
-        if count < N {
-            out[count] = v;
-        }
-        count += 1;
-    }
-    if count != N {
-        let what = if N == 1 { "one number" } else { "numbers" };
-        return Err(format!(
-            "is {value:?}: {count} {what} where URDF has {N}",
-            what = if count == 1 { "number" } else { what }
-        ));
-    }
-    Ok(out)
+    let all = dhx_mesh::attribute_numbers(value)?;
+    <[f64; N]>::try_from(all.as_slice()).map_err(|_| {
+        let count = all.len();
+        let what = if count == 1 { "number" } else { "numbers" };
+        format!("is {value:?}: {count} {what} where URDF has {N}")
+    })
 }
 
 fn read_document(
@@ -370,6 +344,7 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         limits,
         mimic,
         line: Some(line),
+        exact_origin: None,
     })
 }
 

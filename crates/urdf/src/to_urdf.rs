@@ -80,6 +80,7 @@ pub fn dh_to_urdf(
             limits: row.limits,
             mimic: None,
             line: None,
+            exact_origin: None,
         });
         carry = post;
         parent = child;
@@ -97,6 +98,7 @@ pub fn dh_to_urdf(
         limits: None,
         mimic: None,
         line: None,
+        exact_origin: None,
     });
     let model = UrdfModel::new(robot.to_string(), links, joints, &HashMap::new())?;
     write_urdf(&model)

@@ -1,0 +1,203 @@
+//! A body tree → the robot-description model dhx extracts from ([`UrdfModel`]): a link per
+//! body, a joint per MJCF joint, posed so that the model's kinematics are MuJoCo's.
+//!
+//! MuJoCo moves a body by each of its joints in turn, about (along) the joint's axis through
+//! its anchor `pos`, both in the body's frame, by `q − ref`. As URDF joints: a joint's origin
+//! is the body's pose (for the first joint) times `Trans(pos)` times the turn by `−ref`; its
+//! child frame sits at the anchor, so `Trans(−pos)` begins what follows (the next joint's
+//! origin, or a fixed joint to the body's own frame). A body whose last joint is anchored at
+//! its origin (most are) is that joint's child directly; a joint with an anchor elsewhere, or
+//! a body with several joints, has frames of its own named `BODY#JOINT`; a body without
+//! joints hangs on a fixed joint named `BODY#fixed`.
+
+use crate::read::{Body, Geom, JointType, Tree};
+use dhx_extract::Pose;
+use dhx_urdf::{UrdfJoint, UrdfJointKind, UrdfModel, UrdfNote, UrdfVisual};
+use nalgebra::{Rotation3, Translation3, Unit};
+use std::collections::HashMap;
+
+/// Everything the model is made of, gathered from the tree.
+#[derive(Default)]
+struct Parts {
+    links: Vec<String>,
+    link_lines: HashMap<String, usize>,
+    joints: Vec<UrdfJoint>,
+    visuals: Vec<UrdfVisual>,
+    notes: Vec<UrdfNote>,
+}
+
+/// The model of `tree`.
+pub(crate) fn to_model(tree: Tree) -> Result<UrdfModel, dhx_urdf::UrdfError> {
+    let mut parts = Parts::default();
+    parts.links.push(tree.world.name.clone());
+    parts
+        .link_lines
+        .insert(tree.world.name.clone(), tree.world.line);
+    visuals(&tree.world, &mut parts);
+    for child in &tree.world.children {
+        add_body(child, &tree.world.name, &mut parts);
+    }
+    Ok(
+        UrdfModel::new(tree.name, parts.links, parts.joints, &parts.link_lines)?
+            .with_visuals(parts.visuals, parts.notes),
+    )
+}
+
+/// Roll, pitch and yaw of `r` (`R = Rz(yaw) Ry(pitch) Rx(roll)`), by arctangents, which
+/// stay exact at pitch ±90° where an arcsine loses half the digits; yaw is 0 there.
+fn rpy(r: &Rotation3<f64>) -> [f64; 3] {
+    let m = r.matrix();
+    let cos_pitch = m[(0, 0)].hypot(m[(1, 0)]);
+    let pitch = (-m[(2, 0)]).atan2(cos_pitch);
+    if cos_pitch > 1e-12 {
+        [
+            m[(2, 1)].atan2(m[(2, 2)]),
+            pitch,
+            m[(1, 0)].atan2(m[(0, 0)]),
+        ]
+    } else {
+        [(-m[(1, 2)]).atan2(m[(1, 1)]), pitch, 0.0]
+    }
+}
+
+/// A joint at `origin`, exactly, with its numbers in URDF's form (`xyz`, roll, pitch, yaw).
+fn urdf_joint(
+    name: String,
+    kind: UrdfJointKind,
+    parent: &str,
+    child: &str,
+    origin: &Pose,
+) -> UrdfJoint {
+    let t = origin.translation.vector;
+    UrdfJoint {
+        name,
+        kind,
+        parent: parent.to_string(),
+        child: child.to_string(),
+        xyz: [t.x, t.y, t.z],
+        rpy: rpy(&origin.rotation),
+        axis: [1.0, 0.0, 0.0],
+        limits: None,
+        mimic: None,
+        line: None,
+        exact_origin: Some(*origin),
+    }
+}
+
+fn add_body(body: &Body, parent: &str, parts: &mut Parts) {
+    // from the frame the last joint left (the parent body's own, to begin with) to this
+    // body's frame
+    let mut pending = body.pose;
+    let mut at = parent.to_string();
+    for (k, j) in body.joints.iter().enumerate() {
+        let last = k + 1 == body.joints.len();
+        let anchored_at_origin = j.pos.norm() == 0.0;
+        let child = if last && anchored_at_origin {
+            body.name.clone()
+        } else {
+            format!("{}#{}", body.name, j.name)
+        };
+        let anchor = Pose::from_parts(Translation3::from(j.pos), Rotation3::identity());
+        let (kind, written_at) = match j.kind {
+            JointType::Hinge if j.range.is_some() => (UrdfJointKind::Revolute, Some(j.reference)),
+            JointType::Hinge => (UrdfJointKind::Continuous, Some(j.reference)),
+            JointType::Slide => (UrdfJointKind::Prismatic, None),
+            JointType::Ball => (UrdfJointKind::Spherical, None),
+            JointType::Free => (UrdfJointKind::Floating, None),
+        };
+        // the model is written at q = ref: its pose at q = 0 is the turn (slide) by −ref
+        let unwind = match (j.kind, written_at) {
+            (JointType::Hinge, Some(r)) if r != 0.0 => Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_axis_angle(&Unit::new_normalize(j.axis), -r),
+            ),
+            (JointType::Slide, _) if j.reference != 0.0 => {
+                let v = j.axis.normalize() * -j.reference;
+                Pose::translation(v.x, v.y, v.z)
+            }
+            _ => Pose::identity(),
+        };
+        let origin = pending * anchor * unwind;
+        let mut joint = urdf_joint(j.name.clone(), kind, &at, &child, &origin);
+        joint.axis = [j.axis.x, j.axis.y, j.axis.z];
+        joint.limits = match j.kind {
+            JointType::Hinge | JointType::Slide => j.range,
+            _ => None,
+        };
+        joint.line = Some(j.line);
+        parts.joints.push(joint);
+        if child != body.name {
+            parts.links.push(child.clone());
+            parts.link_lines.insert(child.clone(), j.line);
+        }
+        pending = anchor.inverse();
+        at = child;
+    }
+    if at != body.name {
+        let fixed = urdf_joint(
+            format!("{}#fixed", body.name),
+            UrdfJointKind::Fixed,
+            &at,
+            &body.name,
+            &pending,
+        );
+        parts.joints.push(UrdfJoint {
+            line: Some(body.line),
+            ..fixed
+        });
+    }
+    parts.links.push(body.name.clone());
+    parts.link_lines.insert(body.name.clone(), body.line);
+    visuals(body, parts);
+    for child in &body.children {
+        add_body(child, &body.name, parts);
+    }
+}
+
+fn visuals(body: &Body, parts: &mut Parts) {
+    for Geom { line, pose, shape } in &body.geoms {
+        let geometry = match shape {
+            Ok(g) => g.clone(),
+            Err(why) => {
+                parts.notes.push(UrdfNote::VisualUnreadable {
+                    link: body.name.clone(),
+                    line: *line,
+                    why: why.clone(),
+                });
+                continue;
+            }
+        };
+        parts.visuals.push(UrdfVisual {
+            link: body.name.clone(),
+            name: None,
+            origin: *pose,
+            geometry,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rpy;
+    use nalgebra::Rotation3;
+
+    proptest::proptest! {
+        /// rpy gives back the rotation to rounding, at and near pitch ±90° too.
+        #[test]
+        fn rpy_gives_back_the_rotation(
+            r in -3.2f64..3.2,
+            p in -1.6f64..1.6,
+            y in -3.2f64..3.2,
+            lock in proptest::option::of(-1e-9f64..1e-9),
+        ) {
+            let p = match lock {
+                Some(off) => std::f64::consts::FRAC_PI_2.copysign(p) + off,
+                None => p,
+            };
+            let want = Rotation3::from_euler_angles(r, p, y);
+            let [a, b, c] = rpy(&want);
+            let got = Rotation3::from_euler_angles(a, b, c);
+            proptest::prop_assert!((got.matrix() - want.matrix()).norm() < 1e-14);
+        }
+    }
+}

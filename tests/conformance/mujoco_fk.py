@@ -1,0 +1,151 @@
+"""Conformance of dhx on MuJoCo models nobody here wrote, checked by MuJoCo itself.
+
+For every chain below, in the MJCF models the PyPI packages `robosuite` (its robot arms) and
+`dm-control` (its control suite) ship, run `dhx extract MODEL --format json` in both
+conventions and compare the DH table's forward kinematics with MuJoCo's (`mj_kinematics`,
+the tip body's `xpos` and `xmat`) at seeded random joint positions within the joints'
+ranges. Everything must agree within 1e-9 m and 1e-9 rad.
+
+    pip install mujoco numpy
+    pip install --no-deps -r tests/conformance/mjcf-models.txt
+    python tests/conformance/mujoco_fk.py path/to/dhx
+"""
+
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import sysconfig
+
+import mujoco
+import numpy as np
+
+from dh_fk import dh_fk, errors
+
+TOL = 1e-9
+SAMPLES = 50
+
+ROBOSUITE = "robosuite/models/assets/robots"
+SUITE = "dm_control/suite"
+
+# (model under site-packages, tip body or None); the base is always the world
+CHAINS = [
+    (f"{ROBOSUITE}/panda/robot.xml", None),
+    (f"{ROBOSUITE}/iiwa/robot.xml", None),
+    (f"{ROBOSUITE}/ur5e/robot.xml", None),
+    (f"{ROBOSUITE}/sawyer/robot.xml", None),
+    (f"{ROBOSUITE}/jaco/robot.xml", None),
+    (f"{ROBOSUITE}/kinova3/robot.xml", None),
+    (f"{ROBOSUITE}/xarm7/robot.xml", None),
+    (f"{ROBOSUITE}/baxter/robot.xml", "right_hand"),
+    (f"{ROBOSUITE}/baxter/robot.xml", "left_hand"),
+    (f"{SUITE}/manipulator.xml", None),
+    (f"{SUITE}/reacher.xml", None),
+    (f"{SUITE}/acrobot.xml", None),
+    (f"{SUITE}/pendulum.xml", None),
+    (f"{SUITE}/cartpole.xml", None),
+    (f"{SUITE}/finger.xml", None),
+    (f"{SUITE}/point_mass.xml", None),
+    (f"{SUITE}/hopper.xml", None),
+    (f"{SUITE}/swimmer.xml", None),
+    (f"{SUITE}/cheetah.xml", "ffoot"),
+    (f"{SUITE}/walker.xml", "left_foot"),
+]
+
+# With no --tip, the tip dhx chooses for each arm (pinned)
+DEFAULT_TIPS = {
+    f"{ROBOSUITE}/panda/robot.xml": "right_hand",
+    f"{ROBOSUITE}/iiwa/robot.xml": "right_hand",
+    f"{ROBOSUITE}/ur5e/robot.xml": "right_hand",
+    f"{ROBOSUITE}/xarm7/robot.xml": "right_hand",
+}
+
+
+def site_packages():
+    for base in {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}:
+        if (pathlib.Path(base) / ROBOSUITE).is_dir():
+            return pathlib.Path(base)
+    sys.exit("robosuite's models are not installed (pip install --no-deps -r tests/conformance/mjcf-models.txt)")
+
+
+def run_dhx(dhx, path, tip, convention):
+    cmd = [dhx, "extract", str(path), "--format", "json", "--convention", convention]
+    if tip:
+        cmd += ["--tip", tip]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"dhx exited {r.returncode}: {r.stderr.strip()}")
+    return json.loads(r.stdout)
+
+
+def mujoco_fk(model, data, names, tip, q):
+    data.qpos[:] = model.qpos0
+    for name, qi in zip(names, q):
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if j < 0:
+            raise ValueError(f"MuJoCo has no joint {name!r}")
+        data.qpos[model.jnt_qposadr[j]] = qi
+    mujoco.mj_kinematics(model, data)
+    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, tip)
+    if b < 0:
+        raise ValueError(f"MuJoCo has no body {tip!r}")
+    t = np.eye(4)
+    t[:3, :3] = data.xmat[b].reshape(3, 3)
+    t[:3, 3] = data.xpos[b]
+    return t
+
+
+def samples(doc, rng):
+    out = [np.zeros(len(doc["joints"]))]
+    for _ in range(SAMPLES):
+        q = []
+        for j in doc["joints"]:
+            span = math.pi if j["type"] == "revolute" else 0.5
+            lo, hi = j.get("limits", [-span, span])
+            q.append(rng.uniform(lo, hi))
+        out.append(np.array(q))
+    return out
+
+
+def check(dhx, root, rel, tip, convention):
+    path = root / rel
+    doc = run_dhx(dhx, path, tip, convention)
+    chain = doc["chain"]
+    if chain["base"] != "world":
+        raise RuntimeError(f"the chain starts at {chain['base']!r}, not the world")
+    want = tip or DEFAULT_TIPS.get(rel)
+    if want and chain["tip"] != want:
+        raise RuntimeError(f"dhx chose tip {chain['tip']!r}, expected {want!r}")
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    names = [j["name"] for j in doc["joints"]]
+    rng = np.random.default_rng(20261216)
+    worst_p = worst_r = 0.0
+    for q in samples(doc, rng):
+        dp, dr = errors(dh_fk(doc, q), mujoco_fk(model, data, names, chain["tip"], q))
+        worst_p, worst_r = max(worst_p, dp), max(worst_r, dr)
+    ok = worst_p < TOL and worst_r < TOL
+    return ok, f"{len(names)} joints to {chain['tip']}: {worst_p:.1e} m {worst_r:.1e} rad"
+
+
+def main():
+    dhx = sys.argv[1]
+    root = site_packages()
+    passed = failed = 0
+    for rel, tip in CHAINS:
+        for convention in ("standard", "modified"):
+            label = f"{rel} [{convention}{', tip ' + tip if tip else ''}]"
+            try:
+                ok, text = check(dhx, root, rel, tip, convention)
+            except Exception as e:  # noqa: BLE001 - every failure is reported, then counted
+                ok, text = False, f"{type(e).__name__}: {e}"
+            print(f"{'ok  ' if ok else 'FAIL'} {label}: {text}")
+            passed += ok
+            failed += not ok
+    print(f"MuJoCo conformance (mujoco {mujoco.__version__}): {passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
