@@ -316,7 +316,10 @@ fn bad_mjcf_models_are_named_errors() {
     check_bad(
         &[(
             "m.xml",
-            &model(&ARM.replace("axis=\"0 0 1\"", "axis=\"0 0 1\" range=\"1 -1\"")),
+            &model(&ARM.replace(
+                "axis=\"0 0 1\"",
+                "axis=\"0 0 1\" limited=\"true\" range=\"1 -1\"",
+            )),
         )],
         &[],
         &["<joint name=\"j1\">", "no range"],
@@ -326,6 +329,58 @@ fn bad_mjcf_models_are_named_errors() {
         &[],
         &["m.xml: line 1: <mujoco>", "has no <body>"],
     );
+    check_bad(
+        &[("m.xml", &model(&ARM.replace("<joint", "<Joint")))],
+        &[],
+        &[
+            "line 3: <Joint name=\"j1\">",
+            "not an element MJCF's <body> holds",
+        ],
+    );
+    check_bad(
+        &[(
+            "m.xml",
+            &model(&ARM.replace("axis=\"0 0 1\"", "limited=\"true\"")),
+        )],
+        &[],
+        &["<joint name=\"j1\">", "limited=\"true\" with no `range`"],
+    );
+    check_bad(
+        &[(
+            "m.xml",
+            &format!("<mujoco>\n<default class=\"arm\"/>\n<worldbody>{ARM}</worldbody></mujoco>"),
+        )],
+        &[],
+        &["line 2: <default>", "the top default class is \"main\""],
+    );
+    check_bad(
+        &[(
+            "m.xml",
+            &format!("<mujoco>\n<worldbody childclass=\"main\">{ARM}</worldbody></mujoco>"),
+        )],
+        &[],
+        &["line 2: <worldbody>", "takes none"],
+    );
+    // a file included twice is refused (as MuJoCo does), which bounds include fan-out
+    check_bad(
+        &[
+            (
+                "m.xml",
+                &format!(
+                    "<mujoco>\n<include file=\"a.xml\"/>\n<include file=\"a.xml\"/>\n<worldbody>{ARM}</worldbody></mujoco>"
+                ),
+            ),
+            ("a.xml", "<mujoco/>"),
+        ],
+        &[],
+        &[
+            "m.xml: line 3: <include file=\"a.xml\">",
+            "included a second time",
+        ],
+    );
+    // frames count toward the nesting bound (the walk recurses per level)
+    let deep = format!("{}{ARM}{}", "<frame>".repeat(300), "</frame>".repeat(300));
+    check_bad(&[("m.xml", &model(&deep))], &[], &["256", "deep"]);
     // includes: outside the folder, a cycle, a missing file, an absolute path
     let include = |target: &str| {
         format!(
@@ -377,6 +432,35 @@ fn bad_mjcf_models_are_named_errors() {
         &["--tip", "tip"],
         &["joint \"j1\"", "spherical"],
     );
+}
+
+/// What MuJoCo reads and dhx must read the same way: an empty range under autolimits is no
+/// limit, a typo'd attribute is named (not silently defaulted), the names dhx makes for
+/// anchored joints keep clear of bodies already named so.
+#[test]
+fn mjcf_quirks_read_as_mujoco_reads_them() {
+    let text = model(
+        r#"<body name="a" pos="0 0 1"><joint name="j" pos="0.1 0 0" axis="1 0 0" range="0 0" axsi="0 1 0"/>
+<body name="a#j" pos="1 0 0"><joint name="j2"/><body name="tip" pos="0.3 0.2 0.1"/></body></body>"#,
+    );
+    let (_d, path) = temp_file("m.xml", &text);
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = read_dh(&r.stdout).unwrap();
+    assert_eq!(doc.joints.len(), 2);
+    assert_eq!(
+        doc.joints[0].limits, None,
+        "autolimits: an empty range is no limit"
+    );
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("line 3: <joint> has attribute `axsi`")),
+        "{:?}",
+        doc.warnings
+    );
+    let r = run(&["chains", path.to_str().unwrap()]);
+    assert!(r.stdout.contains("a#j#2"), "{}", r.stdout);
 }
 
 #[test]

@@ -29,6 +29,12 @@ impl LineIndex {
         Self { starts }
     }
 
+    /// The 1-based line and column (in bytes) of byte offset `at`.
+    pub fn position(&self, at: usize) -> (usize, usize) {
+        let line = self.line_of(at);
+        (line, at - self.starts[line - 1] + 1)
+    }
+
     /// The 1-based line of byte offset `at`.
     pub fn line_of(&self, at: usize) -> usize {
         self.starts.partition_point(|&s| s <= at)

@@ -54,6 +54,7 @@ pub fn read_mjcf(text: &str, path: &Path) -> Result<dhx_urdf::UrdfModel, MjcfErr
 /// ```
 /// assert!(dhx_mjcf::is_mjcf("<?xml version='1.0'?>\n<!-- x --><mujoco model='a'/>"));
 /// assert!(!dhx_mjcf::is_mjcf("<robot name='mujoco'/>"));
+/// assert!(dhx_mjcf::is_mjcf("<!DOCTYPE mujoco [<!ELEMENT mujoco ANY>]>\n<mujoco/>"));
 /// ```
 pub fn is_mjcf(text: &str) -> bool {
     let mut rest = text.trim_start_matches('\u{feff}');
@@ -64,7 +65,12 @@ pub fn is_mjcf(text: &str) -> bool {
         } else if let Some(r) = rest.strip_prefix("<!--") {
             rest = r.split_once("-->").map_or("", |(_, r)| r);
         } else if let Some(r) = rest.strip_prefix("<!") {
-            rest = r.split_once('>').map_or("", |(_, r)| r);
+            // a DOCTYPE with an internal subset ends at `]>`, not at the first `>`
+            let subset = r.find('[').filter(|&b| r.find('>').is_none_or(|g| b < g));
+            rest = match subset {
+                Some(b) => r[b..].split_once("]>").map_or("", |(_, r)| r),
+                None => r.split_once('>').map_or("", |(_, r)| r),
+            };
         } else {
             return rest.strip_prefix("<mujoco").is_some_and(|r| {
                 r.starts_with(|c: char| c.is_whitespace() || c == '>' || c == '/')

@@ -49,10 +49,12 @@ pub(crate) enum Written<'a> {
 pub(crate) fn rotation(written: Written, compiler: &Compiler) -> Result<Rotation3<f64>, String> {
     match written {
         Written::Quat(q) => {
-            let q = Quaternion::new(q[0], q[1], q[2], q[3]);
-            if q.norm() < 1e-12 {
+            // scaled first: four numbers near 1e300 have a length that overflows
+            let big = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if big == 0.0 {
                 return Err("`quat` has zero length".into());
             }
+            let q = Quaternion::new(q[0] / big, q[1] / big, q[2] / big, q[3] / big);
             Ok(UnitQuaternion::from_quaternion(q).to_rotation_matrix())
         }
         Written::AxisAngle(v) => {
@@ -93,10 +95,12 @@ pub(crate) fn rotation(written: Written, compiler: &Compiler) -> Result<Rotation
             let z = Vector3::new(v[0], v[1], v[2])
                 .try_normalize(1e-12)
                 .ok_or("`zaxis` has zero length")?;
-            // the smallest rotation taking Z onto z; a half turn about X for −Z
+            // the smallest rotation taking Z onto z; a half turn about X for −Z. Within 1e-7
+            // of ±Z counts as ±Z, as in MuJoCo's compiler: a float32 sin(π) (-8.7e-8) written
+            // for −Z must turn about X as it does there
             let cross = Vector3::z().cross(&z);
             let s = cross.norm();
-            if s < 1e-14 {
+            if s < 1e-7 {
                 return Ok(if z.z > 0.0 {
                     Rotation3::identity()
                 } else {
@@ -182,5 +186,11 @@ mod tests {
         assert!(rotation(Written::ZAxis(&[0.0; 3]), &c).is_err());
         let flip = rotation(Written::ZAxis(&[0.0, 0.0, -2.0]), &c).unwrap();
         assert!((flip * Vector3::z() + Vector3::z()).norm() < 1e-15);
+        // float32's sin(π) off −Z is −Z, turned about X as MuJoCo does
+        let near = rotation(Written::ZAxis(&[-8.742278e-8, 0.0, -1.0]), &c).unwrap();
+        assert!((near * Vector3::y() + Vector3::y()).norm() < 1e-15);
+        // a quaternion of huge numbers is still a rotation
+        let big = rotation(Written::Quat(&[1e300, 1e300, 0.0, 0.0]), &c).unwrap();
+        assert!((big * Vector3::y() - Vector3::z()).norm() < 1e-15);
     }
 }

@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 /// Includes nested deeper than this are refused (MuJoCo models nest two or three).
 const MAX_INCLUDE_DEPTH: usize = 32;
 
-/// Bodies nested deeper than this are refused (the tree walk recurses once per body).
+/// Bodies and frames nested deeper than this are refused (the tree walk recurses once per
+/// level, across included files too).
 const MAX_BODY_DEPTH: usize = 256;
 
 /// A joint's type.
@@ -67,6 +68,8 @@ pub(crate) struct Body {
 /// A whole model: its name and the world body.
 #[derive(Debug)]
 pub(crate) struct Tree {
+    /// Attributes MJCF does not have: `(file, line, element, attribute)`.
+    pub unknown: Vec<(String, usize, String, String)>,
     pub name: String,
     pub world: Body,
 }
@@ -89,6 +92,13 @@ struct MeshAsset {
     scale: [f64; 3],
 }
 
+/// How deep the walk is (bodies and frames), and whether it is in the world body.
+#[derive(Clone, Copy)]
+struct Level {
+    depth: usize,
+    world: bool,
+}
+
 struct Reader {
     /// The model's folder, canonical: includes are read inside it only.
     dir: PathBuf,
@@ -97,6 +107,11 @@ struct Reader {
     meshes: HashMap<String, MeshAsset>,
     /// The includes being read, outermost first (cycles are refused).
     stack: Vec<PathBuf>,
+    /// Every file included in this pass: MuJoCo refuses a file included twice, which also
+    /// keeps a file including another ten times, ten deep, from being read 10^10 times.
+    included: std::collections::HashSet<PathBuf>,
+    /// Attributes MJCF does not have, each named: `(file, line, element, attribute)`.
+    unknown: Vec<(String, usize, String, String)>,
 }
 
 /// Reads the MJCF `text` of the file at `path` (its folder holds what it includes).
@@ -111,6 +126,8 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
         defaults: Defaults::default(),
         meshes: HashMap::new(),
         stack: Vec::new(),
+        included: std::collections::HashSet::new(),
+        unknown: Vec::new(),
     };
     r.defaults.declare(MAIN, None);
     let doc = parse(text, &file)?;
@@ -127,6 +144,7 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
         ));
     }
     r.each_child(root, &src, &mut |r, n, src| r.scan(n, src))?;
+    r.included.clear();
     let mut world = Body {
         name: "world".into(),
         line: src.line(&root),
@@ -137,7 +155,24 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
     };
     r.each_child(root, &src, &mut |r, n, src| {
         if n.tag_name().name() == "worldbody" {
-            r.read_children(n, src, MAIN, &Pose::identity(), &mut world, 0)?;
+            if n.attribute("childclass").is_some() {
+                return Err(malformed(
+                    src,
+                    &n,
+                    "has a childclass: MJCF's <worldbody> takes none".into(),
+                ));
+            }
+            r.read_children(
+                n,
+                src,
+                MAIN,
+                &Pose::identity(),
+                &mut world,
+                Level {
+                    depth: 0,
+                    world: true,
+                },
+            )?;
         }
         Ok(())
     })?;
@@ -150,6 +185,7 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
         ));
     }
     Ok(Tree {
+        unknown: r.unknown,
         name: root.attribute("model").unwrap_or("").to_string(),
         world,
     })
@@ -221,8 +257,120 @@ fn numbers(value: &str, n: usize, up_to: bool) -> Result<Vec<f64>, String> {
 
 /// The synthesized name of an unnamed element: its kind and where it is.
 fn unnamed(src: &Src, node: &Node, kind: &str) -> String {
-    format!("{kind} at {}:{}", src.file, src.line(node))
+    let (line, column) = src.lines.position(node.range().start);
+    format!("{kind} at {}:{line}:{column}", src.file)
 }
+
+/// The attributes MJCF gives the elements dhx reads: any other is a typo MuJoCo refuses,
+/// and dhx names (it would otherwise read a default where the user meant a value).
+fn known_attributes(tag: &str) -> &'static [&'static str] {
+    match tag {
+        "body" => &[
+            "name",
+            "childclass",
+            "pos",
+            "quat",
+            "axisangle",
+            "xyaxes",
+            "zaxis",
+            "euler",
+            "mocap",
+            "gravcomp",
+            "user",
+        ],
+        "frame" => &[
+            "name",
+            "childclass",
+            "pos",
+            "quat",
+            "axisangle",
+            "xyaxes",
+            "zaxis",
+            "euler",
+        ],
+        "joint" => &[
+            "name",
+            "class",
+            "type",
+            "group",
+            "pos",
+            "axis",
+            "springdamper",
+            "limited",
+            "actuatorfrclimited",
+            "solreflimit",
+            "solimplimit",
+            "solreffriction",
+            "solimpfriction",
+            "stiffness",
+            "range",
+            "actuatorfrcrange",
+            "actuatorgravcomp",
+            "margin",
+            "ref",
+            "springref",
+            "armature",
+            "damping",
+            "frictionloss",
+            "user",
+        ],
+        "freejoint" => &["name", "group", "align"],
+        "geom" => &[
+            "name",
+            "class",
+            "type",
+            "contype",
+            "conaffinity",
+            "condim",
+            "group",
+            "priority",
+            "size",
+            "material",
+            "friction",
+            "mass",
+            "density",
+            "shellinertia",
+            "solmix",
+            "solref",
+            "solimp",
+            "margin",
+            "gap",
+            "fromto",
+            "pos",
+            "quat",
+            "axisangle",
+            "xyaxes",
+            "zaxis",
+            "euler",
+            "hfield",
+            "mesh",
+            "fitscale",
+            "rgba",
+            "fluidshape",
+            "fluidcoef",
+            "user",
+        ],
+        _ => &[],
+    }
+}
+
+/// The elements a `<body>`, `<frame>` or `<worldbody>` may hold.
+const BODY_CHILDREN: &[&str] = &[
+    "body",
+    "joint",
+    "freejoint",
+    "geom",
+    "site",
+    "camera",
+    "light",
+    "frame",
+    "inertial",
+    "replicate",
+    "attach",
+    "composite",
+    "flexcomp",
+    "plugin",
+];
 
 impl Reader {
     /// Calls `f` on every element child of `node`, with `<include>`s replaced by the
@@ -244,6 +392,15 @@ impl Reader {
                 lines: dhx_mesh::LineIndex::new(&text),
             };
             let doc = parse(&text, &inc.file)?;
+            let inc_root = doc.root_element();
+            if inc_root.tag_name().name() != "mujoco" {
+                return Err(malformed(
+                    &inc,
+                    &inc_root,
+                    "is the root element of an included file: MJCF's is <mujoco>".into(),
+                ));
+            }
+            self.included.insert(path.clone());
             self.stack.push(path);
             let done = self.each_child(doc.root_element(), &inc, f);
             self.stack.pop();
@@ -293,6 +450,11 @@ impl Reader {
                 cycle.join(" -> ")
             )));
         }
+        if self.included.contains(&path) {
+            return Err(fail(
+                "is included a second time (MuJoCo refuses a file included twice)".into(),
+            ));
+        }
         if self.stack.len() >= MAX_INCLUDE_DEPTH {
             return Err(fail(format!(
                 "nests includes more than {MAX_INCLUDE_DEPTH} deep"
@@ -340,6 +502,15 @@ impl Reader {
             }
             "default" => {
                 let class = node.attribute("class").unwrap_or(MAIN);
+                if class != MAIN {
+                    return Err(malformed(
+                        src,
+                        &node,
+                        format!(
+                            "at the top has class {class:?}: the top default class is \"main\"; nest <default class={class:?}> inside it"
+                        ),
+                    ));
+                }
                 self.defaults.declare(class, None);
                 self.read_default(node, src, class)?;
             }
@@ -451,9 +622,21 @@ impl Reader {
             ("xyaxes", 6),
             ("zaxis", 3),
         ];
+        // an orientation written on the element replaces its class's, whichever form each
+        // uses; two on one element (or, without one there, in one class) are an error
+        let own = forms
+            .iter()
+            .any(|&(name, _)| node.attribute(name).is_some());
         let written: Vec<(&str, Vec<f64>)> = forms
             .iter()
-            .filter_map(|&(name, n)| get(name).map(|v| (name, v, n)))
+            .filter_map(|&(name, n)| {
+                let v = if own {
+                    node.attribute(name).map(str::to_string)
+                } else {
+                    get(name)
+                };
+                v.map(|v| (name, v, n))
+            })
             .map(|(name, v, n)| {
                 numbers(&v, n, false)
                     .map(|x| (name, x))
@@ -496,18 +679,37 @@ impl Reader {
         childclass: &str,
         frame: &Pose,
         body: &mut Body,
-        depth: usize,
+        level: Level,
     ) -> Result<(), MjcfError> {
+        let Level {
+            depth,
+            world: is_world,
+        } = level;
         if depth > MAX_BODY_DEPTH {
             return Err(malformed(
                 src,
                 &node,
-                format!("nests bodies more than {MAX_BODY_DEPTH} deep"),
+                format!("nests bodies and frames more than {MAX_BODY_DEPTH} deep"),
             ));
         }
-        let is_world = depth == 0;
         self.each_child(node, src, &mut |r, n, src| {
-            match n.tag_name().name() {
+            let tag = n.tag_name().name();
+            if !BODY_CHILDREN.contains(&tag) {
+                return Err(malformed(
+                    src,
+                    &n,
+                    format!(
+                        "is not an element MJCF's <{}> holds (a typo? MuJoCo refuses it; what is in it would be lost)",
+                        node.tag_name().name()
+                    ),
+                ));
+            }
+            for a in n.attributes() {
+                if !known_attributes(tag).is_empty() && !known_attributes(tag).contains(&a.name()) {
+                    r.unknown.push((src.file.clone(), src.line(&n), tag.to_string(), a.name().to_string()));
+                }
+            }
+            match tag {
                 "body" => {
                     let class = match n.attribute("childclass") {
                         Some(c) => r.class_of_name(&n, src, c)?,
@@ -523,7 +725,7 @@ impl Reader {
                         geoms: Vec::new(),
                         children: Vec::new(),
                     };
-                    r.read_children(n, src, &class, &Pose::identity(), &mut child, depth + 1)?;
+                    r.read_children(n, src, &class, &Pose::identity(), &mut child, Level { depth: depth + 1, world: false })?;
                     body.children.push(child);
                 }
                 "joint" | "freejoint" if is_world => {
@@ -561,7 +763,7 @@ impl Reader {
                         None => childclass.to_string(),
                     };
                     let inner = frame * r.pose(&n, src, None)?;
-                    r.read_children(n, src, &class, &inner, body, depth)?;
+                    r.read_children(n, src, &class, &inner, body, Level { depth: depth + 1, world: is_world })?;
                 }
                 tag @ ("replicate" | "attach" | "composite" | "flexcomp") => {
                     return Err(malformed(
@@ -637,16 +839,34 @@ impl Reader {
                 )));
             }
         };
+        let explicit = self
+            .value(n, "joint", class, "limited")
+            .is_some_and(|l| l == "true");
         let range = match (limited, range) {
+            (true, None) => {
+                return Err(bad("is limited=\"true\" with no `range`".into()));
+            }
             (true, Some(r)) => {
                 let (lo, hi) = (angle(r[0]), angle(r[1]));
-                if lo >= hi {
+                if lo < hi {
+                    Some((lo, hi))
+                } else if explicit {
                     return Err(bad(format!(
                         "is limited to `range` {} {}, which is no range (lower must be below upper)",
                         r[0], r[1]
                     )));
+                } else {
+                    // autolimits: MuJoCo leaves a joint whose range is empty unlimited
+                    None
                 }
-                Some((lo, hi))
+            }
+            (false, Some(_))
+                if !self.compiler.autolimits
+                    && self.value(n, "joint", class, "limited").is_none() =>
+            {
+                return Err(bad(
+                    "has a `range` but no `limited`, and the compiler's autolimits is off (MuJoCo refuses this)".into(),
+                ));
             }
             _ => None,
         };

@@ -19,16 +19,53 @@ use std::collections::HashMap;
 /// Everything the model is made of, gathered from the tree.
 #[derive(Default)]
 struct Parts {
+    /// Names of bodies and joints as written: the names made here keep clear of them.
+    taken: std::collections::HashSet<String>,
     links: Vec<String>,
     link_lines: HashMap<String, usize>,
     joints: Vec<UrdfJoint>,
     visuals: Vec<UrdfVisual>,
+    /// What reading the model took (attributes not read).
     notes: Vec<UrdfNote>,
+    /// Geoms not drawn.
+    visual_notes: Vec<UrdfNote>,
+}
+
+impl Parts {
+    /// `name`, or `name` with a count after it, unused by any body or joint so far.
+    fn fresh(&mut self, name: String) -> String {
+        let mut out = name.clone();
+        let mut k = 2;
+        while self.taken.contains(&out) {
+            out = format!("{name}#{k}");
+            k += 1;
+        }
+        self.taken.insert(out.clone());
+        out
+    }
 }
 
 /// The model of `tree`.
 pub(crate) fn to_model(tree: Tree) -> Result<UrdfModel, dhx_urdf::UrdfError> {
     let mut parts = Parts::default();
+    fn names(b: &Body, out: &mut std::collections::HashSet<String>) {
+        out.insert(b.name.clone());
+        out.extend(b.joints.iter().map(|j| j.name.clone()));
+        b.children.iter().for_each(|c| names(c, out));
+    }
+    names(&tree.world, &mut parts.taken);
+    parts.notes.extend(
+        tree.unknown
+            .into_iter()
+            .map(
+                |(file, line, element, attribute)| UrdfNote::UnknownAttribute {
+                    file,
+                    line,
+                    element,
+                    attribute,
+                },
+            ),
+    );
     parts.links.push(tree.world.name.clone());
     parts
         .link_lines
@@ -39,25 +76,21 @@ pub(crate) fn to_model(tree: Tree) -> Result<UrdfModel, dhx_urdf::UrdfError> {
     }
     Ok(
         UrdfModel::new(tree.name, parts.links, parts.joints, &parts.link_lines)?
-            .with_visuals(parts.visuals, parts.notes),
+            .with_notes(parts.notes)
+            .with_visuals(parts.visuals, parts.visual_notes),
     )
 }
 
-/// Roll, pitch and yaw of `r` (`R = Rz(yaw) Ry(pitch) Rx(roll)`), by arctangents, which
-/// stay exact at pitch ±90° where an arcsine loses half the digits; yaw is 0 there.
+/// Roll, pitch and yaw of `r` (`R = Rz(yaw) Ry(pitch) Rx(roll)`), exact to rounding
+/// everywhere: yaw and pitch by arctangents, then roll from what is left of `R` once they
+/// are taken out (at pitch ±90°, where an arcsine loses half the digits and yaw and roll are
+/// one freedom, a yaw a little off leaves a roll that makes up for it).
 fn rpy(r: &Rotation3<f64>) -> [f64; 3] {
     let m = r.matrix();
-    let cos_pitch = m[(0, 0)].hypot(m[(1, 0)]);
-    let pitch = (-m[(2, 0)]).atan2(cos_pitch);
-    if cos_pitch > 1e-12 {
-        [
-            m[(2, 1)].atan2(m[(2, 2)]),
-            pitch,
-            m[(1, 0)].atan2(m[(0, 0)]),
-        ]
-    } else {
-        [(-m[(1, 2)]).atan2(m[(1, 1)]), pitch, 0.0]
-    }
+    let yaw = m[(1, 0)].atan2(m[(0, 0)]);
+    let pitch = (-m[(2, 0)]).atan2(m[(0, 0)].hypot(m[(1, 0)]));
+    let rest = (Rotation3::from_euler_angles(0.0, pitch, yaw).inverse() * r).into_inner();
+    [rest[(2, 1)].atan2(rest[(2, 2)]), pitch, yaw]
 }
 
 /// A joint at `origin`, exactly, with its numbers in URDF's form (`xyz`, roll, pitch, yaw).
@@ -95,7 +128,7 @@ fn add_body(body: &Body, parent: &str, parts: &mut Parts) {
         let child = if last && anchored_at_origin {
             body.name.clone()
         } else {
-            format!("{}#{}", body.name, j.name)
+            parts.fresh(format!("{}#{}", body.name, j.name))
         };
         let anchor = Pose::from_parts(Translation3::from(j.pos), Rotation3::identity());
         let (kind, written_at) = match j.kind {
@@ -134,13 +167,8 @@ fn add_body(body: &Body, parent: &str, parts: &mut Parts) {
         at = child;
     }
     if at != body.name {
-        let fixed = urdf_joint(
-            format!("{}#fixed", body.name),
-            UrdfJointKind::Fixed,
-            &at,
-            &body.name,
-            &pending,
-        );
+        let fixed_name = parts.fresh(format!("{}#fixed", body.name));
+        let fixed = urdf_joint(fixed_name, UrdfJointKind::Fixed, &at, &body.name, &pending);
         parts.joints.push(UrdfJoint {
             line: Some(body.line),
             ..fixed
@@ -159,7 +187,7 @@ fn visuals(body: &Body, parts: &mut Parts) {
         let geometry = match shape {
             Ok(g) => g.clone(),
             Err(why) => {
-                parts.notes.push(UrdfNote::VisualUnreadable {
+                parts.visual_notes.push(UrdfNote::VisualUnreadable {
                     link: body.name.clone(),
                     line: *line,
                     why: why.clone(),

@@ -54,6 +54,17 @@ pub enum UrdfNote {
         /// The element and its fault.
         why: String,
     },
+    /// An attribute the format does not have (a typo: MuJoCo refuses it), not read.
+    UnknownAttribute {
+        /// The file it is in.
+        file: String,
+        /// Its line.
+        line: usize,
+        /// The element.
+        element: String,
+        /// The attribute.
+        attribute: String,
+    },
     /// A visual mesh that could not be read.
     MeshSkipped {
         /// The link.
@@ -98,6 +109,15 @@ impl fmt::Display for UrdfNote {
                 "joint {joint:?} mimics {leader:?} (q = {multiplier} * q({leader}) + {offset}): its DH row is an independent joint variable; drive it with that q"
             ),
             UrdfNote::InFile { file, note } => write!(f, "{file}: {note}"),
+            UrdfNote::UnknownAttribute {
+                file,
+                line,
+                element,
+                attribute,
+            } => write!(
+                f,
+                "{file}: line {line}: <{element}> has attribute `{attribute}`, which it does not have in MJCF: not read (a typo? MuJoCo refuses it)"
+            ),
             UrdfNote::VisualUnreadable { link, line, why } => {
                 write!(f, "line {line}: link {link:?}: a visual left out: {why}")
             }
