@@ -153,7 +153,7 @@ impl CheckDocument {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: chain {} → {}, URDF joint axes against the visual meshes (tolerance {:.1} mrad, {:.2} mm or 5× the fit residual)",
+            "{}: chain {} → {}, the model's joint axes against its visual meshes (tolerance {:.1} mrad, {:.2} mm or 5× the fit residual)",
             self.file,
             self.base,
             self.tip,

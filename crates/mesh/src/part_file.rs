@@ -27,8 +27,14 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
         .unwrap_or_default();
     let meshes = match ext.as_str() {
         "stl" => {
-            let mut file = std::fs::File::open(path).map_err(|e| read_err(e.to_string()))?;
-            let m = stl_io::read_stl(&mut file)
+            let mut bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
+            // exporters (SolidWorks among them) begin binary files' free-form header with
+            // "solid", which readers take for ASCII: a file exactly the size its triangle
+            // count gives is binary, whatever its header says
+            if bytes.starts_with(b"solid") && binary_stl_sized(&bytes) {
+                bytes[..5].fill(0);
+            }
+            let m = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
                 .map_err(|e| read_err(format!("not a valid STL file: {e}")))?;
             vec![Mesh {
                 positions: m
@@ -94,6 +100,17 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
     Ok(part)
 }
 
+/// Whether `bytes` are exactly as long as a binary STL of the triangle count at bytes
+/// 80..84 (an 80-byte header, the count, 50 bytes a triangle). An ASCII file's bytes there
+/// read as a count near 5e8 at least, so no ASCII file of a sane size passes.
+fn binary_stl_sized(bytes: &[u8]) -> bool {
+    let Some(count) = bytes.get(80..84) else {
+        return false;
+    };
+    let count = u32::from_le_bytes([count[0], count[1], count[2], count[3]]) as u64;
+    bytes.len() as u64 == 84 + 50 * count
+}
+
 /// Checks a part's numbers: finite vertices, triangle indices in range, some triangle.
 ///
 /// # Errors
@@ -127,6 +144,25 @@ pub fn validate(part: &Part) -> Result<(), MeshError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn binary_stl_whose_header_says_solid_is_read_as_binary() {
+        let mut bytes = b"solid exported by a CAD kernel".to_vec();
+        bytes.resize(80, b' ');
+        bytes.extend(1u32.to_le_bytes());
+        for v in [0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0, 0.0] {
+            bytes.extend(v.to_le_bytes());
+        }
+        bytes.extend([0, 0]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("part.stl");
+        std::fs::write(&path, &bytes).unwrap();
+        let part = load_part(&path, 1.0).unwrap();
+        assert_eq!(part.meshes[0].triangles.len(), 1);
+        let xs: Vec<f64> = part.meshes[0].positions.iter().map(|p| p.x).collect();
+        assert!(xs.contains(&2.0), "{xs:?}");
+        assert!(binary_stl_sized(&bytes) && !binary_stl_sized(b"solid p\nendsolid p\n"));
+    }
 
     /// One triangle in a COLLADA file whose unit is the inch.
     const INCH_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
