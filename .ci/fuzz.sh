@@ -6,6 +6,9 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-10}"
+# the nightly build with its sanitizer is a build of its own: kept outside the checkout, so
+# a clean checkout on the same machine does not build it again
+tdir="${DHX_FUZZ_TARGET_DIR:-$HOME/.cache/dhx/fuzz-target}"
 if ! rustup run nightly rustc --version >/dev/null 2>&1; then
   echo "fuzz: no nightly toolchain here: skipped"
   exit 0
@@ -13,7 +16,7 @@ fi
 if ! cargo fuzz --version >/dev/null 2>&1; then
   cargo install cargo-fuzz --locked --quiet || { echo "fuzz: cannot install cargo-fuzz: skipped"; exit 0; }
 fi
-if ! (cd fuzz && cargo +nightly fuzz build -O >/tmp/dhx-fuzz-build.log 2>&1); then
+if ! (cd fuzz && cargo +nightly fuzz build -O --target-dir "$tdir" >/tmp/dhx-fuzz-build.log 2>&1); then
   tail -20 /tmp/dhx-fuzz-build.log
   echo "fuzz: the targets do not build on this nightly: skipped"
   exit 0
@@ -22,7 +25,7 @@ failed=0
 for target in $(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^dhx-fuzz$'); do
   mkdir -p "fuzz/corpus/$target"
   log="target/fuzz-$target.log"
-  if (cd fuzz && cargo +nightly fuzz run -O "$target" "corpus/$target" "seeds/$target" -- \
+  if (cd fuzz && cargo +nightly fuzz run -O --target-dir "$tdir" "$target" "corpus/$target" "seeds/$target" -- \
       -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=65536) >"$log" 2>&1; then
     echo "fuzz: $target: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$log" | tail -1)"
   else
