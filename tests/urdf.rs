@@ -362,6 +362,23 @@ fn bad_urdfs_are_named_errors() {
         &["--base", "a", "--tip", "a"],
         &["no revolute or prismatic joint"],
     );
+    // a root with 20 arms of one joint: the message names a dozen and counts the rest
+    let wide: String = (0..20)
+        .map(|i| {
+            format!(
+                "<link name=\"w{i}\"/><joint name=\"jw{i}\" type=\"continuous\"><parent link=\"a\"/><child link=\"w{i}\"/></joint>\n"
+            )
+        })
+        .collect();
+    check_bad(
+        &urdf(&wide),
+        &["--base", "a"],
+        &[
+            "20 arms branch apart",
+            "a → w0 (1 movable joints)",
+            ", and 8 more;",
+        ],
+    );
 }
 
 /// What real URDFs carry beyond the format: a macro file named `.urdf` is refused as xacro

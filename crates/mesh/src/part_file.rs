@@ -150,7 +150,9 @@ mod tests {
         let mut bytes = b"solid exported by a CAD kernel".to_vec();
         bytes.resize(80, b' ');
         bytes.extend(1u32.to_le_bytes());
-        for v in [0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0, 0.0] {
+        for v in [
+            0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0, 0.0,
+        ] {
             bytes.extend(v.to_le_bytes());
         }
         bytes.extend([0, 0]);

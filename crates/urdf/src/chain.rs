@@ -278,14 +278,22 @@ fn descend(
                             })
                             .collect();
                         ends.sort();
+                        // a message, not a listing: the first dozen, and how many more
+                        const SHOWN: usize = 12;
+                        let count = ends.len();
+                        let mut candidates = ends
+                            .iter()
+                            .take(SHOWN)
+                            .map(|e| e.0.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ");
+                        if count > SHOWN {
+                            candidates.push_str(&format!(", and {} more", count - SHOWN));
+                        }
                         return Err(UrdfError::AmbiguousTip {
-                            count: ends.len(),
+                            count,
                             joints: ends.iter().map(|e| e.1).max().unwrap_or(depth),
-                            candidates: ends
-                                .into_iter()
-                                .map(|e| e.0)
-                                .collect::<Vec<_>>()
-                                .join(", "),
+                            candidates,
                         });
                     }
                 }

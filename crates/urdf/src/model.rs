@@ -184,6 +184,9 @@ pub struct UrdfModel {
     joints: Vec<UrdfJoint>,
     /// child link → index of the joint above it.
     parent_joint: HashMap<String, usize>,
+    /// parent link → indices of the joints below it, in file order (a tree of 20,000
+    /// siblings is walked in linear time, not by a scan of every joint per link).
+    child_joints: HashMap<String, Vec<usize>>,
     visuals: Vec<UrdfVisual>,
     /// Visuals that could not be read, each named.
     visual_notes: Vec<UrdfNote>,
@@ -263,11 +266,16 @@ impl UrdfModel {
             }
             parent_joint.insert(j.child.clone(), i);
         }
+        let mut child_joints: HashMap<String, Vec<usize>> = HashMap::new();
+        for (i, j) in joints.iter().enumerate() {
+            child_joints.entry(j.parent.clone()).or_default().push(i);
+        }
         let model = Self {
             name,
             links,
             joints,
             parent_joint,
+            child_joints,
             visuals: Vec::new(),
             visual_notes: Vec::new(),
             reading_notes: Vec::new(),
@@ -365,7 +373,10 @@ impl UrdfModel {
 
     /// The joints whose parent is `link`, in file order.
     pub fn children_of(&self, link: &str) -> Vec<&UrdfJoint> {
-        self.joints.iter().filter(|j| j.parent == link).collect()
+        self.child_joints
+            .get(link)
+            .map(|c| c.iter().map(|&i| &self.joints[i]).collect())
+            .unwrap_or_default()
     }
 
     /// Links that are no joint's child.
