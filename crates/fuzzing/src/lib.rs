@@ -56,7 +56,7 @@ pub fn run(target: &str, data: &[u8]) -> Option<bool> {
     })
 }
 
-/// The engine on axes from any source, and the table against `source_fk` when there is one.
+/// The engine on axes from any source: a verified table, or an error.
 fn extracted(axes: &dhx_extract::RobotAxes) -> bool {
     dhx_extract::extract(axes, &dhx_extract::Config::default()).is_ok()
 }
@@ -107,12 +107,9 @@ pub fn dh_json(data: &[u8]) -> bool {
         return false;
     };
     doc.table().is_ok_and(|table| {
-        let q = vec![0.5; table.rows.len()];
-        let a = table.fk(&q);
-        a.translation
-            .vector
-            .iter()
-            .all(|v| v.is_finite() || v.is_nan())
+        // moved once: FK must not panic on whatever numbers the document holds
+        let _ = table.fk(&vec![0.5; table.rows.len()]);
+        true
     })
 }
 

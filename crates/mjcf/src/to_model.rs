@@ -131,20 +131,20 @@ fn add_body(body: &Body, parent: &str, parts: &mut Parts) {
             parts.fresh(format!("{}#{}", body.name, j.name))
         };
         let anchor = Pose::from_parts(Translation3::from(j.pos), Rotation3::identity());
-        let (kind, written_at) = match j.kind {
-            JointType::Hinge if j.range.is_some() => (UrdfJointKind::Revolute, Some(j.reference)),
-            JointType::Hinge => (UrdfJointKind::Continuous, Some(j.reference)),
-            JointType::Slide => (UrdfJointKind::Prismatic, None),
-            JointType::Ball => (UrdfJointKind::Spherical, None),
-            JointType::Free => (UrdfJointKind::Floating, None),
+        let kind = match j.kind {
+            JointType::Hinge if j.range.is_some() => UrdfJointKind::Revolute,
+            JointType::Hinge => UrdfJointKind::Continuous,
+            JointType::Slide => UrdfJointKind::Prismatic,
+            JointType::Ball => UrdfJointKind::Spherical,
+            JointType::Free => UrdfJointKind::Floating,
         };
         // the model is written at q = ref: its pose at q = 0 is the turn (slide) by −ref
-        let unwind = match (j.kind, written_at) {
-            (JointType::Hinge, Some(r)) if r != 0.0 => Pose::from_parts(
+        let unwind = match j.kind {
+            JointType::Hinge if j.reference != 0.0 => Pose::from_parts(
                 Translation3::identity(),
-                Rotation3::from_axis_angle(&Unit::new_normalize(j.axis), -r),
+                Rotation3::from_axis_angle(&Unit::new_normalize(j.axis), -j.reference),
             ),
-            (JointType::Slide, _) if j.reference != 0.0 => {
+            JointType::Slide if j.reference != 0.0 => {
                 let v = j.axis.normalize() * -j.reference;
                 Pose::translation(v.x, v.y, v.z)
             }
