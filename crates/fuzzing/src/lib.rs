@@ -113,10 +113,21 @@ pub fn dh_json(data: &[u8]) -> bool {
     })
 }
 
-/// Traces read and fitted.
+/// Traces read and fitted; and, for a text without quotes (which the line reader takes),
+/// read both ways: a comment line with a quote after the rows sends the body through the
+/// csv crate instead, which must not change what is read.
 pub fn traces_csv(data: &[u8]) -> bool {
     let Some(t) = text(data) else { return false };
-    dhx_measure::read_traces(t, None).is_ok_and(|traces| {
+    let read = dhx_measure::read_traces(t, None);
+    if t.ends_with('\n') && !t.contains('"') {
+        let other = dhx_measure::read_traces(&format!("{t}# \"\n"), None);
+        match (&read, &other) {
+            (Ok(a), Ok(b)) => assert_eq!(a, b, "the two readers differ"),
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+            _ => panic!("one reader failed: {read:?} against {other:?}"),
+        }
+    }
+    read.is_ok_and(|traces| {
         dhx_measure::axes_from_traces(&traces, &dhx_measure::MeasureConfig::default()).is_ok()
     })
 }

@@ -11,6 +11,7 @@ use crate::levenberg_marquardt::{Model, Normal, minimise};
 use nalgebra::{
     DMatrix, DVector, Dyn, Matrix3, Matrix6, Point3, SymmetricEigen, U6, Vector3, Vector6,
 };
+use rayon::prelude::*;
 
 /// A fitted plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,7 +60,9 @@ impl Circle {
         let d = p - self.center;
         let h = d.dot(&self.normal);
         let rho = (d - self.normal * h).norm();
-        h.hypot(rho - self.radius)
+        // no overflow guard (hypot's): a point 1e154 m away is an outlier either way
+        let e = rho - self.radius;
+        (h * h + e * e).sqrt()
     }
 }
 
@@ -171,8 +174,13 @@ pub fn orthonormal_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (e1, n.cross(&e1))
 }
 
+/// Points summed on one thread: sums over more are formed chunk by chunk (on every core)
+/// and added in chunk order, so a fit's result never depends on the number of threads.
+const CHUNK: usize = 16_384;
+
 /// Circle residuals `[h, ρ − r]` of every point and their Jacobian (rows of 6: centre,
-/// tilt of the normal along e1, e2, radius).
+/// tilt of the normal along e1, e2, radius), as the normal equations `JᵀJ`, `Jᵀr` and the
+/// cost `rᵀr`.
 fn normal_equations(
     points: &[Point3<f64>],
     c: &Point3<f64>,
@@ -180,48 +188,92 @@ fn normal_equations(
     r: f64,
 ) -> (Matrix6<f64>, Vector6<f64>, f64) {
     let (e1, e2) = orthonormal_basis(n);
-    let mut jtj = Matrix6::zeros();
+    let sums: Vec<([f64; 21], [f64; 6], f64)> = points
+        .par_chunks(CHUNK)
+        .map(|chunk| circle_sums(chunk, c, n, r, &e1, &e2))
+        .collect();
+    let mut upper = [0.0; 21];
     let mut jtr = Vector6::zeros();
+    let mut cost = 0.0;
+    for (u, g, k) in &sums {
+        for (a, b) in upper.iter_mut().zip(u) {
+            *a += b;
+        }
+        jtr += Vector6::from_column_slice(g);
+        cost += k;
+    }
+    let mut jtj = Matrix6::zeros();
+    let mut at = 0;
+    for i in 0..6 {
+        for j in i..6 {
+            jtj[(i, j)] = upper[at];
+            jtj[(j, i)] = upper[at];
+            at += 1;
+        }
+    }
+    (jtj, jtr, cost)
+}
+
+/// One chunk's share of [`normal_equations`]: the upper triangle of `JᵀJ` row by row,
+/// `Jᵀr` and the cost.
+fn circle_sums(
+    points: &[Point3<f64>],
+    c: &Point3<f64>,
+    n: &Vector3<f64>,
+    r: f64,
+    e1: &Vector3<f64>,
+    e2: &Vector3<f64>,
+) -> ([f64; 21], [f64; 6], f64) {
+    let mut upper = [0.0; 21];
+    let mut jtr = [0.0; 6];
     let mut cost = 0.0;
     for p in points {
         let d = p - c;
         let h = d.dot(n);
         let w = d - n * h;
         let rho = w.norm();
-        let wh = if rho > 0.0 { w / rho } else { e1 };
-        let jh = Vector6::new(-n.x, -n.y, -n.z, d.dot(&e1), d.dot(&e2), 0.0);
-        let jr = Vector6::new(
-            -wh.x,
-            -wh.y,
-            -wh.z,
-            -h * wh.dot(&e1),
-            -h * wh.dot(&e2),
-            -1.0,
-        );
+        let wh = if rho > 0.0 { w / rho } else { *e1 };
+        let jh = [-n.x, -n.y, -n.z, d.dot(e1), d.dot(e2), 0.0];
+        let jr = [-wh.x, -wh.y, -wh.z, -h * wh.dot(e1), -h * wh.dot(e2), -1.0];
         let (rh, rr) = (h, rho - r);
-        jtj += jh * jh.transpose() + jr * jr.transpose();
-        jtr += jh * rh + jr * rr;
+        let mut at = 0;
+        for i in 0..6 {
+            for j in i..6 {
+                upper[at] += jh[i] * jh[j] + jr[i] * jr[j];
+                at += 1;
+            }
+            jtr[i] += jh[i] * rh + jr[i] * rr;
+        }
         cost += rh * rh + rr * rr;
     }
-    (jtj, jtr, cost)
+    (upper, jtr, cost)
 }
 
 fn circle_cost(points: &[Point3<f64>], c: &Point3<f64>, n: &Vector3<f64>, r: f64) -> f64 {
-    points
-        .iter()
-        .map(|p| {
-            let d = p - c;
-            let h = d.dot(n);
-            let rho = (d - n * h).norm();
-            h * h + (rho - r) * (rho - r)
+    let sums: Vec<f64> = points
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            chunk
+                .iter()
+                .map(|p| {
+                    let d = p - c;
+                    let h = d.dot(n);
+                    let rho = (d - n * h).norm();
+                    h * h + (rho - r) * (rho - r)
+                })
+                .sum::<f64>()
         })
-        .sum()
+        .collect();
+    sums.iter().sum()
 }
 
 /// The geometric circle fit as a least-squares model: centre, normal (tilted along the two
 /// directions across it), radius.
 struct CircleModel<'a> {
     points: &'a [Point3<f64>],
+    /// A step this short (in the state's units, m and rad) ends the fit: 0 for "as far as
+    /// f64 goes".
+    enough: f64,
 }
 
 impl Model for CircleModel<'_> {
@@ -242,6 +294,15 @@ impl Model for CircleModel<'_> {
     fn cost(&self, (c, n, r): &Self::State) -> f64 {
         circle_cost(self.points, c, n, *r)
     }
+    // the cost is the normal equations' residuals: a trial's pass gives both
+    const NORMAL_AT_TRIAL: bool = true;
+    fn start_damping(&self) -> f64 {
+        // a fit told when to stop starts near its minimum (refine_circle_until)
+        if self.enough > 0.0 { 1e-9 } else { 1e-3 }
+    }
+    fn negligible(&self, step: &Vector6<f64>) -> bool {
+        self.enough > 0.0 && step.norm() <= self.enough
+    }
     fn converged(
         &self,
         (c, _, r): &Self::State,
@@ -249,12 +310,13 @@ impl Model for CircleModel<'_> {
         before: f64,
         after: f64,
     ) -> bool {
-        step.norm() <= 1e-15 * (1.0 + r.abs() + c.coords.norm())
+        step.norm() <= (1e-15 * (1.0 + r.abs() + c.coords.norm())).max(self.enough)
             || after >= before * (1.0 - 1e-15) && step.norm() < 1e-12 * (1.0 + r)
     }
 }
 
-/// Geometric least-squares circle from a starting guess (Levenberg–Marquardt).
+/// Geometric least-squares circle from a starting guess (Levenberg–Marquardt), refined as
+/// far as f64 goes.
 ///
 /// # Errors
 /// Too few points (a circle needs 3).
@@ -264,6 +326,35 @@ pub fn refine_circle(
     normal: Vector3<f64>,
     radius: f64,
 ) -> Result<Circle, GeomError> {
+    refine_circle_until(points, center, normal, radius, 0.0)
+}
+
+/// [`refine_circle`] from a start near the minimum (a fit of a sample of the points): it
+/// begins with Gauss–Newton steps (damping 1e-9, which converge in two or three steps
+/// there) and stops once a step is no longer than `enough` (metres for the centre and
+/// radius, radians for the normal): for many noisy points, where steps far below the fit's
+/// own uncertainty only cost passes over the data. `enough` = 0 is [`refine_circle`].
+///
+/// # Errors
+/// Too few points (a circle needs 3).
+///
+/// ```
+/// use dhx_geom::refine_circle_until;
+/// use nalgebra::{Point3, Vector3};
+/// let pts: Vec<_> = (0..50).map(|k| {
+///     let t = k as f64 * 0.05;
+///     Point3::new(2.0 + 0.5 * t.cos(), 0.5 * t.sin(), 1.0 + 1e-6 * (k % 3) as f64)
+/// }).collect();
+/// let c = refine_circle_until(&pts, Point3::new(2.01, 0.0, 1.0), Vector3::z(), 0.49, 1e-9).unwrap();
+/// assert!((c.center.x - 2.0).abs() < 1e-5 && (c.radius - 0.5).abs() < 1e-5);
+/// ```
+pub fn refine_circle_until(
+    points: &[Point3<f64>],
+    center: Point3<f64>,
+    normal: Vector3<f64>,
+    radius: f64,
+    enough: f64,
+) -> Result<Circle, GeomError> {
     let m = points.len();
     if m < 3 {
         return Err(GeomError::TooFewPoints {
@@ -272,7 +363,10 @@ pub fn refine_circle(
             found: m,
         });
     }
-    let model = CircleModel { points };
+    let model = CircleModel {
+        points,
+        enough: enough.max(0.0),
+    };
     let ((c, n, r), normal) = minimise(&model, (center, normal.normalize(), radius), 200);
     let (jtj, cost) = (normal.jtj, normal.cost);
     let dof = (2 * m).saturating_sub(6).max(1) as f64;

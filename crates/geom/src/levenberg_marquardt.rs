@@ -30,6 +30,24 @@ pub(crate) trait Model {
         DefaultAllocator: Allocator<Self::D>;
     /// The cost at `s` (cheaper than the normal equations).
     fn cost(&self, s: &Self::State) -> f64;
+    /// Whether a trial state's normal equations are formed in the same pass as its cost (for
+    /// models whose cost pass is most of the normal equations' work: a taken step then needs
+    /// one pass over the data, not two).
+    const NORMAL_AT_TRIAL: bool = false;
+    /// Whether a step, before it is tried, is too small to matter: the fit then ends where
+    /// it is (at a minimum, rounding makes every tiny step look uphill, and each try is a
+    /// pass over the data).
+    /// The damping to start from: small for a start near the minimum, where undamped
+    /// (Gauss–Newton) steps converge fastest.
+    fn start_damping(&self) -> f64 {
+        1e-3
+    }
+    fn negligible(&self, _step: &OVector<f64, Self::D>) -> bool
+    where
+        DefaultAllocator: Allocator<Self::D>,
+    {
+        false
+    }
     /// Whether an accepted step from `from` (cost `before`, now `after`) leaves nothing to
     /// gain.
     fn converged(
@@ -62,7 +80,7 @@ where
 {
     let mut state = start;
     let mut normal = model.normal(&state);
-    let mut lambda = 1e-3;
+    let mut lambda = model.start_damping();
     'outer: for _ in 0..iterations {
         for _ in 0..ATTEMPTS {
             let mut a = normal.jtj.clone();
@@ -73,12 +91,16 @@ where
                 lambda *= 10.0;
                 continue;
             };
+            if model.negligible(&step) {
+                break 'outer;
+            }
             let next = model.apply(&state, &step);
-            let cost = model.cost(&next);
+            let trial = M::NORMAL_AT_TRIAL.then(|| model.normal(&next));
+            let cost = trial.as_ref().map_or_else(|| model.cost(&next), |t| t.cost);
             if cost <= normal.cost {
                 let done = model.converged(&state, &step, normal.cost, cost);
                 state = next;
-                normal = model.normal(&state);
+                normal = trial.unwrap_or_else(|| model.normal(&state));
                 lambda = (lambda / 3.0).max(1e-12);
                 if done {
                     break 'outer;

@@ -43,7 +43,7 @@ pub use error::GeomError;
 pub use fit::{
     Circle, CoaxialFit, FittedLine, Plane, circle_through, fit_circle, fit_coaxial_circles,
     fit_coaxial_circles_weighted, fit_line, fit_plane, orthonormal_basis, refine_circle,
-    register_points,
+    refine_circle_until, register_points,
 };
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};

@@ -3,13 +3,19 @@
 
 use nalgebra::Point3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Cell size in tolerances.
+const CELL_TOLERANCES: f64 = 32.0;
 
 /// Merges points closer than `tol`: returns the kept points (each the first of its group, in
 /// input order) and, per input point, the index of the kept point it merged into.
 ///
-/// Grid hashing with cells of 4 `tol`: a point is compared with the kept points of its own
-/// cell and of the neighbours it lies within `tol` of (3.4 cells on average, not 27), so the
-/// work is linear in the number of points.
+/// Grid hashing with cells of 32 `tol`: a point is compared with the kept points of its own
+/// cell and of the neighbours it lies within `tol` of (1.2 cells on average, not 27), so the
+/// work is linear in the number of points. Welded points are sparse at the scale of the
+/// tolerance (vertices, tracker rows), so cells rarely hold more than one point, and each
+/// probe of the map is a cache miss: fewer probes are what makes a weld fast.
 ///
 /// ```
 /// use nalgebra::Point3;
@@ -19,7 +25,147 @@ use std::collections::HashMap;
 /// assert_eq!(remap, vec![0, 1, 0]);
 /// ```
 pub fn weld_points(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>) {
-    let cell = (4.0 * tol).max(f64::MIN_POSITIVE);
+    let n = points.len();
+    // a mesh's vertices repeat within a few hundred (seams, STL corners): weld them all;
+    // points that do not (tracker rows) are first sorted into cells, and only those with a
+    // neighbour close enough to matter go through the map
+    if n < SPARSE_FROM || weld_greedy(&points[..PROBE], tol).0.len() < PROBE {
+        return weld_greedy(points, tol);
+    }
+    let Some(candidate) = close_candidates(points, tol) else {
+        return (points.to_vec(), (0..n as u32).collect());
+    };
+    let subset: Vec<Point3<f64>> = points
+        .iter()
+        .zip(&candidate)
+        .filter(|c| *c.1)
+        .map(|c| *c.0)
+        .collect();
+    let (_, sub_remap) = weld_greedy(&subset, tol);
+    // the subset's kept points keep their input order among the others
+    let mut final_of = vec![u32::MAX; subset.len()];
+    let mut kept = Vec::with_capacity(n);
+    let mut remap = Vec::with_capacity(n);
+    let mut j = 0;
+    for (p, &c) in points.iter().zip(&candidate) {
+        if c {
+            let r = sub_remap[j] as usize;
+            j += 1;
+            if final_of[r] == u32::MAX {
+                final_of[r] = kept.len() as u32;
+                kept.push(*p);
+            }
+            remap.push(final_of[r]);
+        } else {
+            remap.push(kept.len() as u32);
+            kept.push(*p);
+        }
+    }
+    (kept, remap)
+}
+
+/// Sets at least this large are checked for sparseness before the map is built.
+const SPARSE_FROM: usize = 4096;
+
+/// Points whose own weld tells whether a set repeats its points.
+const PROBE: usize = 1024;
+
+/// Cell size in tolerances of the sparseness check: large, so that few points lie within
+/// `tol` of a face (2.3%) and need a look at the neighbouring cells.
+const SORT_CELL_TOLERANCES: f64 = 256.0;
+
+/// Per axis, −1 when a point lies within the tolerance of its cell's lower face and +1
+/// when of the upper one (0 otherwise).
+type FaceSides = [(i64, i64); 3];
+
+/// Which points may lie within `tol` of another: those sharing a cell of the sorted grid,
+/// or lying within `tol` of a face whose neighbouring cell holds a point. Every close pair
+/// is among them; `None` when there are none.
+fn close_candidates(points: &[Point3<f64>], tol: f64) -> Option<Vec<bool>> {
+    let cell = (SORT_CELL_TOLERANCES * tol).max(f64::MIN_POSITIVE);
+    let inv = 1.0 / cell;
+    // floor without a library call, exact for the cell indices of finite points (indices
+    // beyond i64 saturate: such points share a cell, and their distances decide)
+    let floor = |v: f64| {
+        let t = v as i64;
+        if (t as f64) > v { t - 1 } else { t }
+    };
+    // a point's cell and, per axis, whether it lies within `tol` of the lower or upper face
+    let locate = |p: &Point3<f64>| {
+        let mut k = [0i64; 3];
+        let mut near: FaceSides = [(0, 0); 3];
+        for a in 0..3 {
+            let u = p[a] * inv;
+            k[a] = floor(u);
+            let f = (u - k[a] as f64) * cell;
+            near[a] = (
+                if f < tol { -1 } else { 0 },
+                if cell - f < tol { 1 } else { 0 },
+            );
+        }
+        (k, near)
+    };
+    let mut sorted: Vec<(u64, u32)> = Vec::with_capacity(points.len());
+    let mut at_faces: Vec<(u32, [i64; 3], FaceSides)> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let (k, near) = locate(p);
+        sorted.push((mix(k), i as u32));
+        if near != [(0, 0); 3] {
+            at_faces.push((i as u32, k, near));
+        }
+    }
+    sorted.sort_unstable();
+    let mut candidate = vec![false; points.len()];
+    let mut any = false;
+    // the run of equal keys around position `at`
+    let run = |at: usize| {
+        let k = sorted[at].0;
+        let start = sorted[..at]
+            .iter()
+            .rposition(|e| e.0 != k)
+            .map_or(0, |s| s + 1);
+        let end = sorted[at..]
+            .iter()
+            .position(|e| e.0 != k)
+            .map_or(sorted.len(), |e| at + e);
+        start..end
+    };
+    for w in sorted.windows(2) {
+        if w[0].0 == w[1].0 {
+            any = true;
+            candidate[w[0].1 as usize] = true;
+            candidate[w[1].1 as usize] = true;
+        }
+    }
+    for (i, k, [(x0, x1), (y0, y1), (z0, z1)]) in at_faces {
+        for dx in x0..=x1 {
+            for dy in y0..=y1 {
+                for dz in z0..=z1 {
+                    if (dx, dy, dz) == (0, 0, 0) {
+                        continue;
+                    }
+                    let m = mix([
+                        k[0].saturating_add(dx),
+                        k[1].saturating_add(dy),
+                        k[2].saturating_add(dz),
+                    ]);
+                    if let Ok(at) = sorted.binary_search_by_key(&m, |e| e.0) {
+                        any = true;
+                        candidate[i as usize] = true;
+                        for e in &sorted[run(at)] {
+                            candidate[e.1 as usize] = true;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    any.then_some(candidate)
+}
+
+/// The weld by the hash map, point by point in input order.
+fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>) {
+    let cell = (CELL_TOLERANCES * tol).max(f64::MIN_POSITIVE);
     let key = |p: &Point3<f64>| {
         [
             (p.x / cell).floor() as i64,
@@ -27,8 +173,12 @@ pub fn weld_points(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u
             (p.z / cell).floor() as i64,
         ]
     };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-    let mut kept: Vec<Point3<f64>> = Vec::new();
+    // cells by a 64-bit mix of their indices; cells whose mixes collide share a chain, which
+    // costs a comparison, never a wrong merge (every candidate's distance is checked)
+    let mut heads: HashMap<u64, u32, BuildHasherDefault<Mixed>> =
+        HashMap::with_capacity_and_hasher(points.len(), BuildHasherDefault::default());
+    let mut next: Vec<u32> = Vec::with_capacity(points.len());
+    let mut kept: Vec<Point3<f64>> = Vec::with_capacity(points.len());
     let mut remap = Vec::with_capacity(points.len());
     for p in points {
         let k = key(p);
@@ -46,13 +196,19 @@ pub fn weld_points(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u
         'search: for dx in x0..=x1 {
             for dy in y0..=y1 {
                 for dz in z0..=z1 {
-                    if let Some(list) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
-                        for &i in list {
-                            if (kept[i as usize] - p).norm() <= tol {
-                                found = Some(i);
-                                break 'search;
-                            }
+                    let mut at = heads
+                        .get(&mix([
+                            k[0].saturating_add(dx),
+                            k[1].saturating_add(dy),
+                            k[2].saturating_add(dz),
+                        ]))
+                        .copied();
+                    while let Some(i) = at {
+                        if (kept[i as usize] - p).norm() <= tol {
+                            found = Some(i);
+                            break 'search;
                         }
+                        at = (next[i as usize] != u32::MAX).then_some(next[i as usize]);
                     }
                 }
             }
@@ -60,12 +216,45 @@ pub fn weld_points(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u
         let idx = found.unwrap_or_else(|| {
             let i = kept.len() as u32;
             kept.push(*p);
-            grid.entry(k).or_default().push(i);
+            let head = heads.entry(mix(k)).or_insert(u32::MAX);
+            next.push(*head);
+            *head = i;
             i
         });
         remap.push(idx);
     }
     (kept, remap)
+}
+
+/// A cell's indices mixed into 64 bits (the splitmix64 finaliser over a weighted sum), so
+/// the hash map can take them as they are.
+fn mix(k: [i64; 3]) -> u64 {
+    let mut h = (k[0] as u64)
+        .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+        .wrapping_add((k[1] as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f))
+        .wrapping_add((k[2] as u64).wrapping_mul(0x1656_67b1_9e37_79f9));
+    h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^ (h >> 31)
+}
+
+/// The hasher of keys that are already mixed: it passes the `u64` through.
+#[derive(Default)]
+struct Mixed(u64);
+
+impl Hasher for Mixed {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // only `write_u64` is used; anything else is folded in rather than dropped
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(b)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = v;
+    }
 }
 
 #[cfg(test)]
@@ -91,6 +280,36 @@ mod tests {
                     prop_assert!((kept[i] - kept[j]).norm() > tol);
                 }
             }
+        }
+
+        /// Large sparse sets take the sorted path: against the map's weld of every point,
+        /// the same kept points and the same remap, with close pairs placed anywhere (after
+        /// the probe, at cell faces, in runs).
+        #[test]
+        fn sparse_sets_weld_as_the_map_does(
+            seed in 0u64..1000,
+            copies in proptest::collection::vec((1024usize..6000, 0usize..6000, 0.0..1.0f64), 0..20),
+        ) {
+            let tol = 1e-6;
+            let mut pts: Vec<Point3<f64>> = (0..6000u64)
+                .map(|k| {
+                    let h = |s: u64| ((k.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (seed + s).wrapping_mul(0xbf58_476d_1ce4_e5b9)) >> 11) as f64 / (1u64 << 53) as f64;
+                    Point3::new(h(1), h(2), h(3))
+                })
+                .collect();
+            for (to, from, f) in copies {
+                // a copy within tol (f < 0.5) or just beyond it, along a diagonal
+                let d = if f < 0.5 { f * tol } else { (1.0 + f) * tol };
+                pts[to] = pts[from] + nalgebra::Vector3::new(1.0, 1.0, 1.0) * (d / 3f64.sqrt());
+            }
+            // and points straddling a face of the sorted grid's cells
+            let cell = SORT_CELL_TOLERANCES * tol;
+            pts[5000] = Point3::new(7.0 * cell - 0.3 * tol, 0.5, 0.5);
+            pts[5001] = Point3::new(7.0 * cell + 0.3 * tol, 0.5, 0.5);
+            let (kept, remap) = weld_points(&pts, tol);
+            let (kept_map, remap_map) = weld_greedy(&pts, tol);
+            prop_assert_eq!(kept, kept_map);
+            prop_assert_eq!(remap, remap_map);
         }
     }
 }

@@ -6,10 +6,11 @@ use crate::note::MeasureNote;
 use crate::read_traces::{TraceJoint, TracePoint, Traces};
 use dhx_extract::{JointAxis, JointKind, RobotAxes, Tool};
 use dhx_geom::orthonormal_basis;
-use dhx_geom::{Circle, FittedLine, circle_through, fit_circle, fit_line, refine_circle};
+use dhx_geom::{Circle, FittedLine, circle_through, fit_circle, fit_line, refine_circle_until};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 /// Options of the fit.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,6 +74,11 @@ pub struct Measured {
 /// better determined, and the search would cost time in proportion to the rows.
 const LMEDS_SAMPLE: usize = 2000;
 
+/// Most distinct points the robust fit and its refits see: beyond this they run on an
+/// evenly spaced sample, and one last refinement takes every point the sample's circle
+/// keeps. 20,000 points fix σ to 0.5%, and the outlier threshold with it.
+const FIT_SAMPLE: usize = 20_000;
+
 /// Points farther than this many standard deviations from the fit are outliers: for a
 /// residual of two Gaussian components (across the circle's plane and radially) 99.9% of
 /// good points lie within √χ²₂(0.999) = 3.72 σ.
@@ -86,6 +92,7 @@ const MEDIAN_CHI2_2: f64 = 1.386_294_361_119_890_6;
 fn robust_circle(
     points: &[Point3<f64>],
     rng: &mut ChaCha8Rng,
+    exact: bool,
 ) -> Result<(Circle, Vec<bool>), String> {
     let m = points.len();
     let fit = |pts: &[Point3<f64>]| fit_circle(pts).map_err(|e| e.to_string());
@@ -105,6 +112,7 @@ fn robust_circle(
     let s = sample.len();
     let mut best: Option<(f64, Point3<f64>, Vector3<f64>, f64)> = None;
     let mut d2 = vec![0.0; s];
+    let mut others: Vec<f64> = Vec::with_capacity(s);
     for _ in 0..400 {
         let (a, b, c) = (
             rng.random_range(0..s),
@@ -125,14 +133,15 @@ fn robust_circle(
             *d = h * h + (rho - radius) * (rho - radius);
         }
         // the median of the other points: the three that define the circle are exact zeros
-        let mut sorted: Vec<f64> = d2
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k != a && *k != b && *k != c)
-            .map(|(_, d)| *d)
-            .collect();
-        sorted.sort_by(f64::total_cmp);
-        let med = sorted[sorted.len() / 2];
+        others.clear();
+        others.extend(
+            d2.iter()
+                .enumerate()
+                .filter(|(k, _)| *k != a && *k != b && *k != c)
+                .map(|(_, d)| *d),
+        );
+        let mid = others.len() / 2;
+        let med = *others.select_nth_unstable_by(mid, f64::total_cmp).1;
         if best.is_none_or(|b| med < b.0) {
             best = Some((med, center, normal, radius));
         }
@@ -152,33 +161,95 @@ fn robust_circle(
         sigma_position: 0.0,
         sigma_radius: 0.0,
     };
-    let mut keep: Vec<bool> = points
-        .iter()
-        .map(|p| seed.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
-        .collect();
+    let mut keep = within(&seed, points, sigma, floor);
     let mut circle = seed;
     for _ in 0..5 {
-        let used = kept(points, &keep);
-        if used.len() < 3 {
-            return Err(format!(
-                "only {} of {m} points agree on one circle",
-                used.len()
-            ));
-        }
-        circle = refine_circle(&used, circle.center, circle.normal, circle.radius)
+        let used = kept_on_circle(points, &keep)?;
+        // a sample's circle only starts the full fit: a step of a thousandth of its
+        // position uncertainty (σ / √n) is enough there
+        let enough = if exact {
+            0.0
+        } else {
+            1e-3 * circle.rms / (used.len() as f64).sqrt()
+        };
+        circle = refine_circle_until(&used, circle.center, circle.normal, circle.radius, enough)
             .map_err(|e| e.to_string())?;
-        let n = used.len() as f64;
-        let sigma = circle.rms * (2.0 * n / (2.0 * n - 6.0).max(1.0)).sqrt() / 2f64.sqrt();
-        let next: Vec<bool> = points
-            .iter()
-            .map(|p| circle.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
-            .collect();
+        let next = within(&circle, points, point_sigma(circle.rms, used.len()), floor);
         if next == keep {
             break;
         }
         keep = next;
     }
     Ok((circle, keep))
+}
+
+/// [`robust_circle`] of many points: on an evenly spaced sample of [`FIT_SAMPLE`], then
+/// refined over every point within the outlier threshold (until a step is a hundredth of
+/// the full fit's expected uncertainty), and again while the threshold of the new circle
+/// keeps another set.
+fn robust_circle_of_many(points: &[Point3<f64>], rng: &mut ChaCha8Rng) -> Result<Circle, String> {
+    let m = points.len();
+    if m <= FIT_SAMPLE {
+        return robust_circle(points, rng, true).map(|c| c.0);
+    }
+    let sample: Vec<Point3<f64>> = (0..FIT_SAMPLE)
+        .map(|k| points[k * m / FIT_SAMPLE])
+        .collect();
+    let (mut c, _) = robust_circle(&sample, rng, false)?;
+    // the uncertainty of a fit of n points scales as 1/√n: how far from the sample's
+    // circle the full fit can be
+    let sample_sigmas = (
+        c.sigma_position,
+        c.sigma_direction * c.radius,
+        c.sigma_radius,
+    );
+    let floor = 1e-12 * (1.0 + c.center.coords.norm() + c.radius);
+    let mut keep: Vec<bool> = Vec::new();
+    // the fit and the rows it keeps must agree: refit until the kept set is the one the
+    // circle keeps (as fit_joint will flag the rows: σ from the distinct points' count)
+    for _ in 0..4 {
+        let next = within(&c, points, point_sigma(c.rms, m), floor);
+        if next == keep {
+            break;
+        }
+        keep = next;
+        let used = kept_on_circle(points, &keep)?;
+        let finest = sample_sigmas.0.min(sample_sigmas.1).min(sample_sigmas.2);
+        // Gauss-Newton on a circle converges at about the residual-to-radius ratio a step
+        // (1e-4 for 20 um on 0.2 m): after a step of 1% of the full fit's uncertainty what
+        // is left is orders below it
+        let enough = 1e-2 * finest * (FIT_SAMPLE as f64 / used.len() as f64).sqrt();
+        c = refine_circle_until(&used, c.center, c.normal, c.radius, enough)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(c)
+}
+
+/// σ of one coordinate of a point's residual, from a circle fit's RMS over `n` points (two
+/// residuals a point, six parameters).
+fn point_sigma(rms: f64, n: usize) -> f64 {
+    let n = n as f64;
+    rms * (2.0 * n / (2.0 * n - 6.0).max(1.0)).sqrt() / 2f64.sqrt()
+}
+
+/// Which points lie within the outlier threshold of `circle` (`sigma` per coordinate, never
+/// under `floor`).
+fn within(circle: &Circle, points: &[Point3<f64>], sigma: f64, floor: f64) -> Vec<bool> {
+    let limit = (OUTLIER_SIGMAS * sigma).max(floor);
+    points.iter().map(|p| circle.distance(p) <= limit).collect()
+}
+
+/// The points flagged `true` in `keep`, at least the three a circle needs.
+fn kept_on_circle(points: &[Point3<f64>], keep: &[bool]) -> Result<Vec<Point3<f64>>, String> {
+    let used = kept(points, keep);
+    if used.len() < 3 {
+        return Err(format!(
+            "only {} of {} points agree on one circle",
+            used.len(),
+            points.len()
+        ));
+    }
+    Ok(used)
 }
 
 /// The points flagged `true` in `keep`.
@@ -222,10 +293,16 @@ fn is_prismatic(cfg: &MeasureConfig, name: &str, index: usize) -> bool {
 
 /// The points in the order of increasing motion: by q when every point has one, else as
 /// the rows come.
-fn ordered(points: &[(TracePoint, bool)]) -> Vec<TracePoint> {
-    let mut used: Vec<TracePoint> = points.iter().filter(|p| p.1).map(|p| p.0).collect();
-    if used.iter().all(|p| p.q.is_some()) {
-        used.sort_by(|a, b| a.q.unwrap_or(0.0).total_cmp(&b.q.unwrap_or(0.0)));
+fn ordered(points: &[TracePoint], keep: &[bool]) -> Vec<TracePoint> {
+    let mut used: Vec<TracePoint> = points
+        .iter()
+        .zip(keep)
+        .filter(|p| *p.1)
+        .map(|p| *p.0)
+        .collect();
+    let by_q = |a: &TracePoint, b: &TracePoint| a.q.unwrap_or(0.0).total_cmp(&b.q.unwrap_or(0.0));
+    if used.iter().all(|p| p.q.is_some()) && !used.is_sorted_by(|a, b| by_q(a, b).is_le()) {
+        used.sort_by(by_q);
     }
     used
 }
@@ -252,20 +329,10 @@ fn fit_joint(
         )));
     }
     let pts: Vec<Point3<f64>> = joint.points.iter().map(|p| p.point).collect();
-    // repeated positions (a tracker logging while the joint holds still) would make any
-    // circle through them look perfect to the robust step: it sees each position once
-    let scale = pts.iter().map(|p| p.coords.norm()).fold(1.0, f64::max);
-    let (distinct, _) = dhx_geom::weld_points(&pts, 1e-12 * scale);
     let has_q = joint.points.iter().all(|p| p.q.is_some());
     let (axis, fit) = if prismatic {
         let (line, keep) = robust_line(&pts).map_err(err)?;
-        let tagged: Vec<(TracePoint, bool)> = joint
-            .points
-            .iter()
-            .copied()
-            .zip(keep.iter().copied())
-            .collect();
-        let seq = ordered(&tagged);
+        let seq = ordered(&joint.points, &keep);
         let (first, last) = (seq[0], seq[seq.len() - 1]);
         let travel = (last.point - first.point).dot(&line.direction);
         let dir = if travel < 0.0 {
@@ -290,7 +357,7 @@ fn fit_joint(
                 name: name.clone(),
                 kind: JointKind::Prismatic,
                 points: seq.len(),
-                rejected_lines: rejected(&tagged),
+                rejected_lines: rejected(&joint.points, &keep),
                 radius: None,
                 rms: line.rms,
                 span,
@@ -300,28 +367,25 @@ fn fit_joint(
             },
         )
     } else {
-        let (circle, _) = robust_circle(&distinct, rng).map_err(err)?;
+        // repeated positions (a tracker logging while the joint holds still) would make any
+        // circle through them look perfect to the robust step: it sees each position once
+        let (distinct, _) = dhx_geom::weld_points(&pts, 1e-12 * typical_size(&pts));
+        let circle = robust_circle_of_many(&distinct, rng).map_err(err)?;
         // every row is kept or rejected by its distance from that circle
-        let n = distinct.len() as f64;
-        let sigma = circle.rms * (2.0 * n / (2.0 * n - 6.0).max(1.0)).sqrt() / 2f64.sqrt();
         let floor = 1e-12 * (1.0 + circle.center.coords.norm() + circle.radius);
-        let keep: Vec<bool> = pts
-            .iter()
-            .map(|p| circle.distance(p) <= (OUTLIER_SIGMAS * sigma).max(floor))
-            .collect();
-        let tagged: Vec<(TracePoint, bool)> = joint
-            .points
-            .iter()
-            .copied()
-            .zip(keep.iter().copied())
-            .collect();
+        let keep = within(
+            &circle,
+            &pts,
+            point_sigma(circle.rms, distinct.len()),
+            floor,
+        );
         if circle.radius <= (10.0 * circle.rms).max(1e-9) {
             return Err(err(format!(
                 "the traced circle has radius {:.3e} m: the target lies on this joint's axis; fix it off every axis",
                 circle.radius
             )));
         }
-        let seq = ordered(&tagged);
+        let seq = ordered(&joint.points, &keep);
         let (e1, e2) = orthonormal_basis(&circle.normal);
         let angle = |p: &Point3<f64>| {
             let d = p - circle.center;
@@ -329,8 +393,11 @@ fn fit_joint(
         };
         let mut sweep = 0.0;
         let (mut lo, mut hi) = (0.0f64, 0.0f64);
-        for w in seq.windows(2) {
-            let mut step = angle(&w[1].point) - angle(&w[0].point);
+        let mut angles = seq.iter().map(|p| angle(&p.point));
+        let mut previous = angles.next().unwrap_or(0.0);
+        for at in angles {
+            let mut step = at - previous;
+            previous = at;
             step = (step + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
                 - std::f64::consts::PI;
             sweep += step;
@@ -365,7 +432,7 @@ fn fit_joint(
                 name: name.clone(),
                 kind: JointKind::Revolute,
                 points: seq.len(),
-                rejected_lines: rejected(&tagged),
+                rejected_lines: rejected(&joint.points, &keep),
                 radius: Some(circle.radius),
                 rms: circle.rms,
                 span,
@@ -392,8 +459,42 @@ fn fit_joint(
     Ok((axis, fit))
 }
 
-fn rejected(tagged: &[(TracePoint, bool)]) -> Vec<u64> {
-    tagged.iter().filter(|t| !t.1).map(|t| t.0.line).collect()
+/// The median distance of the points from the origin (at least 1 m): the scale of the
+/// weld's tolerance, which one wild coordinate (a row at 1e300 m) must not set.
+fn typical_size(points: &[Point3<f64>]) -> f64 {
+    let step = points.len().div_ceil(1001).max(1);
+    let mut norms: Vec<f64> = points
+        .iter()
+        .step_by(step)
+        .map(|p| p.coords.norm())
+        .collect();
+    if norms.is_empty() {
+        return 1.0;
+    }
+    let mid = norms.len() / 2;
+    let (_, median, _) = norms.select_nth_unstable_by(mid, f64::total_cmp);
+    median.max(1.0)
+}
+
+fn rejected(points: &[TracePoint], keep: &[bool]) -> Vec<u64> {
+    points
+        .iter()
+        .zip(keep)
+        .filter(|t| !*t.1)
+        .map(|t| t.0.line)
+        .collect()
+}
+
+/// The largest distance of a point from the points' mean (0 for none).
+fn spread_from_mean(points: &[Point3<f64>]) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let mean = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / points.len() as f64;
+    points
+        .iter()
+        .map(|p| (p.coords - mean).norm())
+        .fold(0.0, f64::max)
 }
 
 /// Fits every joint's axis and finds the target's home position (the tool point).
@@ -413,14 +514,28 @@ pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured
             return Err(MeasureError::UnknownJoint(p.clone()));
         }
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let mut warnings = Vec::new();
+    // joints are fitted side by side, each with its own stream of the seeded generator, so
+    // the result does not depend on the number of threads
+    type Fitted = (JointAxis, JointFit, Vec<MeasureNote>);
+    let fitted: Vec<Result<Fitted, MeasureError>> = traces
+        .joints
+        .par_iter()
+        .enumerate()
+        .map(|(i, joint)| {
+            let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+            rng.set_stream(i as u64);
+            let mut notes = Vec::new();
+            fit_joint(joint, i, cfg, &mut rng, &mut notes).map(|(a, f)| (a, f, notes))
+        })
+        .collect();
+    let mut warnings = traces.notes.clone();
     let mut axes = Vec::new();
     let mut fits = Vec::new();
-    for (i, joint) in traces.joints.iter().enumerate() {
-        let (axis, fit) = fit_joint(joint, i, cfg, &mut rng, &mut warnings)?;
+    for r in fitted {
+        let (axis, fit, notes) = r?;
         axes.push(axis);
         fits.push(fit);
+        warnings.extend(notes);
     }
     // Each joint's rows at q = 0 must be one position (the home pose): several distinct ones
     // mean a q column that does not move with the joint.
@@ -431,10 +546,7 @@ pub fn axes_from_traces(traces: &Traces, cfg: &MeasureConfig) -> Result<Measured
             .filter(|p| p.q.is_some_and(|q| q.abs() <= 1e-12))
             .map(|p| p.point)
             .collect();
-        let spread = home
-            .iter()
-            .flat_map(|a| home.iter().map(move |b| (a - b).norm()))
-            .fold(0.0, f64::max);
+        let spread = spread_from_mean(&home);
         if spread > 10.0 * fit.rms + 1e-9 {
             warnings.push(MeasureNote::HomeSpread {
                 joint: joint.name.clone(),

@@ -73,7 +73,10 @@ pub fn simulate(table: &DhTable, sim: &Simulation) -> Traces {
             }
         })
         .collect();
-    Traces { joints }
+    Traces {
+        joints,
+        notes: Vec::new(),
+    }
 }
 
 /// The traces as the CSV of `docs/formats.md` (metres, radians), for examples and assets.

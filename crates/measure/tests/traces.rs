@@ -281,3 +281,67 @@ fn the_axis_sense_follows_q() {
     assert!((m.axes.axes[0].direction.z + 1.0).abs() < 1e-12);
     assert!((m.fits[0].q_ratio.unwrap() - 1.0).abs() < 1e-9);
 }
+
+/// A row at 1e300 m (a corrupted export) is one more outlier: it must not set the scale
+/// of the repeated-position weld (which would merge every row into one) or break the fit.
+#[test]
+fn a_wild_coordinate_is_an_outlier_named_by_its_line() {
+    let truth = puma();
+    let mut traces = simulate(&truth, &sim(1.0, 20e-6, 0.0, 5));
+    let wild = &mut traces.joints[1].points[7];
+    wild.point.x = 1e300;
+    let line = wild.line;
+    let m = axes_from_traces(&traces, &MeasureConfig::default()).unwrap();
+    assert_eq!(m.fits[1].rejected_lines, vec![line]);
+    let (ang, dist) = axis_error(
+        &truth,
+        1,
+        m.axes.axes[1].point.unwrap(),
+        m.axes.axes[1].direction,
+    );
+    let f = &m.fits[1];
+    assert!(ang < 5.0 * f.sigma_direction && dist < 5.0 * f.sigma_position);
+}
+
+/// Beyond 20,000 distinct points a joint is fitted on a sample, then refined over every
+/// point it keeps until a step is 1% of the fit's uncertainty: the result is the full
+/// geometric least-squares fit of exactly the rows it keeps (refined to f64's limit from
+/// the true circle, an independent start) to within a few hundredths of its uncertainty.
+#[test]
+fn many_rows_give_the_full_fit_of_the_rows_they_keep() {
+    let truth = puma();
+    let s = Simulation {
+        count: 24_000,
+        ..sim(1.0, 20e-6, 0.03, 11)
+    };
+    let traces = simulate(&truth, &s);
+    let m = axes_from_traces(&traces, &MeasureConfig::default()).unwrap();
+    for (i, (joint, fit)) in traces.joints.iter().zip(&m.fits).enumerate() {
+        assert!(joint.points.len() > 20_000);
+        let kept: Vec<Point3<f64>> = joint
+            .points
+            .iter()
+            .filter(|p| !fit.rejected_lines.contains(&p.line))
+            .map(|p| p.point)
+            .collect();
+        assert_eq!(kept.len(), fit.points);
+        let f = truth.joint_frames(&[0.0; 6])[i];
+        let e = f.rotation * Vector3::z();
+        let home = traces.joints[i].points[0].point;
+        let centre = Point3::from(f.translation.vector)
+            + e * (home - Point3::from(f.translation.vector)).dot(&e);
+        let full = refine_circle(&kept, centre, e, (home - centre).norm()).unwrap();
+        let axis = &m.axes.axes[i];
+        let angle = axis.direction.cross(&full.normal).norm();
+        let offset = (axis.point.unwrap() - full.center)
+            .cross(&full.normal)
+            .norm();
+        assert!(
+            angle < 0.05 * fit.sigma_direction && offset < 0.05 * fit.sigma_position,
+            "joint {}: {angle:e} rad ({:.3} sigma), {offset:e} m ({:.3} sigma) from the full fit",
+            i + 1,
+            angle / fit.sigma_direction,
+            offset / fit.sigma_position
+        );
+    }
+}
