@@ -47,21 +47,39 @@ impl From<anyhow::Error> for Failure {
     }
 }
 
+/// Exit code of a panic: a bug in dhx, or in a dependency on input dhx did not guard
+/// (sysexits' EX_SOFTWARE), told apart from every kind of bad input.
+const INTERNAL_ERROR: u8 = 70;
+
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
+    // the boundary: a panic anywhere below (worker threads included, which rayon hands back
+    // here) is reported as an internal error with its place, and dhx exits with its own code
+    // instead of aborting; temporary output files are removed as the stack unwinds
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!(
+            "dhx: internal error (please report it, with the input, at the project's issue tracker): {info}"
+        );
+    }));
+    match std::panic::catch_unwind(|| run(cli)) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(f)) => {
             if !output::is_broken_pipe(&f.error) {
                 // library errors already say their causes; printing the chain too would repeat them
                 eprintln!("dhx: error: {}", f.error);
             }
             ExitCode::from(f.code)
         }
+        Err(_) => ExitCode::from(INTERNAL_ERROR),
     }
 }
 
 fn run(cli: args::Cli) -> Result<(), Failure> {
+    // the one way to reach the panic boundary from outside, for its test: no input of dhx's
+    // is known to panic (each found is guarded and kept as a fuzz regression)
+    if std::env::var_os("DHX_TEST_INTERNAL_PANIC").is_some() {
+        panic!("DHX_TEST_INTERNAL_PANIC is set");
+    }
     match cli.command {
         args::Command::Extract(a) => extract_cmd::run(&a),
         args::Command::Chains(a) => chains_cmd::run(&a),

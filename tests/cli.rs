@@ -1,6 +1,6 @@
 //! The command line: formats, options, exit codes, bad input.
 
-use crate::harness::{joint_samples, run, temp_file};
+use crate::harness::{dhx, joint_samples, run, temp_file};
 use dhx_formats::read_dh;
 
 const PUMA: &str = "assets/axes/puma560.axes.json";
@@ -247,4 +247,23 @@ fn outputs_go_to_stdout_on_dash_and_never_over_what_is_not_a_plain_file() {
     let r = run(&["extract", PUMA, "-f", "json", "-o", plain.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(read_dh(&std::fs::read_to_string(&plain).unwrap()).is_ok());
+}
+
+/// A panic is an internal error with its own exit code (70) and a message that says so,
+/// not an abort (134) and not an exit code of bad input; no output file is left behind.
+#[test]
+fn a_panic_is_an_internal_error_not_an_abort() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("table.json");
+    let r = dhx()
+        .env("DHX_TEST_INTERNAL_PANIC", "1")
+        .args(["extract", PUMA, "-f", "json", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(70));
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(stderr.starts_with("dhx: internal error"), "{stderr}");
+    assert!(stderr.contains("please report it"), "{stderr}");
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }

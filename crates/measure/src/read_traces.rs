@@ -239,9 +239,12 @@ fn gather_lines(
     Ok((out, line - first_line))
 }
 
-/// `str::trim` (as the CSV reader trims), by bytes where the cell's ends are ASCII.
+/// `str::trim` (as the CSV reader trims), by bytes where the cell's ends are ASCII: the
+/// ASCII characters Unicode calls white space are `u8::is_ascii_whitespace`'s and the
+/// vertical tab (which a fuzzer found).
 fn trim(cell: &str) -> &str {
-    let t = cell.trim_ascii();
+    let space = |c: char| c.is_ascii_whitespace() || c == '\u{b}';
+    let t = cell.trim_matches(space);
     match (t.as_bytes().first(), t.as_bytes().last()) {
         (Some(a), Some(b)) if !a.is_ascii() || !b.is_ascii() => cell.trim(),
         _ => t,
@@ -596,7 +599,7 @@ mod tests {
                     6 => "  \t ,, \n".to_string(),
                     7 => format!("{},{x},{y},{z},{q},extra,cells\n", j + 1),
                     8 => format!(",{x},{y},{z},{q}\n"),
-                    9 => format!("{}\u{a0},{x},{y},{z},{q}\n", j + 1),
+                    9 => format!("{}\u{a0},{x},{y},{z},\u{b}{q}\u{c}\n", j + 1),
                     _ => format!("{},{x},{y},{z},{q}\n", j + 1),
                 };
             }

@@ -55,6 +55,11 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     let doc = match Document::from_reader(&bytes[..]) {
         Ok(doc) => doc,
         Err(refused) => {
+            if let Some(why) = unreadable_by_fallback(&text) {
+                return Err(format!(
+                    "dae-parser refuses it ({refused:?}), and its geometry is malformed: {why}"
+                ));
+            }
             if let Some(why) = misplaced_by_fallback(&text) {
                 return Err(format!(
                     "dae-parser refuses it ({refused:?}), and the fallback reader (mesh-loader) would misplace it: {why}"
@@ -104,6 +109,133 @@ fn lenient(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
             triangles: m.faces.clone(),
         })
         .collect())
+}
+
+/// What in a COLLADA text mesh-loader would index out of bounds or assert on (it panics
+/// there; found by fuzzing): a `<vertices>` position source that is not three floats a
+/// point, an accessor claiming more numbers than its array holds, a primitive whose VERTEX
+/// input is not its own mesh's `<vertices>`, an index past its source's count. Text that is
+/// no well-formed XML: none (mesh-loader decides).
+fn unreadable_by_fallback(text: &str) -> Option<String> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    let by_id = |id: &str| {
+        let id = id.strip_prefix('#').unwrap_or(id);
+        doc.descendants()
+            .find(|n| n.is_element() && n.attribute("id") == Some(id))
+    };
+    // a source's accessor: how many items it holds (none when mesh-loader would not use it:
+    // not `width` floats an item), or what would make mesh-loader panic
+    let items = |source: &str, width: usize| -> Result<Option<usize>, String> {
+        let src = by_id(source).ok_or_else(|| format!("source {source} does not exist"))?;
+        let acc = src
+            .descendants()
+            .find(|n| n.has_tag_name("accessor"))
+            .ok_or_else(|| format!("source {source} has no <accessor>"))?;
+        let array = acc
+            .attribute("source")
+            .and_then(by_id)
+            .filter(|a| a.has_tag_name("float_array"))
+            .ok_or_else(|| format!("the accessor of {source} names no <float_array>"))?;
+        let number = |a: &str, default: usize| -> Result<usize, String> {
+            acc.attribute(a).map_or(Ok(default), |v| {
+                v.trim()
+                    .parse::<usize>()
+                    .map_err(|_| format!("the accessor of {source} has {a}={v:?}"))
+            })
+        };
+        let (count, stride) = (number("count", 0)?, number("stride", 1)?);
+        let params: Vec<_> = acc.children().filter(|c| c.has_tag_name("param")).collect();
+        if stride < width
+            || params.len() < width
+            || params.iter().any(|p| p.attribute("type") != Some("float"))
+        {
+            return Ok(None);
+        }
+        let numbers = array.text().unwrap_or("").split_whitespace().count();
+        if count.checked_mul(stride).is_none_or(|n| n > numbers) {
+            return Err(format!(
+                "the accessor of {source} claims {count} items of {stride}, its array holds {numbers} numbers"
+            ));
+        }
+        Ok(Some(count))
+    };
+    let primitives = [
+        "triangles",
+        "polylist",
+        "polygons",
+        "trifans",
+        "tristrips",
+        "lines",
+        "linestrips",
+    ];
+    for mesh in doc.descendants().filter(|n| n.has_tag_name("mesh")) {
+        let vertices = mesh.children().find(|c| c.has_tag_name("vertices"));
+        let check = || -> Result<(), String> {
+            let vid = vertices
+                .and_then(|v| v.attribute("id"))
+                .ok_or("a <mesh> without <vertices id>")?;
+            let position = vertices
+                .and_then(|v| {
+                    v.children().find(|c| {
+                        c.has_tag_name("input") && c.attribute("semantic") == Some("POSITION")
+                    })
+                })
+                .and_then(|i| i.attribute("source"))
+                .ok_or_else(|| format!("<vertices id={vid:?}> has no POSITION input"))?;
+            let positions = items(position, 3)?.ok_or_else(|| {
+                format!("the positions of {position} are not three floats a point")
+            })?;
+            for prim in mesh
+                .children()
+                .filter(|c| primitives.contains(&c.tag_name().name()))
+            {
+                let name = prim.tag_name().name();
+                let mut inputs: Vec<(usize, usize, String)> = Vec::new();
+                for input in prim.children().filter(|c| c.has_tag_name("input")) {
+                    let semantic = input.attribute("semantic").unwrap_or("");
+                    let source = input.attribute("source").unwrap_or("");
+                    let offset: usize = input
+                        .attribute("offset")
+                        .and_then(|o| o.trim().parse().ok())
+                        .ok_or_else(|| format!("a <{name}> input without a whole offset"))?;
+                    let count = match semantic {
+                        "VERTEX" if source.strip_prefix('#') == Some(vid) => positions,
+                        "VERTEX" => {
+                            return Err(format!(
+                                "a <{name}> takes its VERTEX from {source}, not its mesh's <vertices id={vid:?}>"
+                            ));
+                        }
+                        // mesh-loader indexes these only when their accessors are usable
+                        "NORMAL" | "COLOR" => items(source, 3)?.unwrap_or(usize::MAX),
+                        "TEXCOORD" => items(source, 2)?.unwrap_or(usize::MAX),
+                        _ => usize::MAX,
+                    };
+                    inputs.push((offset, count, format!("{semantic} {source}")));
+                }
+                let stride = inputs.iter().map(|i| i.0 + 1).max().unwrap_or(1);
+                for p in prim.children().filter(|c| c.has_tag_name("p")) {
+                    let text = p.text().unwrap_or("");
+                    for (k, v) in text.split_whitespace().enumerate() {
+                        let Ok(index) = v.parse::<usize>() else {
+                            continue; // mesh-loader reports what is not an index itself
+                        };
+                        for (offset, count, what) in &inputs {
+                            if k % stride == *offset && index >= *count {
+                                return Err(format!(
+                                    "a <{name}> indexes item {index} of {what}, which has {count}"
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+            Ok(())
+        };
+        if let Err(why) = check() {
+            return Some(why);
+        }
+    }
+    None
 }
 
 /// What mesh-loader would place wrongly in a COLLADA text, if anything: `<instance_node>`
@@ -559,5 +691,61 @@ mod tests {
         assert!(transform_matrix(&Rotate::new([0.0; 3], 10.0).into()).is_err());
         let l = LookAt::new([0.0; 3], [0.0; 3], [0.0, 1.0, 0.0]);
         assert!(transform_matrix(&l.into()).is_err());
+    }
+    /// Files dae-parser refuses go to mesh-loader, which indexes and asserts unchecked:
+    /// each way it would panic is named instead (the first found by fuzzing).
+    #[test]
+    fn what_the_fallback_would_panic_on_is_named() {
+        let file = |accessor: &str, p: &str, vertex: &str| {
+            format!(
+                r##"<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset><unit meter="1"/><up_axis>Z_UP</up_axis></asset>
+<library_geometries><geometry id="g"><mesh>
+<source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+<technique_common>{accessor}</technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="{vertex}" offset="0"/><p>{p}</p></triangles>
+</mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene></COLLADA>"##
+            )
+        };
+        let xyz = r#"<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>"#;
+        let good = format!(r##"<accessor source="#pa" count="3" stride="3">{xyz}</accessor>"##);
+        assert_eq!(unreadable_by_fallback(&file(&good, "0 1 2", "#v")), None);
+        for (accessor, p, vertex, why) in [
+            (
+                good.clone(),
+                "0 1 3",
+                "#v",
+                "indexes item 3 of VERTEX #v, which has 3",
+            ),
+            (
+                good.replace("stride=\"3\"", "stride=\"1\""),
+                "0 1 2",
+                "#v",
+                "not three floats",
+            ),
+            (
+                good.replace("count=\"3\"", "count=\"4\""),
+                "0 1 2",
+                "#v",
+                "claims 4 items of 3",
+            ),
+            (
+                good.replace("#pa", "#nothing"),
+                "0 1 2",
+                "#v",
+                "names no <float_array>",
+            ),
+            (good.clone(), "0 1 2", "#w", "not its mesh's <vertices"),
+        ] {
+            let text = file(&accessor, p, vertex);
+            let got = unreadable_by_fallback(&text);
+            assert!(
+                got.as_deref().is_some_and(|g| g.contains(why)),
+                "{why}: {got:?}"
+            );
+        }
     }
 }
