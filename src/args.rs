@@ -223,8 +223,8 @@ pub struct EngineArgs {
     /// The rule that fixes each X axis' sense where geometry leaves it free.
     #[arg(long, value_enum, default_value = "home-zero")]
     pub x_rule: XRuleArg,
-    /// Random joint positions the verification samples.
-    #[arg(long, value_name = "N", default_value_t = 8)]
+    /// Random joint positions the verification samples (1 to 1,000,000).
+    #[arg(long, value_name = "N", default_value_t = 8, value_parser = samples)]
     pub samples: usize,
 }
 
@@ -317,4 +317,18 @@ fn shard(s: &str) -> Result<(usize, usize), String> {
         return Err(format!("shard {i}/{n}: I must be between 1 and N"));
     }
     Ok((i, n))
+}
+
+/// Most verification samples: a million poses take about a second; beyond that a typo
+/// (`--samples 100000000`, 100 s) would only cost time.
+const MAX_SAMPLES: usize = 1_000_000;
+
+/// `--samples`: a whole number from 1 to [`MAX_SAMPLES`].
+fn samples(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_SAMPLES).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "{text:?} is not a number of samples from 1 to {MAX_SAMPLES} (a million poses verify in about a second)"
+        )),
+    }
 }

@@ -128,3 +128,36 @@ fn bad_traces_name_the_joint_or_the_line() {
     ]);
     assert_eq!(r.code, 3, "{}", r.stderr);
 }
+
+/// A nominal table with a length no robot has (1e308 m, which overflowed the comparison's
+/// poses to NaN and printed "RMS NaN m" with exit 0) is bad input naming the file, joint
+/// and parameter.
+#[test]
+fn a_nominal_table_beyond_any_robot_is_refused_by_name() {
+    let text = std::fs::read_to_string(crate::harness::root().join(NOMINAL)).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    doc["joints"][1]["d"] = serde_json::json!(1e308);
+    let (_dir, path) = temp_file("nominal.json", &doc.to_string());
+    let r = run(&["extract", TRACES, "--nominal", path.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("nominal.json")
+            && r.stderr.contains("d of joint")
+            && r.stderr.contains("check the units"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stdout.contains("NaN"));
+}
+
+/// `--samples` is bounded (a typo of 1e8 ran for 100 s): beyond a million it is a bad
+/// argument, as is 0.
+#[test]
+fn samples_are_bounded() {
+    for n in ["100000000", "0", "1e3"] {
+        let r = run(&["extract", TRACES, "--samples", n]);
+        assert_eq!(r.code, 2, "{n}: {}", r.stderr);
+        assert!(r.stderr.contains("1 to 1000000"), "{}", r.stderr);
+    }
+    assert_eq!(run(&["extract", TRACES, "--samples", "50"]).code, 0);
+}

@@ -1,6 +1,7 @@
 //! A measured table against a nominal one: parameter deviations, and how far apart the two
 //! robots put the measured target.
 
+use crate::engine::MAX_COORDINATE;
 use crate::sample::SplitMix64;
 use crate::verify::{JointRange, ranges, sample_joints};
 use crate::{DhTable, ExtractError};
@@ -72,6 +73,34 @@ pub fn compare_tables(
             measured.rows.len(),
             measured.convention.as_str()
         )));
+    }
+    // a length beyond the engine's limit on coordinates (1e6 m) makes the comparison's poses
+    // overflow to inf and NaN: it is refused by name, as the engine refuses such an axis
+    for (what, table) in [("nominal", nominal), ("measured", measured)] {
+        let lengths = table
+            .rows
+            .iter()
+            .flat_map(|r| [(r.d, "d", &r.name), (r.a, "a", &r.name)])
+            .map(|(v, p, n)| (v.abs(), format!("the {what} table's {p} of joint {n}")))
+            .chain([
+                (
+                    table.base.translation.vector.norm(),
+                    format!("the {what} table's base offset"),
+                ),
+                (
+                    table.tool.translation.vector.norm(),
+                    format!("the {what} table's tool offset"),
+                ),
+            ]);
+        for (length, what) in lengths {
+            if length.is_nan() || length > MAX_COORDINATE {
+                return Err(ExtractError::TooLong {
+                    what,
+                    length,
+                    limit: MAX_COORDINATE,
+                });
+            }
+        }
     }
     let rows = measured
         .rows

@@ -45,6 +45,17 @@ pub enum ExtractError {
         /// The limit (m).
         limit: f64,
     },
+    /// A length of a DH table is beyond what any robot has: the table is in other units, or
+    /// no robot's.
+    #[error("{what} is {length:.3e} m, beyond the limit of {limit:.0e} m: check the units")]
+    TooLong {
+        /// Which length.
+        what: String,
+        /// Its value (m).
+        length: f64,
+        /// The limit (m).
+        limit: f64,
+    },
     /// The option combination is not supported (e.g. Hayati rows in the modified convention).
     #[error("unsupported configuration: {0}")]
     Unsupported(String),
