@@ -1,0 +1,360 @@
+"""Exact Denavit-Hartenberg parameters of serial manipulators, in process.
+
+The same pipeline as the ``dhx`` command (one engine, in Rust): read a robot description
+(URDF, MJCF), an axes JSON file or a measured traces CSV, find the joint axes, compute the
+DH table by line geometry, and verify it against its source.
+
+>>> import dhx
+>>> r = dhx.extract("assets/robots/ur5.urdf")          # doctest: +SKIP
+>>> r.table                                           # doctest: +SKIP
+array([[ 0.   ,  0.089,  0.   , -1.571], ...])          # theta, d, a, alpha per joint
+>>> robot = r.to_rtb()                                # a roboticstoolbox DHRobot  # doctest: +SKIP
+
+Errors are exceptions with the command's messages, which name the file and the element:
+:class:`InputError` for bad input, :class:`VerificationError` (carrying the result) for a
+table that does not reproduce its source.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import tempfile
+from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Tuple, Union
+
+from . import _dhx
+
+__version__: str = _dhx.__version__
+
+DhxError = _dhx.DhxError
+InputError = _dhx.InputError
+
+
+class VerificationError(_dhx.VerificationError):
+    """The table does not reproduce its source; :attr:`result` holds it (marked failed)."""
+
+    def __init__(self, message: str, result: "Extraction") -> None:
+        super().__init__(message)
+        self.result = result
+
+
+class Joint(NamedTuple):
+    """One row of the table: metres and radians, as docs/formats.md defines them."""
+
+    name: str
+    type: str
+    theta: float
+    d: float
+    a: float
+    alpha: float
+    sign: int
+    relation: str
+    beta: Optional[float] = None
+    limits: Optional[Tuple[float, float]] = None
+
+
+def _array(rows: Any) -> Any:
+    import numpy as np
+
+    return np.array(rows, dtype=float)
+
+
+class Extraction:
+    """A verified DH table and what was found on the way: the JSON document of
+    ``dhx extract -f json`` (:meth:`to_dict`), with typed views of it.
+
+    The rows, base, tool and warnings come from the extension directly; the whole document
+    is parsed from its JSON only when asked for (:meth:`to_dict`, :attr:`choices`,
+    :attr:`verification`, :attr:`source`), so a result costs no parse it does not need."""
+
+    def __init__(self, parts: Tuple[Any, ...], text: str, passed: bool) -> None:
+        rows, base, tool, robot, convention, warnings = parts
+        self._raw_rows = rows
+        self._joints: Optional[List[Joint]] = None
+        self._base, self._tool = base, tool
+        self._robot, self._convention, self._warnings = robot, convention, warnings
+        self._text = text
+        self._passed = passed
+        self._parsed: Optional[Dict[str, Any]] = None
+
+    @property
+    def _rows(self) -> List[Joint]:
+        if self._joints is None:
+            self._joints = [
+                Joint(n, k, th, d, a, al, sg, rel, beta, tuple(lim) if lim is not None else None)
+                for (n, k, th, d, a, al, sg, rel, beta, lim) in self._raw_rows
+            ]
+        return self._joints
+
+    @property
+    def _doc(self) -> Dict[str, Any]:
+        if self._parsed is None:
+            self._parsed = json.loads(self._text)
+        return self._parsed
+
+    # -- the document -------------------------------------------------------------------
+    def to_dict(self) -> Dict[str, Any]:
+        """The JSON document, exactly as ``dhx extract -f json`` writes it (a copy)."""
+        return copy.deepcopy(self._doc)
+
+    def to_json(self) -> str:
+        """The JSON document's text, byte for byte the command's."""
+        return self._text
+
+    @property
+    def robot(self) -> str:
+        return self._robot
+
+    @property
+    def source(self) -> str:
+        return self._doc["source"]
+
+    @property
+    def convention(self) -> str:
+        """``"standard"`` or ``"modified"``."""
+        return self._convention
+
+    @property
+    def joints(self) -> List[Joint]:
+        return list(self._rows)
+
+    @property
+    def table(self) -> Any:
+        """The rows as a numpy array of shape (n, 4): theta, d, a, alpha (m, rad)."""
+        return _array([[j.theta, j.d, j.a, j.alpha] for j in self._rows])
+
+    @property
+    def base(self) -> Any:
+        """The base transform (4 x 4 numpy array): world to frame 0."""
+        return _array(self._base)
+
+    @property
+    def tool(self) -> Any:
+        """The tool transform (4 x 4 numpy array): last frame to the tool frame."""
+        return _array(self._tool)
+
+    @property
+    def warnings(self) -> List[str]:
+        return list(self._warnings)
+
+    @property
+    def choices(self) -> List[str]:
+        """What the engine chose where geometry leaves a choice, joint by joint."""
+        return list(self._doc.get("choices", []))
+
+    @property
+    def verification(self) -> Dict[str, Any]:
+        return copy.deepcopy(self._doc.get("verification", {}))
+
+    @property
+    def passed(self) -> bool:
+        """Whether the table reproduces its source within the verification's limits."""
+        return self._passed
+
+    # -- kinematics -----------------------------------------------------------------------
+    def fk(self, q: Sequence[float]) -> Any:
+        """The tool pose (4 x 4 numpy array) at joint positions ``q`` (the source's, rad or
+        m): base, then each row's transform, then tool, as docs/formats.md defines them."""
+        import numpy as np
+
+        if len(q) != len(self._rows):
+            raise ValueError(f"q has {len(q)} values, the robot {len(self._rows)} joints")
+        t = np.array(self._base, dtype=float)
+        modified = self._convention == "modified"
+        for j, qi in zip(self._rows, q):
+            theta, d = j.theta, j.d
+            if j.type == "revolute":
+                theta += j.sign * qi
+            else:
+                d += j.sign * qi
+            t = t @ _link(theta, d, j.a, j.alpha, j.beta, modified)
+        return t @ np.array(self._tool, dtype=float)
+
+    def to_rtb(self) -> Any:
+        """The table as a Robotics Toolbox for Python ``DHRobot`` (needs
+        ``roboticstoolbox-python``): the same links as ``dhx extract --format python``."""
+        try:
+            import numpy as np
+            from roboticstoolbox import DHRobot, PrismaticDH, PrismaticMDH, RevoluteDH, RevoluteMDH
+            from spatialmath import SE3
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "to_rtb needs the Robotics Toolbox for Python: pip install roboticstoolbox-python"
+            ) from e
+        modified = self._convention == "modified"
+        links = []
+        for j in self._rows:
+            if j.beta is not None:
+                raise DhxError(
+                    f"joint {j.name!r} is a Hayati row (beta): the toolbox's DH links cannot "
+                    "express it; extract without hayati=True"
+                )
+            extra: Dict[str, Any] = {"name": j.name}
+            if j.limits is not None:
+                extra["qlim"] = list(j.limits)
+            if j.sign < 0:
+                extra["flip"] = True
+            if j.type == "prismatic":
+                cls = PrismaticMDH if modified else PrismaticDH
+                links.append(cls(theta=j.theta, a=j.a, alpha=j.alpha, offset=j.d, **extra))
+            else:
+                cls = RevoluteMDH if modified else RevoluteDH
+                links.append(cls(d=j.d, a=j.a, alpha=j.alpha, offset=j.theta, **extra))
+        return DHRobot(
+            links,
+            name=self._robot,
+            base=SE3(np.array(self._base, dtype=float), check=False),
+            tool=SE3(np.array(self._tool, dtype=float), check=False),
+        )
+
+    def __repr__(self) -> str:
+        state = "passed" if self.passed else "FAILED"
+        return (
+            f"<dhx.Extraction {self.robot!r}: {len(self._raw_rows)} joints, "
+            f"{self.convention} DH, verification {state}>"
+        )
+
+    def __str__(self) -> str:
+        lines = [f"{self.robot} ({self.convention} DH, m and rad, from {self.source})"]
+        lines.append(f"{'joint':<24} {'type':<10} {'theta':>12} {'d':>12} {'a':>12} {'alpha':>12}")
+        for j in self.joints:
+            lines.append(
+                f"{j.name:<24} {j.type:<10} {j.theta:>12.6f} {j.d:>12.6f} {j.a:>12.6f} {j.alpha:>12.6f}"
+            )
+        lines.append(f"verification: {'passed' if self.passed else 'FAILED'}")
+        return "\n".join(lines)
+
+
+def _link(theta: float, d: float, a: float, alpha: float, beta: Optional[float], modified: bool) -> Any:
+    """One row's transform in closed form: standard Rz(theta) Tz(d) Tx(a) Rx(alpha) [Ry(beta)],
+    modified Rx(alpha) Tx(a) Rz(theta) Tz(d)."""
+    import numpy as np
+
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+    if modified:
+        return np.array(
+            [
+                [ct, -st, 0.0, a],
+                [st * ca, ct * ca, -sa, -d * sa],
+                [st * sa, ct * sa, ca, d * ca],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        )
+    m = np.array(
+        [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0.0, sa, ca, d],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
+    if beta is not None:
+        cb, sb = math.cos(beta), math.sin(beta)
+        m = m @ np.array([[cb, 0.0, sb, 0.0], [0.0, 1.0, 0.0, 0.0], [-sb, 0.0, cb, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    return m
+
+
+Source = Union[str, "os.PathLike[str]", bytes]
+
+
+def _suffix(text: str) -> str:
+    """The file ending the pipeline needs for in-memory text, from its content."""
+    head = text.lstrip()[:4096]
+    if head.startswith("<"):
+        return ".xml" if "<mujoco" in head else ".urdf"
+    if head.startswith("{"):
+        return ".json"
+    return ".csv"
+
+
+def _is_text(source: str) -> bool:
+    """A str is text (not a path) when it holds a line break or starts like a document."""
+    s = source.lstrip()
+    return "\n" in source or s.startswith("<") or s.startswith("{")
+
+
+def extract(
+    source: Source,
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    convention: str = "standard",
+    x_rule: str = "home-zero",
+    hayati: bool = False,
+    snap: Optional[Tuple[float, float]] = None,
+    units: Optional[float] = None,
+    prismatic: Optional[Sequence[str]] = None,
+    samples: int = 8,
+    angular_tol: Optional[float] = None,
+    rel_tol: float = 1e-9,
+    linear_tol: Optional[float] = None,
+    near_parallel_deg: float = 1.0,
+) -> Extraction:
+    """The verified DH table of a robot: ``dhx extract`` in process.
+
+    ``source`` is a path (``str`` or ``os.PathLike``) to a URDF, MJCF (``.xml``), axes JSON
+    or traces CSV file, or the file's text itself (``bytes``, or a ``str`` holding a line
+    break); in-memory text has no folder, so a URDF's relative mesh paths are not read.
+    The options are the command's (``dhx extract --help``): ``base``/``tip`` links of the
+    chain, ``convention`` ``"standard"`` or ``"modified"``, ``x_rule`` ``"home-zero"`` or
+    ``"a-positive"``, ``hayati`` rows for nearly parallel pairs, ``snap=(angle rad,
+    length m)`` to round a URDF, ``units`` (metres per file unit of axes and traces),
+    ``prismatic`` joint names of traces, ``samples`` of the verification, and the
+    tolerances.
+
+    Raises :class:`InputError` for bad input (the message names the file and the element),
+    :class:`VerificationError` for a table that fails its verification (``.result`` holds
+    it), ``ValueError`` for a bad option.
+    """
+    options = dict(
+        base=base,
+        tip=tip,
+        convention=convention,
+        x_rule=x_rule,
+        hayati=hayati,
+        snap=tuple(snap) if snap is not None else None,
+        units=units,
+        prismatic=list(prismatic) if prismatic is not None else None,
+        samples=samples,
+        angular_tol=angular_tol,
+        rel_tol=rel_tol,
+        linear_tol=linear_tol,
+        near_parallel_deg=near_parallel_deg,
+    )
+    if isinstance(source, bytes):
+        text: Optional[str] = source.decode("utf-8", errors="strict")
+    elif isinstance(source, str) and _is_text(source):
+        text = source
+    else:
+        text = None
+    if text is None:
+        passed, doc_text, message, *parts = _dhx.extract_json(os.fspath(source), **options)
+    else:
+        with tempfile.TemporaryDirectory(prefix="dhx-") as folder:
+            name = "robot" + _suffix(text)
+            path = os.path.join(folder, name)
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+            try:
+                passed, doc_text, message, *parts = _dhx.extract_json(path, **options)
+            except InputError as e:
+                raise InputError(str(e).replace(path, f"<memory>/{name}")) from None
+            doc_text = doc_text.replace(json.dumps(path)[1:-1], f"<memory>/{name}")
+            message = message.replace(path, f"<memory>/{name}")
+    result = Extraction(tuple(parts), doc_text, passed)
+    if not passed:
+        raise VerificationError(message, result)
+    return result
+
+
+__all__ = [
+    "DhxError",
+    "Extraction",
+    "InputError",
+    "Joint",
+    "VerificationError",
+    "extract",
+    "__version__",
+]

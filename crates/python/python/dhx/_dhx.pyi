@@ -1,0 +1,32 @@
+"""The extension module (Rust, PyO3) behind ``dhx``: use ``dhx.extract`` rather than this."""
+
+from typing import List, Optional, Sequence, Tuple
+
+__version__: str
+
+class DhxError(Exception): ...
+class InputError(DhxError): ...
+class VerificationError(DhxError): ...
+
+Row = Tuple[str, str, float, float, float, float, int, str, Optional[float], Optional[Tuple[float, float]]]
+Matrix = List[List[float]]
+
+def extract_json(
+    path: str,
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    convention: str = "standard",
+    x_rule: str = "home-zero",
+    hayati: bool = False,
+    snap: Optional[Tuple[float, float]] = None,
+    units: Optional[float] = None,
+    prismatic: Optional[Sequence[str]] = None,
+    samples: int = 8,
+    angular_tol: Optional[float] = None,
+    rel_tol: float = 1e-9,
+    linear_tol: Optional[float] = None,
+    near_parallel_deg: float = 1.0,
+) -> Tuple[bool, str, str, List[Row], Matrix, Matrix, str, str, List[str]]:
+    """(passed, JSON document, why verification failed, rows, base, tool, robot,
+    convention, warnings)."""

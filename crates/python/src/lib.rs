@@ -1,0 +1,238 @@
+//! dhx for Python: the extension module `dhx._dhx` behind the `dhx` package
+//! (`python/dhx/__init__.py`).
+//!
+//! It is glue, like the binary: each call goes through `dhx-pipeline`, the same reading,
+//! engine and verification as `dhx extract`, and hands back the JSON document that
+//! `dhx extract -f json` prints (docs/formats.md). The Python side turns it into a result
+//! object. Extraction runs with the interpreter released, so other Python threads go on.
+//! Bad input raises `InputError` with the pipeline's message (it names the file and the
+//! element); a table that fails its own verification is still returned, flagged, for the
+//! Python side to raise `VerificationError` carrying it.
+
+use dhx_extract::{Config, Convention, NearParallel, ToleranceConfig, XRule};
+use dhx_formats::{LengthUnit, OutputFormat};
+use dhx_pipeline::{PipelineError, SourceOptions};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use std::path::PathBuf;
+
+create_exception!(
+    _dhx,
+    DhxError,
+    PyException,
+    "Anything dhx refuses or cannot do."
+);
+create_exception!(
+    _dhx,
+    InputError,
+    DhxError,
+    "Bad input: an unreadable or malformed file, a wrong version, a degenerate axis. The message names the file and the element."
+);
+create_exception!(
+    _dhx,
+    VerificationError,
+    DhxError,
+    "The table does not reproduce its source (its own axes, or the URDF chain's forward kinematics); `result` holds it."
+);
+
+/// Most verification samples (as the command line: a million take about a second).
+const MAX_SAMPLES: usize = 1_000_000;
+
+/// A tolerance must be a number at least 0: NaN or a negative one would make every
+/// comparison false (or true) without a word.
+fn tolerance(name: &str, v: f64) -> PyResult<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{name} = {v} is not a finite number at least 0"
+        )))
+    }
+}
+
+/// One row as Python receives it: name, type, theta, d, a, alpha, sign, relation, beta,
+/// limits.
+type Row = (
+    String,
+    String,
+    f64,
+    f64,
+    f64,
+    f64,
+    i8,
+    String,
+    Option<f64>,
+    Option<[f64; 2]>,
+);
+
+/// What an extraction hands to Python: whether it passed, the JSON document, why it failed
+/// (empty when it passed), and the document's most read parts built directly (the rows,
+/// base, tool, robot, convention, warnings), so that a result costs no JSON parse until
+/// the whole document is asked for.
+type Extracted = (
+    bool,
+    String,
+    String,
+    Vec<Row>,
+    [[f64; 4]; 4],
+    [[f64; 4]; 4],
+    String,
+    String,
+    Vec<String>,
+);
+
+/// Extracts the DH table of the file at `path` (see [`Extracted`]).
+#[pyfunction]
+#[pyo3(signature = (
+    path, *, base=None, tip=None, convention="standard", x_rule="home-zero", hayati=false,
+    snap=None, units=None, prismatic=None, samples=8, angular_tol=None, rel_tol=1e-9,
+    linear_tol=None, near_parallel_deg=1.0,
+))]
+#[allow(clippy::too_many_arguments)]
+fn extract_json(
+    py: Python<'_>,
+    path: PathBuf,
+    base: Option<String>,
+    tip: Option<String>,
+    convention: &str,
+    x_rule: &str,
+    hayati: bool,
+    snap: Option<(f64, f64)>,
+    units: Option<f64>,
+    prismatic: Option<Vec<String>>,
+    samples: usize,
+    angular_tol: Option<f64>,
+    rel_tol: f64,
+    linear_tol: Option<f64>,
+    near_parallel_deg: f64,
+) -> PyResult<Extracted> {
+    let convention = match convention {
+        "standard" => Convention::Standard,
+        "modified" => Convention::Modified,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "convention = {other:?}: it is \"standard\" or \"modified\""
+            )));
+        }
+    };
+    let x_rule = match x_rule {
+        "home-zero" => XRule::HomeZero,
+        "a-positive" => XRule::APositive,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "x_rule = {other:?}: it is \"home-zero\" or \"a-positive\""
+            )));
+        }
+    };
+    if !(1..=MAX_SAMPLES).contains(&samples) {
+        return Err(PyValueError::new_err(format!(
+            "samples = {samples}: it is 1 to {MAX_SAMPLES}"
+        )));
+    }
+    let near = tolerance("near_parallel_deg", near_parallel_deg)?;
+    if near >= 90.0 {
+        return Err(PyValueError::new_err(format!(
+            "near_parallel_deg = {near}: it is under 90"
+        )));
+    }
+    if let Some(u) = units
+        && !(u.is_finite() && u > 0.0)
+    {
+        return Err(PyValueError::new_err(format!(
+            "units = {u}: metres per file unit is a positive number"
+        )));
+    }
+    let snap = match snap {
+        Some((a, l)) => Some((tolerance("snap angle", a)?, tolerance("snap length", l)?)),
+        None => None,
+    };
+    let cfg = Config {
+        convention,
+        x_rule,
+        near_parallel: if hayati {
+            NearParallel::Hayati
+        } else {
+            NearParallel::Warn
+        },
+        tolerance: ToleranceConfig {
+            angular: match angular_tol {
+                Some(a) => tolerance("angular_tol", a)?,
+                None => ToleranceConfig::default().angular,
+            },
+            relative: tolerance("rel_tol", rel_tol)?,
+            absolute: linear_tol.map(|l| tolerance("linear_tol", l)).transpose()?,
+            near_parallel: near.to_radians(),
+        },
+        verify_samples: samples,
+    };
+    let options = SourceOptions {
+        base,
+        tip,
+        snap,
+        units,
+        prismatic: prismatic.unwrap_or_default(),
+        written_angles: angular_tol.is_some(),
+    };
+    let run = py.detach(|| dhx_pipeline::extract_file(&path, &options, &cfg));
+    let (outcome, message) = match run {
+        Ok(o) => (o, String::new()),
+        Err(PipelineError::Verification {
+            file,
+            summary,
+            outcome,
+        }) => {
+            let message = PipelineError::Verification {
+                file,
+                summary,
+                outcome: outcome.clone(),
+            }
+            .to_string();
+            (*outcome, message)
+        }
+        Err(e) => return Err(InputError::new_err(e.to_string())),
+    };
+    let doc = &outcome.document;
+    let json = dhx_formats::render(doc, OutputFormat::Json, LengthUnit::Metre)
+        .map_err(|e| InputError::new_err(format!("{}: {e}", path.display())))?;
+    let rows = doc
+        .joints
+        .iter()
+        .map(|j| {
+            (
+                j.name.clone(),
+                j.kind.clone(),
+                j.theta,
+                j.d,
+                j.a,
+                j.alpha,
+                j.sign,
+                j.relation.clone(),
+                j.beta,
+                j.limits,
+            )
+        })
+        .collect();
+    Ok((
+        message.is_empty(),
+        json,
+        message,
+        rows,
+        doc.base,
+        doc.tool,
+        doc.robot.clone(),
+        doc.convention.clone(),
+        doc.warnings.clone(),
+    ))
+}
+
+/// The extension module.
+#[pymodule]
+fn _dhx(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(extract_json, m)?)?;
+    m.add("DhxError", m.py().get_type::<DhxError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("VerificationError", m.py().get_type::<VerificationError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,187 @@
+"""The Python package against independent implementations: Pinocchio's forward kinematics
+of every conformance URDF (tests/conformance/pinocchio_fk.py's chains), through the result's
+own FK and through the Robotics Toolbox model ``to_rtb()`` builds; the command's JSON; and
+the error cases.
+
+    pip install dist/dhx-*.whl pytest -r tests/conformance/requirements.txt
+    DHX_BIN=target/release/dhx pytest crates/python/tests
+"""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+import dhx
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+sys.path.insert(0, str(REPO / "tests" / "conformance"))
+
+TOL = 1e-9
+
+
+def conformance():
+    """pinocchio_fk.py's chains and helpers, or a skip where Pinocchio is missing."""
+    pytest.importorskip("pinocchio")
+    import pinocchio_fk
+
+    return pinocchio_fk
+
+
+def chain_cases():
+    try:
+        import pinocchio_fk
+    except ImportError:
+        return []
+    return [
+        (rel, base, tip, convention)
+        for rel, base, tip in pinocchio_fk.CHAINS
+        for convention in ("standard", "modified")
+    ]
+
+
+@pytest.mark.parametrize("rel,base,tip,convention", chain_cases())
+def test_fk_and_toolbox_model_equal_pinocchio(rel, base, tip, convention):
+    pf = conformance()
+    pin = pf.pin
+    pytest.importorskip("roboticstoolbox")
+    path = REPO / rel[5:] if rel.startswith("repo:") else pf.robots_dir() / rel
+    # rounded.urdf as written, as the conformance script takes it
+    exact = {"angular_tol": 1e-9} if rel.endswith("rounded.urdf") else {}
+    r = dhx.extract(path, base=base, tip=tip, convention=convention, **exact)
+    assert r.passed
+    doc = r.to_dict()
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    base_link = base if base is not None else model.frames[1].name
+    tip_link = doc["chain"]["tip"]
+    names = [j.name for j in r.joints]
+    robot = r.to_rtb()
+    rng = np.random.default_rng(20121)
+    for q in pf.samples(doc, rng):
+        truth = pf.pin_fk(model, data, names, base_link, tip_link, q)
+        for what, pose in (("fk", r.fk(q)), ("to_rtb", robot.fkine(q).A)):
+            dp, dr = pf.errors(pose, truth)
+            assert max(dp, dr) <= TOL, f"{what} at q={q}: {dp:.1e} m, {dr:.1e} rad"
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "assets/robots").glob("*.urdf")))
+def test_the_document_is_the_commands(name):
+    binary = os.environ.get("DHX_BIN")
+    if not binary:
+        pytest.skip("DHX_BIN names no dhx binary")
+    path = REPO / "assets/robots" / name
+    cli = subprocess.run(
+        [binary, "extract", str(path), "-f", "json"], capture_output=True, text=True, check=True
+    ).stdout
+    r = dhx.extract(str(path))
+    assert r.to_json() == cli
+    assert r.to_dict() == json.loads(cli)
+    # typed views agree with the document
+    doc = json.loads(cli)
+    assert r.table.shape == (len(doc["joints"]), 4)
+    assert np.array_equal(r.base, np.array(doc["base"]))
+    assert [j.name for j in r.joints] == [j["name"] for j in doc["joints"]]
+
+
+def test_inputs_as_paths_text_and_bytes_give_one_table():
+    path = REPO / "assets/robots/puma560.urdf"
+    text = path.read_text()
+    by_path = dhx.extract(path)
+    by_text = dhx.extract(text)
+    by_bytes = dhx.extract(text.encode())
+    assert np.array_equal(by_path.table, by_text.table)
+    assert np.array_equal(by_path.table, by_bytes.table)
+    assert by_text.source.startswith("<memory>/")
+    axes = dhx.extract((REPO / "assets/axes/puma560.axes.json").read_text())
+    assert len(axes.joints) == 6
+    traces = dhx.extract((REPO / "assets/traces/puma560_tracker.csv").read_text())
+    assert len(traces.joints) == 6 and traces.to_dict()["measurement"]
+
+
+def test_bad_input_raises_input_error_naming_file_and_element():
+    with pytest.raises(dhx.InputError) as e:
+        dhx.extract(REPO / "assets/robots/no_such_robot.urdf")
+    assert "no_such_robot.urdf" in str(e.value)
+    broken = (
+        '<robot name="x"><link name="a"/>'
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint></robot>'
+    )
+    with pytest.raises(dhx.InputError) as e:
+        dhx.extract(broken)
+    assert 'joint "j"' in str(e.value) and '"b"' in str(e.value) and "line 1" in str(e.value)
+    assert "<memory>/robot.urdf" in str(e.value)
+    with pytest.raises(dhx.InputError) as e:
+        dhx.extract(REPO / "assets/robots/ur5.urdf", tip="no_such_link")
+    assert "no_such_link" in str(e.value)
+    assert issubclass(dhx.InputError, dhx.DhxError)
+    assert issubclass(dhx.VerificationError, dhx.DhxError)
+
+
+@pytest.mark.parametrize(
+    "option",
+    [
+        {"rel_tol": float("nan")},
+        {"rel_tol": -1.0},
+        {"angular_tol": float("inf")},
+        {"samples": 0},
+        {"samples": 10**7},
+        {"convention": "craig"},
+        {"x_rule": "nope"},
+        {"units": 0.0},
+        {"near_parallel_deg": 90.0},
+    ],
+)
+def test_bad_options_are_value_errors(option):
+    with pytest.raises(ValueError):
+        dhx.extract(REPO / "assets/robots/ur5.urdf", **option)
+
+
+def test_extraction_releases_the_interpreter():
+    """Two threads extracting at once both finish, and give the same table."""
+    path = str(REPO / "assets/robots/iiwa14.urdf")
+    out = []
+
+    def work():
+        for _ in range(20):
+            out.append(dhx.extract(path).table)
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(out) == 40 and all(np.array_equal(out[0], t) for t in out)
+
+
+def test_repr_and_str_say_what_it_is():
+    r = dhx.extract(REPO / "assets/robots/ur5.urdf")
+    assert "6 joints" in repr(r) and "passed" in repr(r)
+    assert "shoulder_pan_joint" in str(r)
+    assert math.isclose(r.joints[0].d, 0.089159, abs_tol=1e-12)
+
+
+def test_hayati_and_modified_rows_move_as_the_standard_table_does():
+    """One robot, three parametrizations (standard, modified, Hayati's beta for the nearly
+    parallel pair of the measured PUMA): the same tool poses."""
+    traces = REPO / "assets/traces/puma560_tracker.csv"
+    standard = dhx.extract(traces)
+    modified = dhx.extract(traces, convention="modified")
+    hayati = dhx.extract(traces, hayati=True)
+    assert any(j.beta is not None for j in hayati.joints)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        q = rng.uniform(-math.pi, math.pi, 6)
+        s = standard.fk(q)
+        for other in (modified.fk(q), hayati.fk(q)):
+            assert np.abs(s[:3, :3] - other[:3, :3]).max() < 1e-9
+            assert np.abs(s[:3, 3] - other[:3, 3]).max() < 1e-9
+    with pytest.raises(dhx.DhxError, match="Hayati"):
+        pytest.importorskip("roboticstoolbox")
+        hayati.to_rtb()
