@@ -226,10 +226,133 @@ fn extract_json(
     ))
 }
 
+/// The joint axes `path` shows (as `dhx axes`): `(json, warnings)`, `json` the axes file
+/// of docs/formats.md, a CAD joint without evidence written null (and warned about).
+#[pyfunction]
+#[pyo3(signature = (path, *, base=None, tip=None, units=None, prismatic=None))]
+fn axes_json(
+    py: Python<'_>,
+    path: PathBuf,
+    base: Option<String>,
+    tip: Option<String>,
+    units: Option<f64>,
+    prismatic: Option<Vec<String>>,
+) -> PyResult<(String, Vec<String>)> {
+    if let Some(u) = units
+        && !(u.is_finite() && u > 0.0)
+    {
+        return Err(PyValueError::new_err(format!(
+            "units = {u}: metres per file unit is a positive number"
+        )));
+    }
+    let options = SourceOptions {
+        base,
+        tip,
+        units,
+        prismatic: prismatic.unwrap_or_default(),
+        ..SourceOptions::default()
+    };
+    let found = py
+        .detach(|| dhx_pipeline::load_found(&path, &options))
+        .map_err(|e| InputError::new_err(e.to_string()))?;
+    let about = format!("joint axes of {}, written by dhx axes", path.display());
+    let json = dhx_formats::write_found_axes(
+        Some(&found.robot),
+        Some(&about),
+        &found.axes,
+        &found.diagnostics,
+        &found.tool,
+    );
+    Ok((json, found.notes.iter().map(ToString::to_string).collect()))
+}
+
+/// A robot description's tree (as `dhx chains`): `(text, tips)`, each tip candidate as
+/// `(root, tip, movable joints from the root to it)`.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn chains(path: PathBuf) -> PyResult<(String, Vec<(String, String, Vec<String>)>)> {
+    let input = |e: PipelineError| InputError::new_err(e.to_string());
+    let text = dhx_pipeline::read_text(&path).map_err(input)?;
+    let model = dhx_pipeline::read_description(&text, &path).map_err(input)?;
+    let mut tips = Vec::new();
+    for root in model.roots() {
+        // depth first, iteratively (a tree may be deep), children in file order
+        let mut stack: Vec<(String, Vec<String>)> = vec![(root.to_string(), Vec::new())];
+        while let Some((link, joints)) = stack.pop() {
+            let children = model.children_of(&link);
+            if children.is_empty() {
+                tips.push((root.to_string(), link, joints));
+                continue;
+            }
+            for j in children.into_iter().rev() {
+                let mut next = joints.clone();
+                if j.kind.is_movable() {
+                    next.push(j.name.clone());
+                }
+                stack.push((j.child.clone(), next));
+            }
+        }
+    }
+    Ok((dhx_urdf::tree_text(&model), tips))
+}
+
+/// A URDF's joints against its own visual meshes (as `dhx check`): `(json, disagrees,
+/// warnings)`, `json` the check document of docs/check.md.
+#[pyfunction]
+#[pyo3(signature = (path, *, base=None, tip=None, package_path=None, tol_angle=2e-3, tol_offset=5e-4))]
+fn check_json(
+    py: Python<'_>,
+    path: PathBuf,
+    base: Option<String>,
+    tip: Option<String>,
+    package_path: Option<Vec<PathBuf>>,
+    tol_angle: f64,
+    tol_offset: f64,
+) -> PyResult<(String, bool, Vec<String>)> {
+    for (name, v) in [("tol_angle", tol_angle), ("tol_offset", tol_offset)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "{name} = {v} is not a positive number"
+            )));
+        }
+    }
+    let tol = dhx_pipeline::CheckTolerance {
+        angle: tol_angle,
+        offset: tol_offset,
+    };
+    let options = SourceOptions {
+        base,
+        tip,
+        ..SourceOptions::default()
+    };
+    // the package:// search path: the folders given, then ROS_PACKAGE_PATH, as the command
+    let mut search = package_path.unwrap_or_default();
+    if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
+        search.extend(std::env::split_paths(&ros));
+    }
+    let report = py
+        .detach(|| dhx_pipeline::check_urdf(&path, &options, &search, &tol))
+        .map_err(|e| InputError::new_err(e.to_string()))?;
+    let json = dhx_pipeline::check_document(&report)
+        .to_json()
+        .map_err(|e| InputError::new_err(format!("{}: {e}", path.display())))?;
+    let mut notes: Vec<String> = report.notes.iter().map(ToString::to_string).collect();
+    if report.checked() == 0 {
+        notes.push(format!(
+            "{}: no joint has mesh evidence: nothing was checked",
+            report.file
+        ));
+    }
+    Ok((json, report.disagrees(), notes))
+}
+
 /// The extension module.
 #[pymodule]
 fn _dhx(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(extract_json, m)?)?;
+    m.add_function(wrap_pyfunction!(axes_json, m)?)?;
+    m.add_function(wrap_pyfunction!(chains, m)?)?;
+    m.add_function(wrap_pyfunction!(check_json, m)?)?;
     m.add("DhxError", m.py().get_type::<DhxError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("VerificationError", m.py().get_type::<VerificationError>())?;

@@ -185,3 +185,55 @@ def test_hayati_and_modified_rows_move_as_the_standard_table_does():
     with pytest.raises(dhx.DhxError, match="Hayati"):
         pytest.importorskip("roboticstoolbox")
         hayati.to_rtb()
+
+
+def cli(*args):
+    binary = os.environ.get("DHX_BIN")
+    if not binary:
+        pytest.skip("DHX_BIN names no dhx binary")
+    r = subprocess.run([binary, *args], capture_output=True, text=True)
+    return r.returncode, r.stdout
+
+
+@pytest.mark.parametrize(
+    "rel", ["assets/robots/iiwa14.urdf", "assets/traces/puma560_tracker.csv", "assets/assemblies/puma560.glb"]
+)
+def test_axes_are_the_commands(rel):
+    code, out = cli("axes", str(REPO / rel))
+    assert code == 0
+    a = dhx.axes(REPO / rel)
+    assert a.to_json() == out
+    assert len(a.axes) == len(json.loads(out)["axes"])
+
+
+def test_chains_list_every_tip_with_its_joints():
+    path = REPO / "assets/robots/ur5_gripper.urdf"
+    code, out = cli("chains", str(path))
+    c = dhx.chains(path)
+    assert code == 0 and c.tree == out
+    tips = {t.tip: t for t in c.tips}
+    # every tip candidate the tree marks, with as many movable joints as it says
+    for line in out.splitlines():
+        if "tip candidate" in line:
+            link = line.split("--> ")[-1].split()[0] if "-->" in line else line.split()[0]
+            n = int(line.split("tip candidate: ")[1].split()[0])
+            assert len(tips[link].joints) == n, line
+    # and the default extraction's joints are one of them
+    r = dhx.extract(path, tip="finger_left")
+    assert [j.name for j in r.joints] == tips["finger_left"].joints
+    with pytest.raises(dhx.InputError):
+        dhx.chains("<robot name='x'><link name='a'/><link name='a'/></robot>")
+
+
+def test_check_is_the_commands_and_flags_a_moved_joint():
+    arm = REPO / "assets/check/mated_arm/mated_arm.urdf"
+    moved = REPO / "assets/check/mated_arm/mated_arm_j2_moved_2mm.urdf"
+    for path, disagrees in ((arm, False), (moved, True)):
+        code, out = cli("check", str(path), "-f", "json")
+        r = dhx.check(path)
+        assert r.to_json() == out and code == (4 if disagrees else 0)
+        assert r.disagrees == disagrees
+    bad = [j["name"] for j in dhx.check(moved).joints if j["verdict"] == "disagrees"]
+    assert bad == ["j2"]
+    with pytest.raises(ValueError):
+        dhx.check(arm, tol_angle=-1.0)

@@ -17,12 +17,13 @@ table that does not reproduce its source.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import math
 import os
 import tempfile
-from typing import Any, Dict, List, NamedTuple, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, NamedTuple, Optional, Sequence, Tuple, Union
 
 from . import _dhx
 
@@ -275,6 +276,44 @@ def _is_text(source: str) -> bool:
     return "\n" in source or s.startswith("<") or s.startswith("{")
 
 
+@contextlib.contextmanager
+def _as_path(source: Source) -> Iterator[Tuple[str, Callable[..., Any]]]:
+    """A path for ``source``: itself, or for in-memory text a file in a temporary folder
+    (named after the kind its content shows). Yields the path and a caller that runs a
+    function of it with that file's name shown as ``<memory>/NAME`` in what comes back and
+    in errors."""
+    if isinstance(source, bytes):
+        text: Optional[str] = source.decode("utf-8", errors="strict")
+    elif isinstance(source, str) and _is_text(source):
+        text = source
+    else:
+        text = None
+    if text is None:
+        yield os.fspath(source), lambda f, p, **kw: f(p, **kw)
+        return
+    with tempfile.TemporaryDirectory(prefix="dhx-") as folder:
+        name = "robot" + _suffix(text)
+        path = os.path.join(folder, name)
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        shown_name = f"<memory>/{name}"
+
+        def show(value: Any) -> Any:
+            if isinstance(value, str):
+                return value.replace(json.dumps(path)[1:-1], shown_name).replace(path, shown_name)
+            if isinstance(value, (list, tuple)):
+                return type(value)(show(v) for v in value)
+            return value
+
+        def run(f: Callable[..., Any], p: str, **kw: Any) -> Any:
+            try:
+                return show(f(p, **kw))
+            except InputError as e:
+                raise InputError(show(str(e))) from None
+
+        yield path, run
+
+
 def extract(
     source: Source,
     *,
@@ -323,33 +362,149 @@ def extract(
         linear_tol=linear_tol,
         near_parallel_deg=near_parallel_deg,
     )
-    if isinstance(source, bytes):
-        text: Optional[str] = source.decode("utf-8", errors="strict")
-    elif isinstance(source, str) and _is_text(source):
-        text = source
-    else:
-        text = None
-    if text is None:
-        passed, doc_text, message, *parts = _dhx.extract_json(os.fspath(source), **options)
-    else:
-        with tempfile.TemporaryDirectory(prefix="dhx-") as folder:
-            name = "robot" + _suffix(text)
-            path = os.path.join(folder, name)
-            with open(path, "w", encoding="utf-8") as f:
-                f.write(text)
-            try:
-                passed, doc_text, message, *parts = _dhx.extract_json(path, **options)
-            except InputError as e:
-                raise InputError(str(e).replace(path, f"<memory>/{name}")) from None
-            doc_text = doc_text.replace(json.dumps(path)[1:-1], f"<memory>/{name}")
-            message = message.replace(path, f"<memory>/{name}")
+    with _as_path(source) as (path, shown):
+        passed, doc_text, message, *parts = shown(_dhx.extract_json, path, **options)
     result = Extraction(tuple(parts), doc_text, passed)
     if not passed:
         raise VerificationError(message, result)
     return result
 
 
+class Document:
+    """A machine document of dhx (an axes file, a check report) and the warnings that came
+    with it."""
+
+    def __init__(self, text: str, warnings: List[str]) -> None:
+        self._text = text
+        self._warnings = warnings
+        self._parsed: Optional[Dict[str, Any]] = None
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The document as the command writes it (a copy)."""
+        if self._parsed is None:
+            self._parsed = json.loads(self._text)
+        return copy.deepcopy(self._parsed)
+
+    def to_json(self) -> str:
+        """The document's text, byte for byte the command's."""
+        return self._text
+
+    @property
+    def warnings(self) -> List[str]:
+        return list(self._warnings)
+
+    def __repr__(self) -> str:
+        return f"<dhx.{type(self).__name__}: {len(self._text)} bytes, {len(self._warnings)} warning(s)>"
+
+
+class Axes(Document):
+    """Joint axes as ``dhx axes`` writes them (docs/formats.md: the axes file); a joint of a
+    CAD assembly without evidence is ``None`` in :attr:`axes`, and named in the warnings."""
+
+    @property
+    def axes(self) -> List[Optional[Dict[str, Any]]]:
+        return self.to_dict()["axes"]
+
+
+class CheckReport(Document):
+    """A URDF's joints against its own meshes, as ``dhx check -f json`` writes it
+    (docs/check.md)."""
+
+    def __init__(self, text: str, disagrees: bool, warnings: List[str]) -> None:
+        super().__init__(text, warnings)
+        self._disagrees = disagrees
+
+    @property
+    def disagrees(self) -> bool:
+        """Whether some joint with evidence disagrees with its meshes (``dhx check`` exits 4)."""
+        return self._disagrees
+
+    @property
+    def joints(self) -> List[Dict[str, Any]]:
+        return self.to_dict()["joints"]
+
+
+class Tip(NamedTuple):
+    """A chain a robot description offers: from a root link to a leaf, through these
+    movable joints."""
+
+    root: str
+    tip: str
+    joints: List[str]
+
+
+class Chains(NamedTuple):
+    """A robot description's tree (the text ``dhx chains`` prints) and its tip candidates."""
+
+    tree: str
+    tips: List[Tip]
+
+
+def axes(
+    source: Source,
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    units: Optional[float] = None,
+    prismatic: Optional[Sequence[str]] = None,
+) -> Axes:
+    """The joint axes a file shows, as ``dhx axes`` writes them: from a URDF or MJCF chain,
+    an axes file, traces, or a CAD assembly (part folder, glTF, STL/OBJ parts). Raises
+    :class:`InputError` for bad input."""
+    with _as_path(source) as (path, shown):
+        text, warnings = shown(
+            _dhx.axes_json,
+            path,
+            base=base,
+            tip=tip,
+            units=units,
+            prismatic=list(prismatic) if prismatic is not None else None,
+        )
+    return Axes(text, list(warnings))
+
+
+def chains(source: Source) -> Chains:
+    """A URDF's or MJCF's tree and the chains it offers (choose ``base``/``tip`` from
+    them), as ``dhx chains`` shows it. Raises :class:`InputError` for bad input."""
+    with _as_path(source) as (path, shown):
+        tree, tips = shown(_dhx.chains, path)
+    return Chains(tree, [Tip(r, t, list(j)) for r, t, j in tips])
+
+
+def check(
+    source: Union[str, "os.PathLike[str]"],
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    package_path: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+    tol_angle: float = 2e-3,
+    tol_offset: float = 5e-4,
+) -> CheckReport:
+    """A URDF's joint axes against the coaxial features of its own visual meshes, as
+    ``dhx check`` does: ``package_path`` folders resolve ``package://`` (then
+    ``ROS_PACKAGE_PATH``). A path only: the meshes are found from the file's folder.
+    Raises :class:`InputError` for bad input; a disagreement is
+    :attr:`CheckReport.disagrees`, not an exception."""
+    text, disagrees, warnings = _dhx.check_json(
+        os.fspath(source),
+        base=base,
+        tip=tip,
+        package_path=[os.fspath(p) for p in package_path] if package_path is not None else None,
+        tol_angle=tol_angle,
+        tol_offset=tol_offset,
+    )
+    return CheckReport(text, disagrees, list(warnings))
+
+
 __all__ = [
+    "Axes",
+    "CheckReport",
+    "Chains",
+    "Document",
+    "Tip",
+    "axes",
+    "chains",
+    "check",
     "DhxError",
     "Extraction",
     "InputError",

@@ -30,3 +30,27 @@ def extract_json(
 ) -> Tuple[bool, str, str, List[Row], Matrix, Matrix, str, str, List[str]]:
     """(passed, JSON document, why verification failed, rows, base, tool, robot,
     convention, warnings)."""
+
+def axes_json(
+    path: str,
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    units: Optional[float] = None,
+    prismatic: Optional[Sequence[str]] = None,
+) -> Tuple[str, List[str]]:
+    """(the axes file's JSON, warnings)."""
+
+def chains(path: str) -> Tuple[str, List[Tuple[str, str, List[str]]]]:
+    """(the tree's text, each tip candidate as (root, tip, movable joints))."""
+
+def check_json(
+    path: str,
+    *,
+    base: Optional[str] = None,
+    tip: Optional[str] = None,
+    package_path: Optional[Sequence[str]] = None,
+    tol_angle: float = 2e-3,
+    tol_offset: float = 5e-4,
+) -> Tuple[str, bool, List[str]]:
+    """(the check document's JSON, whether a joint disagrees, warnings)."""
