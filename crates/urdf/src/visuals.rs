@@ -240,10 +240,42 @@ pub fn chain_bodies(model: &UrdfModel, chain: &Chain, scene: &VisualScene) -> Ve
         .collect()
 }
 
-/// The file a URDF mesh `filename` names.
+/// The folder a robot description's files may come from: the nearest folder at or above
+/// `dir` holding a `package.xml` (the ROS package, whose `urdf/` files name `../meshes/`),
+/// else `dir` itself.
+fn model_root(dir: &Path) -> &Path {
+    dir.ancestors()
+        .find(|a| a.join("package.xml").is_file())
+        .unwrap_or(dir)
+}
+
+/// `path` if it lies inside one of `roots` once links are followed; the refusal says why.
+fn confined(path: PathBuf, roots: &[&Path], filename: &str) -> Result<PathBuf, String> {
+    let Ok(real) = path.canonicalize() else {
+        return Err(format!("{} does not exist", path.display()));
+    };
+    let inside = roots
+        .iter()
+        .filter_map(|r| r.canonicalize().ok())
+        .any(|r| real.starts_with(&r));
+    if inside {
+        Ok(path)
+    } else {
+        Err(format!(
+            "{filename:?} is {}, outside the robot's folder ({}): a model file must not make dhx read files elsewhere; to read it, name its folder with --package-path",
+            real.display(),
+            roots.first().map_or(Path::new("?"), |r| r).display()
+        ))
+    }
+}
+
+/// The file a URDF mesh `filename` names: a `package://` URI in the packages found above
+/// the URDF or on `package_path`, or a path (`file://` or relative) inside the robot's
+/// folder ([`model_root`]) or a `package_path` folder. Nothing else is read: an absolute
+/// path or a `..` that climbs out (links followed) is refused.
 ///
 /// # Errors
-/// A message naming where it was looked for.
+/// A message naming where it was looked for, or why it is not read.
 pub(crate) fn resolve_mesh(
     filename: &str,
     urdf_dir: &Path,
@@ -257,13 +289,17 @@ pub(crate) fn resolve_mesh(
             .map(PathBuf::as_path)
             .chain(urdf_dir.ancestors());
         for root in roots {
-            let candidates = [
-                (root.file_name().is_some_and(|n| n == package)).then(|| root.join(rel)),
-                Some(root.join(package).join(rel)),
+            let folders = [
+                (root.file_name().is_some_and(|n| n == package)).then(|| root.to_path_buf()),
+                Some(root.join(package)),
             ];
-            for c in candidates.into_iter().flatten() {
+            for folder in folders.into_iter().flatten() {
+                let c = folder.join(rel);
                 if c.is_file() {
-                    return Ok(c);
+                    // `rel` must not climb out of the package it names
+                    let mut allowed: Vec<&Path> = vec![&folder];
+                    allowed.extend(package_path.iter().map(PathBuf::as_path));
+                    return confined(c, &allowed, filename);
                 }
                 tried.push(c.display().to_string());
             }
@@ -277,13 +313,12 @@ pub(crate) fn resolve_mesh(
         Some(abs) => PathBuf::from(abs),
         None => urdf_dir.join(filename),
     };
-    if path.is_file() {
-        Ok(path)
-    } else if path.exists() {
-        Err(format!("{} is not a file", path.display()))
-    } else {
-        Err(format!("{} does not exist", path.display()))
+    if path.exists() && !path.is_file() {
+        return Err(format!("{} is not a file", path.display()));
     }
+    let mut allowed: Vec<&Path> = vec![model_root(urdf_dir)];
+    allowed.extend(package_path.iter().map(PathBuf::as_path));
+    confined(path, &allowed, filename)
 }
 
 #[cfg(test)]
@@ -310,10 +345,41 @@ mod tests {
         )
         .unwrap();
         assert_eq!(via_path, pkg.join("meshes/a.stl"));
+        // ../meshes from urdf/: inside a ROS package (package.xml), read; else refused
+        let refused = resolve_mesh("../meshes/a.stl", &pkg.join("urdf"), &[]).unwrap_err();
+        assert!(refused.contains("outside the robot's folder"), "{refused}");
+        std::fs::write(pkg.join("package.xml"), b"<package/>").unwrap();
         assert_eq!(
             resolve_mesh("../meshes/a.stl", &pkg.join("urdf"), &[]).unwrap(),
             pkg.join("urdf/../meshes/a.stl")
         );
+        // out of the package, by .., by file:// and by package:// alike
+        std::fs::write(tmp.path().join("secret.stl"), b"x").unwrap();
+        for name in [
+            "../../../secret.stl".to_string(),
+            format!("file://{}", tmp.path().join("secret.stl").display()),
+            "package://my_robot/../../secret.stl".to_string(),
+        ] {
+            let e = resolve_mesh(&name, &pkg.join("urdf"), &[]).unwrap_err();
+            assert!(e.contains("outside the robot's folder"), "{name}: {e}");
+        }
+        // unless its folder is named as a package path
+        assert!(
+            resolve_mesh(
+                "../../../secret.stl",
+                &pkg.join("urdf"),
+                &[tmp.path().into()]
+            )
+            .is_ok()
+        );
+        // a link out of the package is followed, and refused
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(tmp.path().join("secret.stl"), pkg.join("meshes/link.stl"))
+                .unwrap();
+            let e = resolve_mesh("../meshes/link.stl", &pkg.join("urdf"), &[]).unwrap_err();
+            assert!(e.contains("outside"), "{e}");
+        }
         let missing = resolve_mesh("package://nope/x.stl", &elsewhere, &[]).unwrap_err();
         assert!(missing.contains("\"nope\""), "{missing}");
     }
