@@ -8,6 +8,7 @@ mod cli;
 mod determinism;
 mod gltf_out;
 mod harness;
+mod hostile;
 mod mjcf;
 mod published;
 mod traces;

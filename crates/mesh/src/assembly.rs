@@ -107,7 +107,7 @@ fn is_part_file(p: &Path) -> bool {
             p.extension()
                 .map(|e| e.to_string_lossy().to_ascii_lowercase())
                 .as_deref(),
-            Some("stl" | "obj" | "glb" | "gltf")
+            Some("stl" | "obj" | "glb" | "gltf" | "dae")
         )
 }
 
@@ -151,7 +151,30 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, MeshError
         }
     };
     let files: Vec<std::path::PathBuf> = match &manifest.parts {
-        Some(list) => list.iter().map(|f| dir.join(f)).collect(),
+        // the manifest names files of the folder: not absolute paths, not `..` out of it,
+        // not devices (the same rule as glTF's URIs)
+        Some(list) => list
+            .iter()
+            .map(|f| {
+                let bad = |why: String| MeshError::Manifest {
+                    file: manifest_path.display().to_string(),
+                    why,
+                };
+                let path = crate::gltf_buffers::relative_inside(Path::new(f), dir)
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "part {f:?} is outside the assembly's folder: only its own files are read"
+                        ))
+                    })?;
+                if !path.is_file() {
+                    return Err(bad(format!(
+                        "part {f:?} is not a regular file of the folder ({})",
+                        path.display()
+                    )));
+                }
+                Ok(path)
+            })
+            .collect::<Result<_, _>>()?,
         None => {
             let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
                 .map_err(|e| MeshError::Read {

@@ -83,7 +83,7 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     let mut meshes = Vec::new();
     let root = Matrix4::new_scaling(unit * scale);
     for node in &scene.nodes {
-        walk(node, &root, 0, &maps, &mut meshes)?;
+        walk(node, &root, 0, &maps, &mut meshes, &mut 0)?;
     }
     Ok(meshes)
 }
@@ -403,17 +403,30 @@ fn transform_matrix(t: &Transform) -> Result<Matrix4<f64>, String> {
     })
 }
 
+/// Most node instances a scene may expand to: `<instance_node>` places a node once per
+/// path to it, and a 6 KB file of nodes each instancing the next four times is 4^30 paths
+/// (found by a hostile-input review; it ran until memory was gone).
+const MAX_NODE_INSTANCES: usize = 1_000_000;
+
 fn walk(
     node: &Node,
     parent: &Matrix4<f64>,
     depth: usize,
     maps: &Maps<'_>,
     out: &mut Vec<Mesh>,
+    instances: &mut usize,
 ) -> Result<(), String> {
     let name = || node.id.as_deref().or(node.name.as_deref()).unwrap_or("?");
     if depth > MAX_DEPTH {
         return Err(format!(
             "node {} is nested deeper than {MAX_DEPTH} (a cycle of <instance_node>?)",
+            name()
+        ));
+    }
+    *instances += 1;
+    if *instances > MAX_NODE_INSTANCES {
+        return Err(format!(
+            "the scene places more than {MAX_NODE_INSTANCES} node instances (<instance_node> places a node once per path to it; node {} is reached again)",
             name()
         ));
     }
@@ -443,10 +456,10 @@ fn walk(
                 n.url
             )
         })?;
-        walk(child, &m, depth + 1, maps, out)?;
+        walk(child, &m, depth + 1, maps, out, instances)?;
     }
     for child in &node.children {
-        walk(child, &m, depth + 1, maps, out)?;
+        walk(child, &m, depth + 1, maps, out, instances)?;
     }
     Ok(())
 }

@@ -22,7 +22,9 @@ pub enum MeshError {
         why: String,
     },
     /// The folder has fewer than two parts.
-    #[error("the assembly has {found} part(s): a joint needs two consecutive parts")]
+    #[error(
+        "the assembly has {found} part(s) (.stl, .obj, .gltf, .glb and .dae files of the folder, or those its assembly.json lists): a joint needs two consecutive parts"
+    )]
     TooFewParts {
         /// Parts found.
         found: usize,

@@ -38,21 +38,25 @@ pub(crate) fn resolve_relative_uri(uri: &str, dir: &Path) -> Result<PathBuf, Str
             "the URI {uri:?} has a scheme: only data URIs and files beside the model are read"
         ));
     }
-    let rel = Path::new(decoded.as_ref());
+    relative_inside(Path::new(decoded.as_ref()), dir).ok_or_else(|| {
+        format!(
+            "the URI {uri:?} points outside the model's folder: only files beside the model are read"
+        )
+    })
+}
+
+/// `dir.join(rel)` when `rel` is relative and never climbs above `dir` (lexically).
+pub(crate) fn relative_inside(rel: &Path, dir: &Path) -> Option<PathBuf> {
     let mut depth = 0usize;
     for c in rel.components() {
         match c {
             Component::Normal(_) => depth += 1,
             Component::CurDir => {}
             Component::ParentDir if depth > 0 => depth -= 1,
-            _ => {
-                return Err(format!(
-                    "the URI {uri:?} points outside the model's folder: only files beside the model are read"
-                ));
-            }
+            _ => return None,
         }
     }
-    Ok(dir.join(rel))
+    Some(dir.join(rel))
 }
 
 /// Reads a regular file (never a device, FIFO or folder: those can block or never end).

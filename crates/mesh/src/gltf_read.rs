@@ -139,6 +139,24 @@ fn local_exact(json: &serde_json::Value, index: usize) -> Option<Matrix4<f64>> {
     )
 }
 
+/// Deepest node nesting followed.
+const MAX_NODE_DEPTH: usize = 256;
+
+/// Most node instances a scene may expand to: a node listed as the child of several nodes is
+/// placed once per path to it, and 40 levels of a node listing one child twice are 2^40
+/// paths (found by fuzzing; it ran until memory was gone).
+const MAX_NODE_INSTANCES: usize = 1_000_000;
+
+/// Most vertices the placed meshes may hold (24 bytes each: 1.2 GB).
+const MAX_PLACED_VERTICES: usize = 50_000_000;
+
+/// What a scene's expansion has used of its limits.
+#[derive(Default)]
+struct Expansion {
+    instances: usize,
+    vertices: usize,
+}
+
 fn collect(
     node: &gltf::Node,
     parent: &Matrix4<f64>,
@@ -146,10 +164,25 @@ fn collect(
     buffers: &[Vec<u8>],
     out: &mut Vec<Mesh>,
     path: &mut Vec<usize>,
+    used: &mut Expansion,
 ) -> Result<(), String> {
-    if path.contains(&node.index()) || path.len() > 256 {
+    if path.contains(&node.index()) {
         return Err(format!(
             "node {} is its own ancestor (the node tree has a cycle)",
+            node.index()
+        ));
+    }
+    if path.len() >= MAX_NODE_DEPTH {
+        return Err(format!(
+            "node {} is nested {} deep, deeper than dhx follows ({MAX_NODE_DEPTH})",
+            node.index(),
+            path.len() + 1
+        ));
+    }
+    used.instances += 1;
+    if used.instances > MAX_NODE_INSTANCES {
+        return Err(format!(
+            "the scene places more than {MAX_NODE_INSTANCES} node instances (nodes shared by several parents are placed once per path; node {} is reached again)",
             node.index()
         ));
     }
@@ -165,10 +198,28 @@ fn collect(
             if prim.mode() != gltf::mesh::Mode::Triangles {
                 continue;
             }
-            let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-            let Some(pos) = reader.read_positions() else {
+            let what = || format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+            // a primitive without positions is not drawn (the format says so); one whose
+            // positions or indices cannot be read is an error, never a part left out
+            let Some(position) = prim.get(&gltf::Semantic::Positions) else {
                 continue;
             };
+            let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+            let Some(pos) = reader.read_positions() else {
+                return Err(format!(
+                    "{}: its POSITION (accessor {}, {} vertices) lies beyond its buffer or is not 3 floats",
+                    what(),
+                    position.index(),
+                    position.count()
+                ));
+            };
+            used.vertices += position.count();
+            if used.vertices > MAX_PLACED_VERTICES {
+                return Err(format!(
+                    "{}: the placed meshes reach more than {MAX_PLACED_VERTICES} vertices",
+                    what()
+                ));
+            }
             let positions: Vec<Point3<f64>> = pos
                 .map(|p| {
                     let v = world
@@ -181,10 +232,24 @@ fn collect(
                     Point3::new(v.x, v.y, v.z)
                 })
                 .collect();
-            let indices: Vec<u32> = match reader.read_indices() {
-                Some(ix) => ix.into_u32().collect(),
-                None => (0..positions.len() as u32).collect(),
+            let indices: Vec<u32> = match (prim.indices(), reader.read_indices()) {
+                (_, Some(ix)) => ix.into_u32().collect(),
+                (None, None) => (0..positions.len() as u32).collect(),
+                (Some(a), None) => {
+                    return Err(format!(
+                        "{}: its indices (accessor {}) lie beyond their buffer or are not integers",
+                        what(),
+                        a.index()
+                    ));
+                }
             };
+            if let Some(bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+                return Err(format!(
+                    "{}: index {bad} names a vertex it does not have ({} vertices)",
+                    what(),
+                    positions.len()
+                ));
+            }
             // a mirroring transform turns faces inside out unless their winding turns too
             let mirrored = world.fixed_view::<3, 3>(0, 0).determinant() < 0.0;
             out.push(Mesh {
@@ -203,10 +268,31 @@ fn collect(
         }
     }
     for child in node.children() {
-        collect(&child, &world, exact, buffers, out, path)?;
+        collect(&child, &world, exact, buffers, out, path, used)?;
     }
     path.pop();
     Ok(())
+}
+
+/// The meshes of `node`'s subtree placed under `parent`, counted against the scene's limits.
+fn placed(
+    node: &gltf::Node,
+    parent: &Matrix4<f64>,
+    exact: &[Option<Matrix4<f64>>],
+    buffers: &[Vec<u8>],
+    used: &mut Expansion,
+) -> Result<Vec<Mesh>, String> {
+    let mut meshes = Vec::new();
+    collect(
+        node,
+        parent,
+        exact,
+        buffers,
+        &mut meshes,
+        &mut Vec::new(),
+        used,
+    )?;
+    Ok(meshes)
 }
 
 /// Reads a glTF/GLB file. `as_parts`: one part per root node of the scene (or per child of
@@ -261,10 +347,11 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
         .filter(|n| !is_frames_node(n.name(), n.extras().as_deref().map(|r| r.get())))
         .collect();
     let identity = Matrix4::identity();
+    let mut used = Expansion::default();
     if !as_parts {
         let mut meshes = Vec::new();
         for n in &roots {
-            collect(n, &identity, &exact, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
+            meshes.extend(placed(n, &identity, &exact, &buffers, &mut used).map_err(err)?);
         }
         return Ok(vec![Part { name, meshes }]);
     }
@@ -278,8 +365,7 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
     };
     let mut parts = Vec::new();
     for n in &parts_nodes {
-        let mut meshes = Vec::new();
-        collect(n, &base, &exact, &buffers, &mut meshes, &mut Vec::new()).map_err(err)?;
+        let meshes = placed(n, &base, &exact, &buffers, &mut used).map_err(err)?;
         // cameras, lights and empty helper nodes are not parts
         if meshes.iter().any(|m| !m.triangles.is_empty()) {
             parts.push(Part {

@@ -34,8 +34,16 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
             if bytes.starts_with(b"solid") && binary_stl_sized(&bytes) {
                 bytes[..5].fill(0);
             }
-            let m = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
-                .map_err(|e| read_err(format!("not a valid STL file: {e}")))?;
+            let ascii = bytes.starts_with(b"solid");
+            if !ascii {
+                binary_stl_complete(&bytes).map_err(read_err)?;
+            }
+            let m = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| {
+                read_err(format!(
+                    "not a valid {} STL file: {e}",
+                    if ascii { "ASCII" } else { "binary" }
+                ))
+            })?;
             vec![Mesh {
                 positions: m
                     .vertices
@@ -109,6 +117,26 @@ fn binary_stl_sized(bytes: &[u8]) -> bool {
     };
     let count = u32::from_le_bytes([count[0], count[1], count[2], count[3]]) as u64;
     bytes.len() as u64 == 84 + 50 * count
+}
+
+/// A binary STL's size against its header: the reader would say only "failed to fill
+/// whole buffer" of a file cut short.
+fn binary_stl_complete(bytes: &[u8]) -> Result<(), String> {
+    let Some(count) = bytes.get(80..84) else {
+        return Err(format!(
+            "not a valid binary STL file: it has {} bytes, under the 84 of a binary STL's header (and it does not begin with \"solid\", as an ASCII one does)",
+            bytes.len()
+        ));
+    };
+    let count = u32::from_le_bytes([count[0], count[1], count[2], count[3]]) as u64;
+    let needed = 84 + 50 * count;
+    if (bytes.len() as u64) < needed {
+        return Err(format!(
+            "not a valid binary STL file: its header gives {count} triangles ({needed} bytes), the file has {} bytes: it is cut short",
+            bytes.len()
+        ));
+    }
+    Ok(())
 }
 
 /// Checks a part's numbers: finite vertices, triangle indices in range, some triangle.

@@ -92,6 +92,20 @@ pub fn read_text(path: &Path) -> Result<String, PipelineError> {
             },
         });
     }
+    // a device or FIFO can block or never end (an endless zero device read until memory
+    // was gone): only regular files are read
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+        && !meta.is_dir()
+    {
+        return Err(PipelineError::Read {
+            file: path.display().to_string(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a regular file (a device, FIFO or socket): dhx reads only files",
+            ),
+        });
+    }
     std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
         file: path.display().to_string(),
         source,
