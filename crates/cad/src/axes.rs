@@ -110,6 +110,11 @@ pub fn found_axes_from_assembly(
     asm: &Assembly,
     cfg: &AssemblyConfig,
 ) -> Result<FoundCadAxes, CadError> {
+    if asm.parts.len() < 2 {
+        return Err(CadError::TooFewParts {
+            found: asm.parts.len(),
+        });
+    }
     let size = {
         let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
         let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);

@@ -13,6 +13,12 @@ pub enum CadError {
         /// What is wrong.
         why: String,
     },
+    /// An assembly of fewer than two parts (built by hand: the readers refuse such files).
+    #[error("the assembly has {found} part(s): a joint needs two consecutive parts")]
+    TooFewParts {
+        /// Its parts.
+        found: usize,
+    },
     /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
     #[error(
         "joint {joint} between parts {parent:?} and {child:?}: no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"

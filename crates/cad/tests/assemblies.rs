@@ -353,3 +353,19 @@ fn the_manifest_names_joints_gives_prismatic_axes_and_pins_ambiguous_ones() {
         "{e}"
     );
 }
+
+/// An assembly built by hand with fewer than two parts is an error, not a panic (the
+/// readers refuse such files, a library caller need not).
+#[test]
+fn hand_built_assemblies_of_too_few_parts_are_errors() {
+    let parts = robot_parts(&puma560(0.1), &FixtureSpec::default());
+    for n in [0, 1] {
+        let asm = dhx_mesh::Assembly {
+            parts: parts[..n].to_vec(),
+            manifest: Default::default(),
+            scale: 1.0,
+        };
+        let e = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap_err();
+        assert_eq!(e, CadError::TooFewParts { found: n });
+    }
+}

@@ -58,6 +58,7 @@ pub fn extract(robot: &RobotAxes, cfg: &Config) -> Result<Extraction, ExtractErr
     if robot.axes.is_empty() {
         return Err(ExtractError::NoAxes);
     }
+    validate_config(cfg)?;
     if cfg.convention == Convention::Modified && cfg.near_parallel == NearParallel::Hayati {
         return Err(ExtractError::Unsupported(
             "Hayati rows are defined for the standard convention only".into(),
@@ -111,6 +112,37 @@ pub fn extract(robot: &RobotAxes, cfg: &Config) -> Result<Extraction, ExtractErr
 
 fn to_pose(f: &Frame) -> Pose {
     frame(f.o, f.x, f.z)
+}
+
+/// A configuration built by hand (the command and the Python module check theirs): a NaN
+/// or negative tolerance would make every comparison false, or true, without a word.
+fn validate_config(cfg: &Config) -> Result<(), ExtractError> {
+    let t = &cfg.tolerance;
+    let fields = [
+        ("angular tolerance", t.angular),
+        ("relative tolerance", t.relative),
+        ("absolute tolerance", t.absolute.unwrap_or(0.0)),
+    ];
+    for (what, value) in fields {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(ExtractError::BadConfig {
+                what,
+                value,
+                why: "a tolerance is a finite number at least 0",
+            });
+        }
+    }
+    if !(t.near_parallel.is_finite()
+        && t.near_parallel >= 0.0
+        && t.near_parallel < std::f64::consts::FRAC_PI_2)
+    {
+        return Err(ExtractError::BadConfig {
+            what: "near-parallel threshold",
+            value: t.near_parallel,
+            why: "an angle from 0 to under 90 degrees (in radians)",
+        });
+    }
+    Ok(())
 }
 
 /// The model size (m) that linear tolerances scale with: the diagonal of the bounding box of

@@ -56,6 +56,16 @@ pub enum ExtractError {
         /// The limit (m).
         limit: f64,
     },
+    /// A tolerance or count of the configuration that no extraction can use.
+    #[error("the configuration's {what} is {value}: {why}")]
+    BadConfig {
+        /// Which field.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        why: &'static str,
+    },
     /// The option combination is not supported (e.g. Hayati rows in the modified convention).
     #[error("unsupported configuration: {0}")]
     Unsupported(String),

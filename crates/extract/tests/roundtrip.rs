@@ -379,3 +379,39 @@ fn nan_residuals_fail() {
         Err(ExtractError::VerificationFailed(_))
     ));
 }
+
+/// A configuration built by hand with a NaN, infinite or negative tolerance is an error
+/// naming the field, not a table whose every comparison went one way.
+#[test]
+fn hand_built_configurations_are_checked() {
+    let robot = DhTable::standard(&[
+        (JointKind::Revolute, 0.0, 0.3, 0.2, FRAC_PI_2),
+        (JointKind::Revolute, 0.0, 0.0, 0.4, 0.0),
+    ])
+    .axes();
+    assert!(extract(&robot, &Config::default()).is_ok());
+    type Edit = fn(&mut Config);
+    let bad: [(&str, Edit); 5] = [
+        ("angular tolerance", |c| c.tolerance.angular = f64::NAN),
+        ("relative tolerance", |c| c.tolerance.relative = -1e-9),
+        ("absolute tolerance", |c| {
+            c.tolerance.absolute = Some(f64::INFINITY)
+        }),
+        ("near-parallel threshold", |c| {
+            c.tolerance.near_parallel = 2.0
+        }),
+        ("near-parallel threshold", |c| {
+            c.tolerance.near_parallel = f64::NAN
+        }),
+    ];
+    for (what, edit) in bad {
+        let mut cfg = Config::default();
+        edit(&mut cfg);
+        match extract(&robot, &cfg) {
+            Err(e @ ExtractError::BadConfig { .. }) => {
+                assert!(e.to_string().contains(what), "{e}")
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+}
