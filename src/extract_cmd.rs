@@ -59,11 +59,7 @@ pub fn source_options(s: &SourceArgs) -> SourceOptions {
 
 /// The `package://` search path: the folders given, then `ROS_PACKAGE_PATH`.
 pub fn package_path(given: &[std::path::PathBuf]) -> Vec<std::path::PathBuf> {
-    let mut search = given.to_vec();
-    if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
-        search.extend(std::env::split_paths(&ros));
-    }
-    search
+    dhx_pipeline::package_search_path(given)
 }
 
 /// A pipeline error as the binary reports it: bad input is exit 3.

@@ -5,7 +5,7 @@ use crate::note::Note;
 use crate::outcome::{Loaded, Source};
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Joint positions compared between a URDF and its DH table (besides the home pose).
 pub const SOURCE_SAMPLES: usize = 100;
@@ -26,6 +26,16 @@ pub struct SourceOptions {
     /// URDF: take rounded right angles (1.5708 for π/2) as written, without raising the
     /// angular tolerance to their rounding (the user gave one).
     pub written_angles: bool,
+}
+
+/// The `package://` search path: the folders given, then `ROS_PACKAGE_PATH` (the command
+/// and the Python module search alike).
+pub fn package_search_path(given: &[PathBuf]) -> Vec<PathBuf> {
+    let mut search = given.to_vec();
+    if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
+        search.extend(std::env::split_paths(&ros));
+    }
+    search
 }
 
 /// The input kinds dhx reads.

@@ -23,7 +23,7 @@ pub use document::{NOMINAL_SAMPLES, compare_nominal, extract_file, extract_loade
 pub use error::PipelineError;
 pub use input::{
     FoundAxes, InputKind, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found,
-    read_description, read_text,
+    package_search_path, read_description, read_text,
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};

@@ -325,11 +325,7 @@ fn check_json(
         tip,
         ..SourceOptions::default()
     };
-    // the package:// search path: the folders given, then ROS_PACKAGE_PATH, as the command
-    let mut search = package_path.unwrap_or_default();
-    if let Some(ros) = std::env::var_os("ROS_PACKAGE_PATH") {
-        search.extend(std::env::split_paths(&ros));
-    }
+    let search = dhx_pipeline::package_search_path(&package_path.unwrap_or_default());
     let report = py
         .detach(|| dhx_pipeline::check_urdf(&path, &options, &search, &tol))
         .map_err(|e| InputError::new_err(e.to_string()))?;
