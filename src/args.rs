@@ -23,6 +23,36 @@ pub enum Command {
     Batch(BatchArgs),
     /// Check a URDF's joint axes against its own visual meshes
     Check(CheckArgs),
+    /// Expand a xacro file to URDF (no ROS or Python needed), for reading or for other tools.
+    Xacro(XacroCmdArgs),
+}
+
+/// How xacro files are expanded (every command reads them).
+#[derive(Args, Clone, Default)]
+pub struct XacroArgs {
+    /// Xacro: set an argument, as `xacro NAME:=VALUE` does (before the file's <xacro:arg>
+    /// defaults); repeat for each.
+    #[arg(long = "xacro-arg", value_name = "NAME:=VALUE", value_parser = xacro_arg)]
+    pub xacro_args: Vec<(String, String)>,
+}
+
+fn xacro_arg(s: &str) -> Result<(String, String), String> {
+    dhx_xacro::parse_arg(s)
+}
+
+#[derive(Args)]
+pub struct XacroCmdArgs {
+    /// The xacro file
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
+    /// Folders searched for `$(find pkg)` packages (besides ROS_PACKAGE_PATH and the
+    /// model's own package); `NAME=DIR` names a package's folder outright
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
+    /// Write to FILE (atomically) instead of standard output
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -77,6 +107,11 @@ pub struct AxesArgs {
 pub struct ChainsArgs {
     /// The URDF file.
     pub input: PathBuf,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
+    /// Folders searched for xacro's `$(find pkg)` packages (besides ROS_PACKAGE_PATH)
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
 }
 
 /// How the input is read.
@@ -104,6 +139,8 @@ pub struct SourceArgs {
     /// Traces: the joints that are prismatic (names, or 1-based numbers), comma-separated.
     #[arg(long, value_name = "J,...", value_delimiter = ',')]
     pub prismatic: Vec<String>,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -264,6 +301,11 @@ pub struct BatchArgs {
     /// Every URDF's tip link (before a folder's dhx-batch.toml and the expectations).
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
+    /// Folders searched for xacro's `$(find pkg)` packages (besides ROS_PACKAGE_PATH)
+    #[arg(long, value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
     #[command(flatten)]
     pub engine: EngineArgs,
 }

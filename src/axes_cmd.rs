@@ -10,8 +10,8 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
     if a.from_meshes {
         return from_meshes(a);
     }
-    let found =
-        dhx_pipeline::load_found(&a.input, &source_options(&a.source)).map_err(input_failure)?;
+    let found = dhx_pipeline::load_found(&a.input, &source_options(&a.source, &a.package_path))
+        .map_err(input_failure)?;
     for w in &found.notes {
         eprintln!("dhx: warning: {w}");
     }
@@ -37,7 +37,7 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
 fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
     let ev = dhx_pipeline::mesh_evidence(
         &a.input,
-        &source_options(&a.source),
+        &source_options(&a.source, &a.package_path),
         &package_path(&a.package_path),
     )
     .map_err(input_failure)?;

@@ -108,6 +108,8 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
             angle: a.tol_angle,
         },
         jobs: a.jobs,
+        xacro_args: a.xacro.xacro_args.clone(),
+        package_path: a.package_path.clone(),
     };
     // A bar on a terminal; plain lines in CI logs.
     let bar = std::io::stderr().is_terminal().then(|| {

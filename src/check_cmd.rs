@@ -13,7 +13,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     };
     let report = dhx_pipeline::check_urdf(
         &a.input,
-        &source_options(&a.source),
+        &source_options(&a.source, &a.package_path),
         &package_path(&a.package_path),
         &tol,
     )

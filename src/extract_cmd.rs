@@ -38,15 +38,20 @@ pub fn config(a: &EngineArgs) -> Config {
 
 /// How the input is read, from the arguments, with the engine's: an angular tolerance given
 /// is used as given, for a URDF's rounded right angles too.
-pub fn extract_source_options(s: &SourceArgs, e: &EngineArgs) -> SourceOptions {
+pub fn extract_source_options(
+    s: &SourceArgs,
+    e: &EngineArgs,
+    package_path: &[std::path::PathBuf],
+) -> SourceOptions {
     SourceOptions {
         written_angles: e.angular_tol.is_some(),
-        ..source_options(s)
+        ..source_options(s, package_path)
     }
 }
 
-/// How the input is read, from the arguments.
-pub fn source_options(s: &SourceArgs) -> SourceOptions {
+/// How the input is read, from the arguments (`package_path`: the command's
+/// `--package-path`, for xacro's `$(find pkg)`).
+pub fn source_options(s: &SourceArgs, package_path: &[std::path::PathBuf]) -> SourceOptions {
     SourceOptions {
         base: s.base.clone(),
         tip: s.tip.clone(),
@@ -54,6 +59,8 @@ pub fn source_options(s: &SourceArgs) -> SourceOptions {
         units: s.units.map(|u| u.metres()),
         prismatic: s.prismatic.clone(),
         written_angles: false,
+        xacro_args: s.xacro.xacro_args.clone(),
+        package_path: package_path.to_vec(),
     }
 }
 
@@ -71,7 +78,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     let cfg = config(&a.engine);
     let (mut outcome, failure): (Outcome, Option<Failure>) = match dhx_pipeline::extract_file(
         &a.input,
-        &extract_source_options(&a.source, &a.engine),
+        &extract_source_options(&a.source, &a.engine, &a.package_path),
         &cfg,
     ) {
         Ok(o) => (o, None),
@@ -128,7 +135,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         let search = package_path(&a.package_path);
         let annotated = dhx_pipeline::annotated_gltf(
             &a.input,
-            &source_options(&a.source),
+            &source_options(&a.source, &a.package_path),
             &outcome,
             glb,
             &search,

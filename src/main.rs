@@ -12,6 +12,7 @@ mod chains_cmd;
 mod check_cmd;
 mod extract_cmd;
 mod output;
+mod xacro_cmd;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -86,5 +87,6 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
         args::Command::Axes(a) => axes_cmd::run(&a),
         args::Command::Batch(a) => batch_cmd::run(&a),
         args::Command::Check(a) => check_cmd::run(&a),
+        args::Command::Xacro(a) => xacro_cmd::run(&a),
     }
 }

@@ -348,15 +348,16 @@ fn bad_urdfs_are_named_errors() {
         &["--tip", "c"],
         &["joint \"f\"", "floating"],
     );
+    // xacro is expanded: an undefined property is named with its file and line
     check_bad(
         "<robot name=\"r\" xmlns:xacro=\"x\"><xacro:macro name=\"m\"/><link name=\"${p}a\"/></robot>",
         &[],
-        &["xacro", "expand it first"],
+        &["robot.urdf:1:", "`${p}`", "name 'p' is not defined"],
     );
+    // a `.xacro` file with no macros in it is read as the URDF it is
     let (_d, xacro) = temp_file("arm.urdf.xacro", &urdf(J1));
-    let r = run(&["extract", xacro.to_str().unwrap()]);
-    assert_eq!(r.code, 3);
-    assert!(r.stderr.contains("xacro arm.urdf.xacro") || r.stderr.contains("expand it first"));
+    let r = run(&["extract", xacro.to_str().unwrap(), "--tip", "b"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
     check_bad(
         &urdf(""),
         &["--base", "a", "--tip", "a"],
@@ -381,8 +382,8 @@ fn bad_urdfs_are_named_errors() {
     );
 }
 
-/// What real URDFs carry beyond the format: a macro file named `.urdf` is refused as xacro
-/// (not read as a robot of one link); Drake's undeclared `drake:` prefix is declared and
+/// What real URDFs carry beyond the format: a macro file named `.urdf` is expanded as xacro,
+/// and a package it needs that is not there is named with the line and how to give it; Drake's undeclared `drake:` prefix is declared and
 /// named, the robot read; a colour of five numbers costs nothing (materials are not read); a
 /// visual without its file costs that visual, named by line, and limits that are no range
 /// are named too.
@@ -396,7 +397,10 @@ fn real_world_urdf_quirks_are_read_or_refused_by_name() {
     let r = run(&["extract", path.to_str().unwrap()]);
     assert_eq!(r.code, 3, "{}", r.stderr);
     assert!(
-        r.stderr.contains("xacro") && r.stderr.contains("fr3.urdf"),
+        r.stderr.contains("fr3.urdf:2:")
+            && r.stderr
+                .contains("package \"franka_description\" not found")
+            && r.stderr.contains("--package-path"),
         "{}",
         r.stderr
     );
@@ -649,8 +653,8 @@ fn the_default_tip_is_the_arms_tool_frame_not_a_finger() {
 }
 
 /// What a new user meets first is named for what it is: a typo'd link gets the nearest
-/// name, a comment that mentions a xacro include is only a comment (a real include is
-/// refused), MJCF and SDF files are named as such, and a folder holding a URDF says so.
+/// name, a comment that mentions a xacro include is only a comment (a real include of a
+/// missing file is named with its line), MJCF and SDF files are named as such, and a folder holding a URDF says so.
 #[test]
 fn first_mistakes_get_messages_that_say_what_to_do() {
     let (_dir, path) = temp_file("ur5_base.urdf", &ur5_with_base_and_tool0());
@@ -687,7 +691,13 @@ fn first_mistakes_get_messages_that_say_what_to_do() {
     let (_d2, p2) = temp_file("macro.urdf", &macro_file);
     let r = run(&["extract", p2.to_str().unwrap()]);
     assert_eq!(r.code, 3);
-    assert!(r.stderr.contains("xacro macro file"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("macro.urdf:")
+            && r.stderr.contains("arm.xacro")
+            && r.stderr.contains("cannot read"),
+        "{}",
+        r.stderr
+    );
 
     let (_d3, p3) = temp_file(
         "arm.sdf",

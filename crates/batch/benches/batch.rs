@@ -42,6 +42,8 @@ fn bench(c: &mut Criterion) {
         base: None,
         tip: None,
         configs: Vec::new(),
+        xacro_args: Vec::new(),
+        package_path: Vec::new(),
     };
     // write the expectations once
     let first = BatchOptions {

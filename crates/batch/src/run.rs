@@ -32,6 +32,10 @@ pub struct BatchOptions {
     pub tip: Option<String>,
     /// Each searched folder's `dhx-batch.toml`, by folder: the chains of its URDFs.
     pub configs: Vec<(PathBuf, BatchConfig)>,
+    /// `--xacro-arg`: every xacro file's arguments.
+    pub xacro_args: Vec<(String, String)>,
+    /// `--package-path`: where xacro's `$(find pkg)` looks.
+    pub package_path: Vec<PathBuf>,
 }
 
 /// The result of one robot.
@@ -167,6 +171,8 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());
     let mut options = SourceOptions {
         written_angles: opts.written_angles,
+        xacro_args: opts.xacro_args.clone(),
+        package_path: opts.package_path.clone(),
         ..SourceOptions::default()
     };
     // a URDF's chain: --base/--tip, else its folder's dhx-batch.toml, else the expected

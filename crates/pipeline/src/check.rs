@@ -164,7 +164,7 @@ pub fn mesh_evidence(
         file: file.clone(),
         source,
     };
-    let model = crate::input::read_description(&text, path)?;
+    let model = crate::input::read_description(&text, path, options)?;
     let chain = dhx_urdf::select_chain(&model, options.base.as_deref(), options.tip.as_deref())
         .map_err(urdf_err)?;
     // only the chain's bodies are read: a whole robot's other meshes would be wasted work

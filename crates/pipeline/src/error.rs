@@ -45,6 +45,25 @@ pub enum PipelineError {
         /// What is wrong.
         source: dhx_urdf::UrdfError,
     },
+    /// A xacro file that cannot be expanded (the message names the xacro file and line).
+    #[error("{source}")]
+    Xacro {
+        /// The file given.
+        file: String,
+        /// What stopped the expansion, and where.
+        source: Box<dhx_xacro::XacroError>,
+    },
+    /// A xacro file whose expansion is not a good URDF: the URDF error, with the xacro line
+    /// its element came from.
+    #[error("{file}: {source}{}", origin.as_ref().map(|o| format!(" (the expansion's line {} comes from {o})", source.line().unwrap_or(0))).unwrap_or_default())]
+    Expanded {
+        /// The file given.
+        file: String,
+        /// What is wrong with the expansion.
+        source: Box<dhx_urdf::UrdfError>,
+        /// `FILE:LINE` of the xacro element the error's line came from.
+        origin: Option<Box<str>>,
+    },
     /// A bad MuJoCo model (the message names the file at fault: an included one, or this).
     #[error("{}", mjcf_message(file, source))]
     Mjcf {

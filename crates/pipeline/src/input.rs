@@ -26,6 +26,12 @@ pub struct SourceOptions {
     /// URDF: take rounded right angles (1.5708 for π/2) as written, without raising the
     /// angular tolerance to their rounding (the user gave one).
     pub written_angles: bool,
+    /// Xacro: the `--xacro-arg NAME:=VALUE` values (before the file's `<xacro:arg>`
+    /// defaults).
+    pub xacro_args: Vec<(String, String)>,
+    /// Xacro: where `$(find pkg)` looks (the `--package-path` folders, then
+    /// `ROS_PACKAGE_PATH`; `NAME=DIR` entries name a package outright).
+    pub package_path: Vec<PathBuf>,
 }
 
 /// The `package://` search path: the folders given, then `ROS_PACKAGE_PATH` (the command
@@ -70,17 +76,60 @@ pub fn input_kind(path: &Path, text: &str) -> Option<InputKind> {
     }
 }
 
-/// Reads a robot description: a MuJoCo model (root element `<mujoco>`) or a URDF.
+/// Reads a robot description: a MuJoCo model (root element `<mujoco>`), a xacro file
+/// (expanded with `o.xacro_args` and `o.package_path`), or a URDF.
 ///
 /// # Errors
-/// [`PipelineError::Mjcf`] or [`PipelineError::Urdf`], naming the file.
-pub fn read_description(text: &str, path: &Path) -> Result<dhx_urdf::UrdfModel, PipelineError> {
+/// [`PipelineError::Mjcf`], [`PipelineError::Xacro`], [`PipelineError::Expanded`] (an
+/// expansion that is not a good URDF, with the xacro line at fault) or
+/// [`PipelineError::Urdf`], naming the file.
+pub fn read_description(
+    text: &str,
+    path: &Path,
+    o: &SourceOptions,
+) -> Result<dhx_urdf::UrdfModel, PipelineError> {
     let file = path.display().to_string();
     if dhx_mjcf::is_mjcf(text) {
-        dhx_mjcf::read_mjcf(text, path).map_err(|source| PipelineError::Mjcf { file, source })
-    } else {
-        dhx_urdf::read_urdf(text, &file).map_err(|source| PipelineError::Urdf { file, source })
+        return dhx_mjcf::read_mjcf(text, path)
+            .map_err(|source| PipelineError::Mjcf { file, source });
     }
+    match expand_xacro(text, path, o)? {
+        Some(expanded) => dhx_urdf::read_urdf(&expanded.text, &file).map_err(|source| {
+            let origin = source
+                .line()
+                .and_then(|l| expanded.source_of(l))
+                .map(|(f, l)| format!("{}:{l}", f.display()).into_boxed_str());
+            PipelineError::Expanded {
+                file,
+                source: Box::new(source),
+                origin,
+            }
+        }),
+        None => {
+            dhx_urdf::read_urdf(text, &file).map_err(|source| PipelineError::Urdf { file, source })
+        }
+    }
+}
+
+/// The URDF a xacro file expands to, `None` for a file with no xacro in it.
+///
+/// # Errors
+/// [`PipelineError::Xacro`], naming the xacro file, line and construct.
+pub fn expand_xacro(
+    text: &str,
+    path: &Path,
+    o: &SourceOptions,
+) -> Result<Option<dhx_xacro::Expanded>, PipelineError> {
+    if !dhx_xacro::is_xacro(path, text) {
+        return Ok(None);
+    }
+    let search = package_search_path(&o.package_path);
+    dhx_xacro::expand(text, path, &o.xacro_args, &search)
+        .map(Some)
+        .map_err(|source| PipelineError::Xacro {
+            file: path.display().to_string(),
+            source: Box::new(source),
+        })
 }
 
 /// Reads a whole file, naming it in the error.
@@ -360,7 +409,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                 file: file.clone(),
                 source,
             };
-            let model = read_description(&text, path)?;
+            let model = read_description(&text, path, o)?;
             let chain = dhx_urdf::select_chain(&model, o.base.as_deref(), o.tip.as_deref())
                 .map_err(urdf_err)?;
             let mut notes: Vec<Note> = model

@@ -22,8 +22,8 @@ pub use check::{
 pub use document::{NOMINAL_SAMPLES, compare_nominal, extract_file, extract_loaded};
 pub use error::PipelineError;
 pub use input::{
-    FoundAxes, InputKind, SOURCE_SAMPLES, SourceOptions, input_kind, load, load_found,
-    package_search_path, read_description, read_text,
+    FoundAxes, InputKind, SOURCE_SAMPLES, SourceOptions, expand_xacro, input_kind, load,
+    load_found, package_search_path, read_description, read_text,
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};

@@ -173,6 +173,7 @@ fn extract_json(
         units,
         prismatic: prismatic.unwrap_or_default(),
         written_angles: angular_tol.is_some(),
+        ..SourceOptions::default()
     };
     let run = py.detach(|| dhx_pipeline::extract_file(&path, &options, &cfg));
     let (outcome, message) = match run {
@@ -273,7 +274,8 @@ fn axes_json(
 fn chains(path: PathBuf) -> PyResult<(String, Vec<(String, String, Vec<String>)>)> {
     let input = |e: PipelineError| InputError::new_err(e.to_string());
     let text = dhx_pipeline::read_text(&path).map_err(input)?;
-    let model = dhx_pipeline::read_description(&text, &path).map_err(input)?;
+    let model = dhx_pipeline::read_description(&text, &path, &SourceOptions::default())
+        .map_err(input)?;
     let mut tips = Vec::new();
     for root in model.roots() {
         // depth first, iteratively (a tree may be deep), children in file order

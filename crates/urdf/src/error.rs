@@ -21,9 +21,10 @@ pub enum UrdfError {
         /// What is wrong (`` `xyz` is "1 2": 2 numbers where URDF has 3 ``).
         why: String,
     },
-    /// A `.xacro` file: expand it first (`xacro robot.urdf.xacro > robot.urdf`).
+    /// Text with xacro in it, given to the URDF reader unexpanded (dhx's pipeline expands
+    /// xacro with `dhx-xacro` before it reads a URDF).
     #[error(
-        "this is a xacro macro file, not a URDF: expand it first with `xacro {file} > robot.urdf`"
+        "this is a xacro macro file, not a URDF: read it with dhx (which expands xacro), or expand it first (`dhx xacro {file} -o robot.urdf`)"
     )]
     Xacro {
         /// The file name.
@@ -159,6 +160,22 @@ pub enum UrdfError {
         /// The writer's message.
         message: String,
     },
+}
+
+impl UrdfError {
+    /// The line the error names, if it names one (to trace it back through an expansion).
+    #[must_use]
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            UrdfError::Malformed { line, .. } => Some(*line),
+            UrdfError::Duplicate { line, .. }
+            | UrdfError::MissingLink { line, .. }
+            | UrdfError::BadJoint { line, .. }
+            | UrdfError::UnsupportedJoint { line, .. }
+            | UrdfError::MovingAbove { line, .. } => *line,
+            _ => None,
+        }
+    }
 }
 
 fn at(line: Option<usize>) -> String {

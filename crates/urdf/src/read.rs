@@ -16,17 +16,14 @@ use nalgebra::{Rotation3, Translation3};
 use roxmltree::{Document, Node, ParsingOptions};
 use std::collections::HashMap;
 
-/// Reads a URDF document. `file` names it in messages (and `.xacro` files are refused).
+/// Reads a URDF document. `file` names it in messages.
 ///
 /// # Errors
-/// [`UrdfError::Xacro`] for xacro files, [`UrdfError::OtherFormat`] for MJCF, SDF and
+/// [`UrdfError::Xacro`] for unexpanded xacro, [`UrdfError::OtherFormat`] for MJCF, SDF and
 /// COLLADA, [`UrdfError::Parse`] for text that is not well-formed XML,
 /// [`UrdfError::Malformed`] for an element without what URDF requires of it (naming its
 /// line), and the validation errors of [`UrdfModel::new`].
 pub fn read_urdf(text: &str, file: &str) -> Result<UrdfModel, UrdfError> {
-    if file.ends_with(".xacro") {
-        return Err(xacro(file));
-    }
     // every XML reader recurses once per level: a file nested deeper than any robot would
     // overflow the stack
     let depth = dhx_mesh::xml_depth(text);
