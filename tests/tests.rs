@@ -13,3 +13,4 @@ mod mjcf;
 mod published;
 mod traces;
 mod urdf;
+mod xacro;

@@ -1,7 +1,8 @@
 """Conformance of dhx's own xacro expansion with the reference implementation.
 
 Every xacro robot description shipped by the registry packages installed beside this script
-(`rtb-data`, `robosuite`, `example-robot-data`) is expanded twice: by the reference `xacro`
+(`rtb-data`, `robosuite`, `example-robot-data`), and dhx's own under `assets/robots`, is
+expanded twice: by the reference `xacro`
 package (PyPI, 2.x) and by `dhx xacro`. Both URDFs are loaded in Pinocchio and the placement
 of every frame is compared at seeded random joint positions: they must agree within 1e-12
 (the same kinematics, not necessarily the same text). Then `dhx extract` reads the xacro file
@@ -181,6 +182,9 @@ def extract(dhx, path, flags):
 def main():
     dhx = sys.argv[1] if len(sys.argv) > 1 else "target/release/dhx"
     roots = site_roots()
+    # dhx's own xacro fixtures too: the reference must expand them as dhx does
+    repo = pathlib.Path(__file__).resolve().parents[2]
+    roots.append(repo / "assets/robots")
     files = sorted(p for root in roots for p in root.rglob("*.xacro"))
     wanted = set()
     for f in files:
@@ -191,7 +195,7 @@ def main():
     robots = extracted = macros = failed = 0
     refused = []
     for f in files:
-        label = str(f).split("site-packages/")[-1]
+        label = str(f).split("site-packages/")[-1].replace(str(repo) + "/", "")
         try:
             ref = reference(f, pkgs)
         except Exception as e:  # the reference cannot expand it either

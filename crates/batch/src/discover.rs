@@ -22,7 +22,8 @@ const SKIP: &[&str] = &[
     "__pycache__",
 ];
 
-/// Whether a file is a robot dhx reads: a URDF, a MuJoCo model (an `.xml` whose root is
+/// Whether a file is a robot dhx reads: a URDF, a xacro file whose `<robot>` has a name
+/// (macro files have none), a MuJoCo model (an `.xml` whose root is
 /// `<mujoco>` with a `<worldbody>`: the files models include have none), a traces CSV (its
 /// first data line names `joint`), or an axes JSON file (a `dhx` document with `axes`). DH
 /// tables and other JSON or XML files are not robots.
@@ -33,6 +34,7 @@ fn is_robot(path: &Path) -> bool {
         .unwrap_or_default();
     match ext.as_str() {
         "urdf" | "glb" | "gltf" => true,
+        "xacro" => std::fs::read_to_string(path).is_ok_and(|t| dhx_xacro::names_a_robot(&t)),
         "xml" => std::fs::read_to_string(path)
             .is_ok_and(|t| dhx_mjcf::is_mjcf(&t) && t.contains("<worldbody")),
         "csv" => std::fs::read_to_string(path).is_ok_and(|t| {

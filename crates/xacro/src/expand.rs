@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 /// Bounds no robot description reaches; a runaway or hostile file meets them.
-pub(crate) const MAX_ELEMENTS: usize = 2_000_000;
+pub(crate) const MAX_ELEMENTS: usize = 1_000_000;
 /// Nested macro calls and includes, together.
 pub(crate) const MAX_NESTING: usize = 200;
 

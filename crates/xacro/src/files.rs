@@ -2,13 +2,13 @@
 //! above it with a `package.xml`, else the file's folder), the packages `$(find …)` names, and
 //! the folders given. Nothing else is opened, whatever an include or `load_yaml` asks for.
 
-use std::cell::RefCell;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// How an expansion reads files and finds packages. [`Disk`] is the confined file system;
 /// tests and fuzzing give their own.
-pub trait Files {
+pub trait Files: Sync {
     /// The text of `path` (absolute, as the expansion built it).
     ///
     /// # Errors
@@ -34,7 +34,7 @@ pub struct Disk {
     search: Vec<PathBuf>,
     /// Packages named explicitly (`NAME=DIR`).
     named: Vec<(String, PathBuf)>,
-    allowed: RefCell<Vec<PathBuf>>,
+    allowed: Mutex<Vec<PathBuf>>,
 }
 
 impl Disk {
@@ -71,12 +71,15 @@ impl Disk {
             model_root,
             search,
             named,
-            allowed: RefCell::new(allowed),
+            allowed: Mutex::new(allowed),
         }
     }
 
     fn allow(&self, folder: &Path) {
-        let mut allowed = self.allowed.borrow_mut();
+        let mut allowed = self
+            .allowed
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if !allowed.iter().any(|a| a == folder) {
             allowed.push(folder.to_path_buf());
         }
@@ -86,7 +89,13 @@ impl Disk {
 impl Files for Disk {
     fn read(&self, path: &Path) -> io::Result<String> {
         let real = path.canonicalize()?;
-        if !self.allowed.borrow().iter().any(|a| real.starts_with(a)) {
+        let inside = self
+            .allowed
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .iter()
+            .any(|a| real.starts_with(a));
+        if !inside {
             return Err(io::Error::new(
                 io::ErrorKind::PermissionDenied,
                 format!(

@@ -90,6 +90,35 @@ pub fn is_xacro(path: &Path, text: &str) -> bool {
         || text.contains("$(")
 }
 
+/// Whether a xacro file is a robot rather than a file of macros for others to include: its
+/// root `<robot>` has a `name` (macro files, by ROS habit, leave it out). A batch takes the
+/// robots among a description package's `.xacro` files by this.
+///
+/// ```
+/// assert!(dhx_xacro::names_a_robot(r#"<?xml version="1.0"?><robot name="ur5" xmlns:xacro="x"/>"#));
+/// assert!(!dhx_xacro::names_a_robot(r#"<robot xmlns:xacro="x"><xacro:macro name="arm"/></robot>"#));
+/// ```
+#[must_use]
+pub fn names_a_robot(text: &str) -> bool {
+    let mut rest = text;
+    // past the declaration, comments and processing instructions to the root's start tag
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i..];
+        if let Some(body) = rest.strip_prefix("<!--") {
+            rest = body.find("-->").map_or("", |e| &body[e + 3..]);
+        } else if rest.starts_with("<?") || rest.starts_with("<!") {
+            rest = rest.find('>').map_or("", |e| &rest[e + 1..]);
+        } else {
+            let tag = &rest[..rest.find('>').unwrap_or(rest.len())];
+            return tag.starts_with("<robot")
+                && tag
+                    .split_whitespace()
+                    .any(|a| a.starts_with("name=") || a.starts_with("name ="));
+        }
+    }
+    false
+}
+
 /// Reads `NAME:=VALUE` (xacro's command-line form; `NAME=VALUE` is taken too).
 ///
 /// # Errors
@@ -126,6 +155,38 @@ pub fn expand(
 /// # Errors
 /// [`XacroError`] naming the file, line and construct.
 pub fn expand_with(
+    text: &str,
+    path: &Path,
+    args: &[(String, String)],
+    files: &dyn Files,
+) -> Result<Expanded, XacroError> {
+    // the expansion recurses once per nested element and macro call: on a thread of its own
+    // with a stack that holds every bound (`MAX_NESTING`, `xml::MAX_DEPTH`) in a debug build,
+    // whatever stack the caller's thread has (rayon's and Python's are 2 MiB)
+    std::thread::scope(|scope| {
+        std::thread::Builder::new()
+            .name("dhx-xacro".into())
+            .stack_size(STACK_BYTES)
+            .spawn_scoped(scope, || expand_here(text, path, args, files))
+            .map_err(|e| {
+                XacroError::new(
+                    path,
+                    1,
+                    XacroErrorKind::Limit {
+                        message: format!("no thread for the expansion: {e}"),
+                    },
+                )
+            })?
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+    })
+}
+
+/// The expansion thread's stack: address space reserved, touched only as deep as a file
+/// nests.
+const STACK_BYTES: usize = 256 << 20;
+
+fn expand_here(
     text: &str,
     path: &Path,
     args: &[(String, String)],
