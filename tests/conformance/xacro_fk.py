@@ -49,8 +49,9 @@ def site_roots():
 
 
 def packages(roots, wanted):
-    """Package name -> folder: folders named after the package (the shallowest first), as a
-    ROS workspace without package.xml files would be searched, and the few names whose
+    """Package name -> folder: the folders whose package.xml names the package, the folders
+    named after it (the shallowest first, as rtb-data ships packages without package.xml
+    files), and the few names whose
     folder is called otherwise (the Robotics Toolbox maps the KUKA ones the same way)."""
     found = {}
     for root in roots:
@@ -60,6 +61,11 @@ def packages(roots, wanted):
             for d in level:
                 for c in sorted(p for p in d.iterdir() if p.is_dir()):
                     found.setdefault(c.name, c)
+                    manifest = c / "package.xml"
+                    if manifest.is_file():
+                        m = re.search(r"<name>\s*([^<\s]+)\s*</name>", manifest.read_text())
+                        if m:
+                            found.setdefault(m.group(1), c)
                     nxt.append(c)
             level = nxt
     for name in wanted:

@@ -20,6 +20,7 @@ use std::path::Path;
 /// Every target, by name (the names of `fuzz/fuzz_targets/*.rs`).
 pub const TARGETS: &[&str] = &[
     "urdf",
+    "xacro",
     "mjcf",
     "axes_json",
     "dh_json",
@@ -39,6 +40,7 @@ pub const TARGETS: &[&str] = &[
 pub fn run(target: &str, data: &[u8]) -> Option<bool> {
     Some(match target {
         "urdf" => urdf(data),
+        "xacro" => xacro(data),
         "mjcf" => mjcf(data),
         "axes_json" => axes_json(data),
         "dh_json" => dh_json(data),
@@ -78,6 +80,31 @@ pub fn urdf(data: &[u8]) -> bool {
     let kinematics = chain.kinematics();
     match dhx_extract::extract(&chain.axes(), &dhx_extract::Config::default()) {
         Ok(x) => x.check_source(&|q| kinematics.fk(q), 10).is_ok(),
+        Err(_) => false,
+    }
+}
+
+/// A xacro file expanded (in a folder of its own: includes and `load_yaml` find nothing
+/// else, and nothing outside it may be read), then read as a URDF to a verified table.
+pub fn xacro(data: &[u8]) -> bool {
+    let Some(t) = text(data) else { return false };
+    let Ok(dir) = tempfile::tempdir() else {
+        return false;
+    };
+    let path = dir.path().join("robot.urdf.xacro");
+    let args = [("side".to_string(), "left".to_string())];
+    match dhx_xacro::expand(t, &path, &args, &[]) {
+        Ok(expanded) => {
+            // every output line traces back to a line of the input
+            let lines = t.lines().count().max(1);
+            let traced = (1..=expanded.text.lines().count()).all(|l| {
+                expanded
+                    .source_of(l)
+                    .is_some_and(|(_, line)| line <= lines + 1)
+            });
+            assert!(traced, "an output line without its xacro origin");
+            urdf(expanded.text.as_bytes())
+        }
         Err(_) => false,
     }
 }

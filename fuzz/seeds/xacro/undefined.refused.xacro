@@ -1,0 +1,1 @@
+<robot name="r" xmlns:xacro="x"><link name="${nope}"/></robot>
