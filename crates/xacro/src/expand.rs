@@ -756,8 +756,10 @@ impl<'f> Expander<'f> {
                 parts.push(Value::str(&value));
                 rest = &body[end + 1..];
             } else {
-                let end = rest[1..].find('$').map_or(rest.len(), |i| i + 1);
-                // a `$` not starting `${`/`$(` is text, with what follows up to the next `$`
+                // text up to the next `$` (a `$` not starting `${`/`$(` is text too): past the
+                // first character, whatever its width
+                let first = rest.chars().next().map_or(1, char::len_utf8);
+                let end = rest[first..].find('$').map_or(rest.len(), |i| i + first);
                 parts.push(Value::str(&rest[..end]));
                 rest = &rest[end..];
             }
@@ -1086,4 +1088,37 @@ fn wildcard(pattern: &str, name: &str) -> bool {
         }
     }
     go(&p, &n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct NoFiles;
+
+    impl Files for NoFiles {
+        fn read(&self, p: &Path) -> std::io::Result<String> {
+            Err(std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                p.display().to_string(),
+            ))
+        }
+        fn find_package(&self, name: &str) -> Result<PathBuf, String> {
+            Err(format!("no package {name}"))
+        }
+    }
+
+    /// Text between and after `$`s is copied whole, whatever its characters (a fuzzed file
+    /// with `$` before a two-byte character once cut it inside the character).
+    #[test]
+    fn text_around_dollars_keeps_every_character() {
+        let mut ex = Expander::new(PathBuf::from("t.xacro"), HashMap::new(), &NoFiles);
+        let table = Table::new(None, false);
+        let at = Origin { file: 0, line: 1 };
+        for text in ["$܈x", "a$é$", "$$", "ü$€${1}ß", "$"] {
+            let got = ex.eval_text(text, &table, at).unwrap().to_text();
+            let want = text.replace("${1}", "1");
+            assert_eq!(got, want, "{text:?}");
+        }
+    }
 }
