@@ -97,7 +97,23 @@ fn stl_part() -> Vec<u8> {
     )
 }
 
+/// A xacro robot around `body` (which starts on line 2).
+fn xacro(body: &str) -> Vec<u8> {
+    t(&format!(
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n{body}\n</robot>\n"
+    ))
+}
+
 fn cases() -> Vec<Case> {
+    let mut doubling = String::from("<xacro:macro name=\"m0\"><link name=\"x\"/></xacro:macro>");
+    for i in 1..=30 {
+        let _ = write!(
+            doubling,
+            "<xacro:macro name=\"m{i}\"><xacro:m{p}/><xacro:m{p}/></xacro:macro>",
+            p = i - 1
+        );
+    }
+    doubling += "<xacro:m30/>";
     let deep_urdf = format!(
         "<robot name=\"r\">{}{}</robot>",
         "<a>".repeat(20_000),
@@ -200,6 +216,17 @@ fn cases() -> Vec<Case> {
         case("a folder without parts", vec![("notes.txt", t("nothing here"))], "axes {m}", 3, "m", &["0 part(s)", ".dae"]),
         case("a manifest naming a part outside the folder", vec![("assembly.json", t("{\"parts\":[\"../secret.txt\",\"b.stl\"]}")), ("b.stl", stl_part())], "axes {m}", 3, "assembly.json", &["outside the assembly's folder"]),
         case("a manifest naming an endless device", vec![("assembly.json", t("{\"parts\":[\"/dev/zero\",\"b.stl\"]}")), ("b.stl", stl_part())], "axes {m}", 3, "assembly.json", &["outside the assembly's folder"]),
+        // xacro: reads stay in the model's folder, work is bounded
+        case("xacro include of a file outside by absolute path", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"{secret}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["outside the model's folder"]),
+        case("xacro include climbing out with ../", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"../secret.txt\"/>"))], "xacro {m}/r.urdf.xacro -o {out}/r.urdf", 3, "r.urdf.xacro:2", &["outside the model's folder"]),
+        case("xacro load_yaml of a file outside", vec![("r.urdf.xacro", xacro("<link name=\"${xacro.load_yaml('{secret}')}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["outside the model's folder"]),
+        case("xacro include of an endless device", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"/dev/zero\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["cannot read /dev/zero"]),
+        case("xacro file including itself", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"r.urdf.xacro\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["include cycle"]),
+        case("xacro macro doubling its output 30 times", vec![("r.urdf.xacro", xacro(&doubling))], "chains {m}/r.urdf.xacro", 3, "r.urdf.xacro", &["more than 1000000 elements"]),
+        case("xacro macro calling itself without end", vec![("r.urdf.xacro", xacro("<xacro:macro name=\"m\"><xacro:m/></xacro:macro><xacro:m/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["nest deeper than 200"]),
+        case("xacro nested 20,000 elements deep", vec![("r.urdf.xacro", xacro(&format!("{}{}", "<a>".repeat(20_000), "</a>".repeat(20_000))))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro", &["deeper than 512"]),
+        case("xacro expression of a huge repetition", vec![("r.urdf.xacro", xacro("<link name=\"${'x' * 10**12}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["longer than 16 MB"]),
+        case("xacro range of a billion", vec![("r.urdf.xacro", xacro("<link name=\"${len(python.range(10**9))}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["more than a million"]),
         // the command line and what it is pointed at
         case("an endless device as the input", vec![], "extract /dev/zero", 3, "/dev/zero", &["not a regular file"]),
         case("--samples of 1e8", vec![("r.urdf", ok.clone())], "extract {m}/r.urdf --samples 100000000", 2, "--samples", &["1 to 1000000"]),

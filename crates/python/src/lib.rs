@@ -87,7 +87,7 @@ type Extracted = (
 #[pyo3(signature = (
     path, *, base=None, tip=None, convention="standard", x_rule="home-zero", hayati=false,
     snap=None, units=None, prismatic=None, samples=8, angular_tol=None, rel_tol=1e-9,
-    linear_tol=None, near_parallel_deg=1.0,
+    linear_tol=None, near_parallel_deg=1.0, xacro_args=None, package_path=None,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn extract_json(
@@ -106,6 +106,8 @@ fn extract_json(
     rel_tol: f64,
     linear_tol: Option<f64>,
     near_parallel_deg: f64,
+    xacro_args: Option<Vec<(String, String)>>,
+    package_path: Option<Vec<PathBuf>>,
 ) -> PyResult<Extracted> {
     let convention = match convention {
         "standard" => Convention::Standard,
@@ -173,7 +175,8 @@ fn extract_json(
         units,
         prismatic: prismatic.unwrap_or_default(),
         written_angles: angular_tol.is_some(),
-        ..SourceOptions::default()
+        xacro_args: xacro_args.unwrap_or_default(),
+        package_path: package_path.unwrap_or_default(),
     };
     let run = py.detach(|| dhx_pipeline::extract_file(&path, &options, &cfg));
     let (outcome, message) = match run {
@@ -230,7 +233,8 @@ fn extract_json(
 /// The joint axes `path` shows (as `dhx axes`): `(json, warnings)`, `json` the axes file
 /// of docs/formats.md, a CAD joint without evidence written null (and warned about).
 #[pyfunction]
-#[pyo3(signature = (path, *, base=None, tip=None, units=None, prismatic=None))]
+#[pyo3(signature = (path, *, base=None, tip=None, units=None, prismatic=None, xacro_args=None, package_path=None))]
+#[allow(clippy::too_many_arguments)]
 fn axes_json(
     py: Python<'_>,
     path: PathBuf,
@@ -238,6 +242,8 @@ fn axes_json(
     tip: Option<String>,
     units: Option<f64>,
     prismatic: Option<Vec<String>>,
+    xacro_args: Option<Vec<(String, String)>>,
+    package_path: Option<Vec<PathBuf>>,
 ) -> PyResult<(String, Vec<String>)> {
     if let Some(u) = units
         && !(u.is_finite() && u > 0.0)
@@ -251,6 +257,8 @@ fn axes_json(
         tip,
         units,
         prismatic: prismatic.unwrap_or_default(),
+        xacro_args: xacro_args.unwrap_or_default(),
+        package_path: package_path.unwrap_or_default(),
         ..SourceOptions::default()
     };
     let found = py
@@ -270,12 +278,21 @@ fn axes_json(
 /// A robot description's tree (as `dhx chains`): `(text, tips)`, each tip candidate as
 /// `(root, tip, movable joints from the root to it)`.
 #[pyfunction]
+#[pyo3(signature = (path, *, xacro_args=None, package_path=None))]
 #[allow(clippy::type_complexity)]
-fn chains(path: PathBuf) -> PyResult<(String, Vec<(String, String, Vec<String>)>)> {
+fn chains(
+    path: PathBuf,
+    xacro_args: Option<Vec<(String, String)>>,
+    package_path: Option<Vec<PathBuf>>,
+) -> PyResult<(String, Vec<(String, String, Vec<String>)>)> {
     let input = |e: PipelineError| InputError::new_err(e.to_string());
     let text = dhx_pipeline::read_text(&path).map_err(input)?;
-    let model = dhx_pipeline::read_description(&text, &path, &SourceOptions::default())
-        .map_err(input)?;
+    let options = SourceOptions {
+        xacro_args: xacro_args.unwrap_or_default(),
+        package_path: package_path.unwrap_or_default(),
+        ..SourceOptions::default()
+    };
+    let model = dhx_pipeline::read_description(&text, &path, &options).map_err(input)?;
     let mut tips = Vec::new();
     for root in model.roots() {
         // depth first, iteratively (a tree may be deep), children in file order

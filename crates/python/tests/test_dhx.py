@@ -237,3 +237,29 @@ def test_check_is_the_commands_and_flags_a_moved_joint():
     assert bad == ["j2"]
     with pytest.raises(ValueError):
         dhx.check(arm, tol_angle=-1.0)
+
+
+UR5_XACRO = REPO / "assets/robots/ur5_description/urdf/ur5.urdf.xacro"
+
+
+def test_xacro_is_expanded_with_its_arguments():
+    """The xacro UR5 is the URDF UR5 (the same FK at random joint positions); its prefix
+    argument reaches every name; chains and axes read it too; a bad one names its line."""
+    plain = dhx.extract(REPO / "assets/robots/ur5.urdf")
+    xacro = dhx.extract(UR5_XACRO)
+    left = dhx.extract(UR5_XACRO, xacro_args={"prefix": "left_"})
+    assert [j.name for j in left.joints] == ["left_" + j.name for j in plain.joints]
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-math.pi, math.pi, 6)
+        assert np.allclose(xacro.fk(q), plain.fk(q), atol=1e-12, rtol=0)
+        assert np.allclose(left.fk(q), plain.fk(q), atol=1e-12, rtol=0)
+    assert "left_wrist_3_link" in dhx.chains(UR5_XACRO, xacro_args={"prefix": "left_"}).tree
+    assert len(dhx.axes(UR5_XACRO).to_dict()["axes"]) == 6
+    bad = '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n<link name="${nope}"/>\n</robot>\n'
+    with pytest.raises(dhx.InputError) as e:
+        dhx.extract(bad)
+    assert ":2:" in str(e.value) and "name 'nope' is not defined" in str(e.value)
+    with pytest.raises(dhx.InputError) as e:
+        dhx.extract(UR5_XACRO, package_path=["/nonexistent"], xacro_args={"kinematics": "/etc/hostname"})
+    assert "outside the model's folder" in str(e.value)

@@ -23,7 +23,19 @@ import json
 import math
 import os
 import tempfile
-from typing import Any, Callable, Dict, Iterator, List, NamedTuple, Optional, Sequence, Tuple, Union
+from typing import (
+    Any,
+    Callable,
+    Dict,
+    Iterator,
+    List,
+    Mapping,
+    NamedTuple,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+)
 
 from . import _dhx
 
@@ -314,6 +326,17 @@ def _as_path(source: Source) -> Iterator[Tuple[str, Callable[..., Any]]]:
         yield path, run
 
 
+def _xacro_options(
+    xacro_args: Optional[Mapping[str, str]],
+    package_path: Optional[Sequence[Union[str, "os.PathLike[str]"]]],
+) -> Dict[str, Any]:
+    """The extension's form of the xacro options: argument pairs and path strings."""
+    return dict(
+        xacro_args=[(str(k), str(v)) for k, v in xacro_args.items()] if xacro_args else None,
+        package_path=[os.fspath(p) for p in package_path] if package_path else None,
+    )
+
+
 def extract(
     source: Source,
     *,
@@ -330,6 +353,8 @@ def extract(
     rel_tol: float = 1e-9,
     linear_tol: Optional[float] = None,
     near_parallel_deg: float = 1.0,
+    xacro_args: Optional[Mapping[str, str]] = None,
+    package_path: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
 ) -> Extraction:
     """The verified DH table of a robot: ``dhx extract`` in process.
 
@@ -341,7 +366,9 @@ def extract(
     ``"a-positive"``, ``hayati`` rows for nearly parallel pairs, ``snap=(angle rad,
     length m)`` to round a URDF, ``units`` (metres per file unit of axes and traces),
     ``prismatic`` joint names of traces, ``samples`` of the verification, and the
-    tolerances.
+    tolerances. A xacro file is expanded by dhx itself: ``xacro_args`` are its arguments
+    (``{"prefix": "left_"}``, as ``--xacro-arg prefix:=left_``), ``package_path`` the folders
+    ``$(find pkg)`` searches (``"NAME=DIR"`` names a package's folder).
 
     Raises :class:`InputError` for bad input (the message names the file and the element),
     :class:`VerificationError` for a table that fails its verification (``.result`` holds
@@ -361,6 +388,7 @@ def extract(
         rel_tol=rel_tol,
         linear_tol=linear_tol,
         near_parallel_deg=near_parallel_deg,
+        **_xacro_options(xacro_args, package_path),
     )
     with _as_path(source) as (path, shown):
         passed, doc_text, message, *parts = shown(_dhx.extract_json, path, **options)
@@ -447,6 +475,8 @@ def axes(
     tip: Optional[str] = None,
     units: Optional[float] = None,
     prismatic: Optional[Sequence[str]] = None,
+    xacro_args: Optional[Mapping[str, str]] = None,
+    package_path: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
 ) -> Axes:
     """The joint axes a file shows, as ``dhx axes`` writes them: from a URDF or MJCF chain,
     an axes file, traces, or a CAD assembly (part folder, glTF, STL/OBJ parts). Raises
@@ -459,15 +489,22 @@ def axes(
             tip=tip,
             units=units,
             prismatic=list(prismatic) if prismatic is not None else None,
+            **_xacro_options(xacro_args, package_path),
         )
     return Axes(text, list(warnings))
 
 
-def chains(source: Source) -> Chains:
-    """A URDF's or MJCF's tree and the chains it offers (choose ``base``/``tip`` from
-    them), as ``dhx chains`` shows it. Raises :class:`InputError` for bad input."""
+def chains(
+    source: Source,
+    *,
+    xacro_args: Optional[Mapping[str, str]] = None,
+    package_path: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+) -> Chains:
+    """A URDF's, xacro file's or MJCF's tree and the chains it offers (choose
+    ``base``/``tip`` from them), as ``dhx chains`` shows it. Raises :class:`InputError` for
+    bad input."""
     with _as_path(source) as (path, shown):
-        tree, tips = shown(_dhx.chains, path)
+        tree, tips = shown(_dhx.chains, path, **_xacro_options(xacro_args, package_path))
     return Chains(tree, [Tip(r, t, list(j)) for r, t, j in tips])
 
 

@@ -27,6 +27,8 @@ def extract_json(
     rel_tol: float = 1e-9,
     linear_tol: Optional[float] = None,
     near_parallel_deg: float = 1.0,
+    xacro_args: Optional[Sequence[Tuple[str, str]]] = None,
+    package_path: Optional[Sequence[str]] = None,
 ) -> Tuple[bool, str, str, List[Row], Matrix, Matrix, str, str, List[str]]:
     """(passed, JSON document, why verification failed, rows, base, tool, robot,
     convention, warnings)."""
@@ -38,10 +40,17 @@ def axes_json(
     tip: Optional[str] = None,
     units: Optional[float] = None,
     prismatic: Optional[Sequence[str]] = None,
+    xacro_args: Optional[Sequence[Tuple[str, str]]] = None,
+    package_path: Optional[Sequence[str]] = None,
 ) -> Tuple[str, List[str]]:
     """(the axes file's JSON, warnings)."""
 
-def chains(path: str) -> Tuple[str, List[Tuple[str, str, List[str]]]]:
+def chains(
+    path: str,
+    *,
+    xacro_args: Optional[Sequence[Tuple[str, str]]] = None,
+    package_path: Optional[Sequence[str]] = None,
+) -> Tuple[str, List[Tuple[str, str, List[str]]]]:
     """(the tree's text, each tip candidate as (root, tip, movable joints))."""
 
 def check_json(
