@@ -5,26 +5,65 @@ use std::path::PathBuf;
 
 /// Exact Denavit-Hartenberg parameters of serial manipulators.
 #[derive(Parser)]
-#[command(name = "dhx", version, about, long_about = None)]
+#[command(name = "dhx", version, about, long_about = None, after_help = AFTER_HELP)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// What every command reads, the examples, and the exit codes (shown after `--help`).
+const AFTER_HELP: &str = "\
+Inputs (by file name, else by content):
+  URDF         dhx extract robot.urdf --tip tool0
+  xacro        dhx extract robot.urdf.xacro --xacro-arg prefix:=left_ --package-path ws/src
+  MJCF         dhx extract model.xml --tip hand
+  axes JSON    dhx extract robot.axes.json
+  traces CSV   dhx extract tracker.csv --prismatic j3 --nominal nominal.dh.json
+  CAD folder   dhx extract parts/ --units mm       (STL, OBJ, glTF, COLLADA parts)
+  glTF/GLB     dhx extract robot.glb               (a node per part)
+
+Exit codes:
+  0  success
+  1  an unexpected failure (the output cannot be written)
+  2  bad arguments
+  3  bad input (the message names the file and the element)
+  4  the table failed its own verification (still printed, marked FAILED)
+  5  dhx batch: some robot failed or differs from its expectation
+  70 an internal error (a bug in dhx: please report it with the input)
+
+More: dhx COMMAND --help; shell completions: dhx completions bash|zsh|fish|elvish|powershell;
+the manual page: dhx man > dhx.1";
+
 #[derive(Subcommand)]
 pub enum Command {
-    /// Extract a verified DH table from a URDF or an axes JSON file.
+    /// Extract a verified DH table from a URDF, xacro, MJCF, axes JSON, traces CSV or CAD
+    /// assembly (part folder or glTF).
+    #[command(after_help = AFTER_HELP)]
     Extract(ExtractArgs),
-    /// Show a URDF's tree of links and joints, with the tips a chain can end at.
+    /// Show a URDF's, xacro file's or MJCF model's tree of links and joints, with the tips a
+    /// chain can end at.
     Chains(ChainsArgs),
-    /// Write the joint axes of a URDF, traces CSV or axes file as an axes JSON file.
+    /// Write the joint axes of any input (URDF, xacro, MJCF, traces, axes file, CAD assembly)
+    /// as an axes JSON file.
     Axes(AxesArgs),
-    /// Extract, verify and compare many robots at once, for CI.
+    /// Extract, verify and compare many robots at once (URDF, xacro, MJCF, traces, axes, CAD),
+    /// for CI.
     Batch(BatchArgs),
     /// Check a URDF's joint axes against its own visual meshes
     Check(CheckArgs),
     /// Expand a xacro file to URDF (no ROS or Python needed), for reading or for other tools.
     Xacro(XacroCmdArgs),
+    /// Print a shell completion script (e.g. `dhx completions bash > /etc/bash_completion.d/dhx`).
+    Completions(CompletionsArgs),
+    /// Print the manual page (roff), e.g. `dhx man > ~/.local/share/man/man1/dhx.1`.
+    Man,
+}
+
+#[derive(Args)]
+pub struct CompletionsArgs {
+    /// The shell
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
 }
 
 /// How xacro files are expanded (every command reads them).
@@ -225,7 +264,7 @@ pub struct ExtractArgs {
     #[arg(long, value_enum, default_value = "m")]
     pub length_unit: LengthArg,
     /// Also write the model with its DH frames inserted, as glTF (.glb binary or .gltf text)
-    #[arg(long, value_name = "FILE.glb")]
+    #[arg(long, value_name = "FILE.glb", value_parser = gltf_file)]
     pub gltf_out: Option<PathBuf>,
     /// Folders searched for URDF `package://` meshes (besides ROS_PACKAGE_PATH and the
     /// folders above the URDF)
@@ -308,6 +347,20 @@ pub struct BatchArgs {
     pub package_path: Vec<PathBuf>,
     #[command(flatten)]
     pub engine: EngineArgs,
+}
+
+/// A glTF output name: `.glb` or `.gltf` says which of the two to write.
+fn gltf_file(s: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    match path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+    {
+        Some(e) if e == "glb" || e == "gltf" => Ok(path),
+        _ => Err(format!(
+            "{s} is not a glTF file name: end it in .glb (binary) or .gltf (text)"
+        )),
+    }
 }
 
 /// The near-parallel threshold: degrees in [0, 60).

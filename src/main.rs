@@ -88,5 +88,19 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
         args::Command::Batch(a) => batch_cmd::run(&a),
         args::Command::Check(a) => check_cmd::run(&a),
         args::Command::Xacro(a) => xacro_cmd::run(&a),
+        args::Command::Completions(a) => {
+            let mut command = <args::Cli as clap::CommandFactory>::command();
+            let mut out = Vec::new();
+            clap_complete::generate(a.shell, &mut command, "dhx", &mut out);
+            output::print(&String::from_utf8_lossy(&out)).map_err(Failure::from)
+        }
+        args::Command::Man => {
+            let command = <args::Cli as clap::CommandFactory>::command();
+            let mut out = Vec::new();
+            clap_mangen::Man::new(command)
+                .render(&mut out)
+                .map_err(|e| Failure::from(anyhow::anyhow!(e)))?;
+            output::print(&String::from_utf8_lossy(&out)).map_err(Failure::from)
+        }
     }
 }

@@ -267,3 +267,69 @@ fn a_panic_is_an_internal_error_not_an_abort() {
     assert!(stderr.contains("please report it"), "{stderr}");
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }
+
+/// Shell completions parse in their shell and know every command; the manual page is roff
+/// with every command and the exit codes; `--help` names every input kind with an example
+/// and lists the exit codes.
+#[test]
+fn completions_man_page_and_help_cover_every_command() {
+    let commands = [
+        "extract",
+        "chains",
+        "axes",
+        "batch",
+        "check",
+        "xacro",
+        "completions",
+        "man",
+    ];
+    let bash = run(&["completions", "bash"]);
+    assert_eq!(bash.code, 0, "{}", bash.stderr);
+    let (_d, script) = temp_file("dhx.bash", &bash.stdout);
+    let syntax = std::process::Command::new("bash")
+        .arg("-n")
+        .arg(&script)
+        .output()
+        .expect("bash runs");
+    assert!(
+        syntax.status.success(),
+        "{}",
+        String::from_utf8_lossy(&syntax.stderr)
+    );
+    for c in commands {
+        assert!(bash.stdout.contains(c), "bash completion without {c}");
+    }
+    for shell in ["zsh", "fish", "elvish", "powershell"] {
+        let r = run(&["completions", shell]);
+        assert_eq!(r.code, 0, "{shell}: {}", r.stderr);
+        assert!(r.stdout.contains("xacro-arg"), "{shell}: no --xacro-arg");
+    }
+    assert_eq!(run(&["completions", "tcsh"]).code, 2);
+    let man = run(&["man"]);
+    assert_eq!(man.code, 0, "{}", man.stderr);
+    assert!(man.stdout.contains(".TH dhx 1"), "{}", &man.stdout[..200]);
+    for c in commands {
+        assert!(man.stdout.contains(c), "the man page without {c}");
+    }
+    assert!(man.stdout.contains("Exit codes"));
+    let help = run(&["--help"]);
+    for kind in [
+        "URDF",
+        "xacro",
+        "MJCF",
+        "axes JSON",
+        "traces CSV",
+        "CAD folder",
+        "glTF/GLB",
+    ] {
+        assert!(help.stdout.contains(kind), "--help does not name {kind}");
+    }
+    for code in [
+        "2  bad arguments",
+        "3  bad input",
+        "4  the table failed",
+        "5  dhx batch",
+    ] {
+        assert!(help.stdout.contains(code), "--help does not list {code:?}");
+    }
+}

@@ -313,11 +313,15 @@ fn bad_outputs_and_inputs_leave_no_file() {
     assert_ne!(r.code, 0);
     assert!(r.stderr.contains("x.glb"), "{}", r.stderr);
     assert!(!out.exists());
-    // a name that is neither .glb nor .gltf
+    // a name that is neither .glb nor .gltf: a bad argument (exit 2), not bad input
     let out = tmp.path().join("x.obj");
     let r = gltf_out("assets/axes/puma560.axes.json", out.to_str().unwrap(), &[]);
-    assert_eq!(r.code, 3, "{}", r.stderr);
-    assert!(r.stderr.contains(".glb or .gltf"), "{}", r.stderr);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains(".glb (binary) or .gltf (text)"),
+        "{}",
+        r.stderr
+    );
     assert!(std::fs::read_dir(tmp.path()).unwrap().next().is_none());
     // a glTF whose node carries a property the writer would drop: refused, naming it;
     // extensions it does not know are kept (they live in `others`)
