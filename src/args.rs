@@ -331,6 +331,9 @@ pub struct BatchArgs {
     /// Worker threads (default: one per core).
     #[arg(long, short = 'j', value_name = "N", default_value_t = 0)]
     pub jobs: usize,
+    /// One line for every robot, passes included (by default a log gets the failures only)
+    #[arg(long, short = 'v')]
+    pub verbose: bool,
     /// Run only shard I of N (1-based), for splitting a batch over CI jobs.
     #[arg(long, value_name = "I/N", value_parser = shard)]
     pub shard: Option<(usize, usize)>,

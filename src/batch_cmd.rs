@@ -22,6 +22,52 @@ fn status_word(s: Status) -> &'static str {
     }
 }
 
+/// One robot on one line, for logs: its verdict, id, time and why (the message's lines
+/// joined).
+fn log_line(r: &RobotResult) -> String {
+    let mut s = format!(
+        "{:<14} {} ({:.1} ms)",
+        status_word(r.status),
+        r.id,
+        r.milliseconds
+    );
+    if !r.message.is_empty() {
+        let why: Vec<&str> = r
+            .message
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        s += &format!(": {}", why.join("; "));
+    }
+    s
+}
+
+/// Why a batch failed, by verdict (only the verdicts that occurred), and what to do about
+/// missing expectations.
+fn failure_summary(s: &dhx_batch::Summary) -> String {
+    let failing = s.differs + s.representation + s.error + s.unverified + s.missing;
+    let parts: Vec<String> = [
+        (s.differs, "differ"),
+        (s.representation, "differ in representation only"),
+        (s.error, "errors"),
+        (s.unverified, "failed their verification"),
+        (
+            s.missing,
+            "only missing an expectation (--update-expect writes them)",
+        ),
+    ]
+    .iter()
+    .filter(|(n, _)| *n > 0)
+    .map(|(n, what)| format!("{n} {what}"))
+    .collect();
+    format!(
+        "{failing} of {} robots did not pass: {}",
+        s.total,
+        parts.join(", ")
+    )
+}
+
 fn line(r: &RobotResult) -> String {
     let mut s = format!(
         "{:<14} {} ({:.1} ms)",
@@ -40,7 +86,7 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
     let mut robots = dhx_batch::discover(&a.paths);
     if robots.is_empty() {
         return Err(Failure::input(anyhow!(
-            "no robots found under {} (URDF, traces CSV or axes JSON files)",
+            "no robots found under {} (URDF, named xacro, MJCF, traces CSV, axes JSON, glTF files and CAD part folders)",
             a.paths
                 .iter()
                 .map(|p| p.display().to_string())
@@ -120,14 +166,15 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
         );
         b
     });
-    let progress = |r: &RobotResult| match &bar {
-        Some(b) => {
-            if r.status.fails() || r.status == Status::Updated {
+    // on a terminal, failures as they come; in a log (or with --verbose), one line a robot
+    // after the run, in the robots' order, so that two runs' logs compare line by line
+    let progress = |r: &RobotResult| {
+        if let Some(b) = &bar {
+            if !a.verbose && (r.status.fails() || r.status == Status::Updated) {
                 b.println(line(r));
             }
             b.inc(1);
         }
-        None => eprintln!("{}", line(r)),
     };
     let results = dhx_batch::run_batch(&robots, &opts, &progress)
         .map_err(|e| Failure::from(anyhow!("cannot start the worker threads: {e}")))?;
@@ -135,6 +182,15 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
         b.finish_and_clear();
     }
     let report = BatchReport::new(results, start.elapsed().as_secs_f64());
+    if bar.is_none() || a.verbose {
+        let mut order: Vec<&RobotResult> = report.robots.iter().collect();
+        order.sort_by(|x, y| x.id.cmp(&y.id));
+        for r in order {
+            if a.verbose || r.status.fails() || r.status == Status::Updated {
+                eprintln!("{}", log_line(r));
+            }
+        }
+    }
     if let Some(path) = &a.report {
         output::write_atomic(path, &report.to_json())?;
     }
@@ -156,11 +212,7 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
     );
     output::print(&format!("{summary}\n"))?;
     if report.failed() {
-        return Err(Failure::batch(anyhow!(
-            "{} of {} robots failed or differ",
-            s.total - s.pass - s.updated,
-            s.total
-        )));
+        return Err(Failure::batch(anyhow!("{}", failure_summary(s))));
     }
     Ok(())
 }

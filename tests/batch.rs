@@ -323,3 +323,96 @@ fn a_batch_config_pins_chains_without_expectations() {
         r.stderr
     );
 }
+
+/// Off a terminal (a CI log) a batch prints one line per robot that did not pass, in the
+/// robots' order whatever order the workers finished in, and ends with the count of each
+/// verdict; `--verbose` lists the passes too.
+#[test]
+fn a_batch_log_is_one_line_per_failure_in_a_stable_order() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["puma560", "ur5", "scara", "iiwa14", "tilted"] {
+        std::fs::copy(
+            crate::harness::root().join(format!("assets/robots/{name}.urdf")),
+            dir.path().join(format!("{name}.urdf")),
+        )
+        .unwrap();
+    }
+    std::fs::write(dir.path().join("broken.urdf"), "<robot name=\"b\"><link").unwrap();
+    let expect = dir.path().join("expect");
+    let d = dir.path().to_str().unwrap();
+    let e = expect.to_str().unwrap();
+    // expectations for two robots only; the other three are only missing theirs
+    let some = tempfile::tempdir().unwrap();
+    for name in ["puma560", "ur5"] {
+        std::fs::copy(
+            dir.path().join(format!("{name}.urdf")),
+            some.path().join(format!("{name}.urdf")),
+        )
+        .unwrap();
+    }
+    let r = run(&[
+        "batch",
+        some.path().to_str().unwrap(),
+        "--expect",
+        e,
+        "--update-expect",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let strip_times = |s: &str| -> Vec<String> {
+        s.lines()
+            .map(|l| {
+                l.split(" (").next().unwrap_or(l).to_string() + l.split(" ms)").nth(1).unwrap_or("")
+            })
+            .collect()
+    };
+    let first = run(&["batch", d, "--expect", e, "-j", "2"]);
+    assert_eq!(first.code, 5, "{}", first.stderr);
+    let lines: Vec<&str> = first
+        .stderr
+        .lines()
+        .filter(|l| !l.starts_with("dhx: error"))
+        .collect();
+    assert_eq!(
+        lines
+            .iter()
+            .map(|l| l.split_whitespace().take(2).collect::<Vec<_>>().join(" "))
+            .collect::<Vec<_>>(),
+        [
+            "ERROR broken.urdf",
+            "MISSING iiwa14.urdf",
+            "MISSING scara.urdf",
+            "MISSING tilted.urdf"
+        ],
+        "{}",
+        first.stderr
+    );
+    assert!(
+        first.stderr.contains(
+            "dhx: error: 4 of 6 robots did not pass: 1 errors, 3 only missing an expectation"
+        ),
+        "{}",
+        first.stderr
+    );
+    assert!(
+        first.stdout.contains("6 robots") && first.stdout.contains("2 pass"),
+        "{}",
+        first.stdout
+    );
+    for _ in 0..3 {
+        let again = run(&["batch", d, "--expect", e, "-j", "2"]);
+        assert_eq!(strip_times(&again.stderr), strip_times(&first.stderr));
+    }
+    let verbose = run(&["batch", d, "--expect", e, "--verbose"]);
+    let words: Vec<&str> = verbose
+        .stderr
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(
+        words.iter().filter(|w| **w == "pass").count(),
+        2,
+        "{}",
+        verbose.stderr
+    );
+    assert_eq!(verbose.stderr.lines().count(), 7, "{}", verbose.stderr);
+}
