@@ -25,12 +25,7 @@ fn status_word(s: Status) -> &'static str {
 /// One robot on one line, for logs: its verdict, id, time and why (the message's lines
 /// joined).
 fn log_line(r: &RobotResult) -> String {
-    let mut s = format!(
-        "{:<14} {} ({:.1} ms)",
-        status_word(r.status),
-        r.id,
-        r.milliseconds
-    );
+    let mut s = verdict(r);
     if !r.message.is_empty() {
         let why: Vec<&str> = r
             .message
@@ -68,13 +63,19 @@ fn failure_summary(s: &dhx_batch::Summary) -> String {
     )
 }
 
-fn line(r: &RobotResult) -> String {
-    let mut s = format!(
+/// A robot's verdict, id and time.
+fn verdict(r: &RobotResult) -> String {
+    format!(
         "{:<14} {} ({:.1} ms)",
         status_word(r.status),
         r.id,
         r.milliseconds
-    );
+    )
+}
+
+/// A robot on a terminal: the verdict, and why on the lines below.
+fn line(r: &RobotResult) -> String {
+    let mut s = verdict(r);
     if !r.message.is_empty() {
         s += &format!("\n               {}", r.message);
     }
