@@ -9,6 +9,43 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// With input `-` (standard input): its kind, where how it starts does not say
+    #[arg(long, global = true, value_enum, value_name = "KIND")]
+    pub input_kind: Option<InputKindArg>,
+}
+
+/// What standard input holds.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum InputKindArg {
+    /// A URDF
+    Urdf,
+    /// A xacro file (its includes relative to the working folder)
+    Xacro,
+    /// A MuJoCo model
+    Mjcf,
+    /// An axes JSON file
+    Axes,
+    /// A traces CSV
+    Traces,
+    /// A glTF (JSON) assembly
+    Gltf,
+    /// A GLB assembly
+    Glb,
+}
+
+impl InputKindArg {
+    /// The file name extension dhx reads this kind by.
+    pub fn extension(self) -> &'static str {
+        match self {
+            InputKindArg::Urdf => "urdf",
+            InputKindArg::Xacro => "urdf.xacro",
+            InputKindArg::Mjcf => "xml",
+            InputKindArg::Axes => "json",
+            InputKindArg::Traces => "csv",
+            InputKindArg::Gltf => "gltf",
+            InputKindArg::Glb => "glb",
+        }
+    }
 }
 
 /// What every command reads, the examples, and the exit codes (shown after `--help`).

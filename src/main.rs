@@ -12,6 +12,7 @@ mod chains_cmd;
 mod check_cmd;
 mod extract_cmd;
 mod output;
+mod stdin;
 mod xacro_cmd;
 
 use clap::Parser;
@@ -67,7 +68,7 @@ fn main() -> ExitCode {
         Ok(Err(f)) => {
             if !output::is_broken_pipe(&f.error) {
                 // library errors already say their causes; printing the chain too would repeat them
-                eprintln!("dhx: error: {}", f.error);
+                eprintln!("dhx: error: {}", stdin::shown(&f.error.to_string()));
             }
             ExitCode::from(f.code)
         }
@@ -81,13 +82,37 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
     if std::env::var_os("DHX_TEST_INTERNAL_PANIC").is_some() {
         panic!("DHX_TEST_INTERNAL_PANIC is set");
     }
+    let kind = cli.input_kind;
+    // input `-`: standard input, staged as a file of its kind (kept while the command runs)
+    let stage = |input: &mut std::path::PathBuf| -> Result<Option<stdin::Staged>, Failure> {
+        let staged = stdin::stage(input, kind)?;
+        if let Some(s) = &staged {
+            input.clone_from(&s.path);
+        }
+        Ok(staged)
+    };
     match cli.command {
-        args::Command::Extract(a) => extract_cmd::run(&a),
-        args::Command::Chains(a) => chains_cmd::run(&a),
-        args::Command::Axes(a) => axes_cmd::run(&a),
+        args::Command::Extract(mut a) => {
+            let _staged = stage(&mut a.input)?;
+            extract_cmd::run(&a)
+        }
+        args::Command::Chains(mut a) => {
+            let _staged = stage(&mut a.input)?;
+            chains_cmd::run(&a)
+        }
+        args::Command::Axes(mut a) => {
+            let _staged = stage(&mut a.input)?;
+            axes_cmd::run(&a)
+        }
         args::Command::Batch(a) => batch_cmd::run(&a),
-        args::Command::Check(a) => check_cmd::run(&a),
-        args::Command::Xacro(a) => xacro_cmd::run(&a),
+        args::Command::Check(mut a) => {
+            let _staged = stage(&mut a.input)?;
+            check_cmd::run(&a)
+        }
+        args::Command::Xacro(mut a) => {
+            let _staged = stage(&mut a.input)?;
+            xacro_cmd::run(&a)
+        }
         args::Command::Completions(a) => {
             let mut command = <args::Cli as clap::CommandFactory>::command();
             let mut out = Vec::new();

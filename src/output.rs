@@ -7,7 +7,7 @@ use std::path::Path;
 /// Writes `text` to `path` through a temporary file in the same folder, renamed into place,
 /// so a failure never leaves a half-written file.
 pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
-    write_atomic_bytes(path, text.as_bytes())
+    write_atomic_bytes(path, crate::stdin::shown(text).as_bytes())
 }
 
 /// [`write_atomic`] for binary contents (GLB files). Only a regular file is replaced: a
@@ -76,10 +76,10 @@ pub fn write_or_print(path: &Path, text: &str) -> anyhow::Result<()> {
     }
 }
 
-/// Prints to standard output.
+/// Prints to standard output (standard input's staged file shown as `<stdin>`).
 pub fn print(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())?;
+    out.write_all(crate::stdin::shown(text).as_bytes())?;
     out.flush()?;
     Ok(())
 }

@@ -333,3 +333,59 @@ fn completions_man_page_and_help_cover_every_command() {
         assert!(help.stdout.contains(code), "--help does not list {code:?}");
     }
 }
+
+/// Input `-` is standard input, of the kind its start shows (or `--input-kind` says): the
+/// same table as from the file, shown as `<stdin>`; an input whose kind cannot be told is a
+/// bad argument, and bad input on standard input is named `<stdin>` with its line.
+#[test]
+fn standard_input_is_read_as_the_file_would_be() {
+    let root = crate::harness::root();
+    for (file, args) in [
+        ("assets/robots/ur5.urdf", vec![]),
+        ("assets/axes/puma560.axes.json", vec![]),
+        ("assets/traces/puma560_tracker.csv", vec![]),
+        ("assets/assemblies/puma560.glb", vec![]),
+        ("assets/robots/puma560.urdf", vec!["--input-kind", "urdf"]),
+    ] {
+        let bytes = std::fs::read(root.join(file)).unwrap();
+        let mut all = vec!["extract", "-", "-f", "json"];
+        all.extend(args.iter().copied());
+        let piped = dhx().args(&all).write_stdin(bytes).output().unwrap();
+        assert_eq!(
+            piped.status.code(),
+            Some(0),
+            "{file}: {}",
+            String::from_utf8_lossy(&piped.stderr)
+        );
+        let from_stdin = read_dh(&String::from_utf8_lossy(&piped.stdout)).unwrap();
+        assert_eq!(from_stdin.source, "<stdin>");
+        let direct = read_dh(&run(&["extract", file, "-f", "json"]).stdout).unwrap();
+        assert_eq!(from_stdin.joints.len(), direct.joints.len(), "{file}");
+        for (a, b) in from_stdin.joints.iter().zip(&direct.joints) {
+            assert_eq!(
+                (a.d, a.a, a.theta, a.alpha),
+                (b.d, b.a, b.theta, b.alpha),
+                "{file}"
+            );
+        }
+    }
+    let unknown = dhx()
+        .args(["extract", "-"])
+        .write_stdin("hello")
+        .output()
+        .unwrap();
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("--input-kind"));
+    let bad = dhx()
+        .args(["chains", "-"])
+        .write_stdin("<robot name=\"r\" xmlns:xacro=\"x\">\n<link name=\"${q}\"/></robot>")
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(3));
+    let said = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        said.contains("<stdin>:2:") && said.contains("name 'q' is not defined"),
+        "{said}"
+    );
+    assert!(!said.contains("/tmp"), "{said}");
+}
