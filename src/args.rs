@@ -9,6 +9,10 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// No warnings on standard error (errors are still printed; the documents keep their
+    /// warnings)
+    #[arg(long, short = 'q', global = true)]
+    pub quiet: bool,
     /// With input `-` (standard input): its kind, where how it starts does not say
     #[arg(long, global = true, value_enum, value_name = "KIND")]
     pub input_kind: Option<InputKindArg>,

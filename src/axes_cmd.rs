@@ -13,7 +13,7 @@ pub fn run(a: &AxesArgs) -> Result<(), Failure> {
     let found = dhx_pipeline::load_found(&a.input, &source_options(&a.source, &a.package_path))
         .map_err(input_failure)?;
     for w in &found.notes {
-        eprintln!("dhx: warning: {w}");
+        crate::warn!("{w}");
     }
     let about = format!("joint axes of {}, written by dhx axes", a.input.display());
     let text = dhx_formats::write_found_axes(
@@ -42,7 +42,7 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
     )
     .map_err(input_failure)?;
     for n in &ev.notes {
-        eprintln!("dhx: warning: {n}");
+        crate::warn!("{n}");
     }
     let urdf = ev.chain.axes();
     let mut found = Vec::new();
@@ -57,8 +57,8 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
             _ => None,
         };
         if let (None, Some(s)) = (line, &m.split) {
-            eprintln!(
-                "dhx: warning: joint {}: the mating circles of {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) and {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) face each other but are {:.2} mm apart across the axis: the meshes do not mate, so no axis can be taken from them; it is written null",
+            crate::warn!(
+                "joint {}: the mating circles of {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) and {} (r{:.2} mm at {:.4}, {:.4}, {:.4}) face each other but are {:.2} mm apart across the axis: the meshes do not mate, so no axis can be taken from them; it is written null",
                 u.name,
                 ev.bodies[k].name,
                 s.parent.radius * 1e3,
@@ -75,8 +75,8 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
         } else if line.is_none()
             && let Some((p, d)) = free.axis
         {
-            eprintln!(
-                "dhx: warning: joint {}: nothing near the URDF axis in the meshes of {} and {}, but they share a coaxial family through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} (a wrong URDF axis, or links in line?); its axis is written null",
+            crate::warn!(
+                "joint {}: nothing near the URDF axis in the meshes of {} and {}, but they share a coaxial family through {:.4}, {:.4}, {:.4} along {:.4}, {:.4}, {:.4} (a wrong URDF axis, or links in line?); its axis is written null",
                 u.name,
                 ev.bodies[k].name,
                 ev.bodies[k + 1].name,
@@ -88,8 +88,8 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
                 d.z
             );
         } else if line.is_none() {
-            eprintln!(
-                "dhx: warning: joint {}: no evidence in the meshes of {} ({} circles) and {} ({} circles){}; its axis is written null",
+            crate::warn!(
+                "joint {}: no evidence in the meshes of {} ({} circles) and {} ({} circles){}; its axis is written null",
                 u.name,
                 ev.bodies[k].name,
                 m.circles.0,

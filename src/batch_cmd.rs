@@ -125,8 +125,8 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
         let under: Vec<&dhx_batch::Found> =
             robots.iter().filter(|r| r.path.starts_with(root)).collect();
         for i in c.unmatched(under.iter().map(|r| r.id.as_str())) {
-            eprintln!(
-                "dhx: warning: {}: robots[{i}] (match = {:?}) matches no robot",
+            crate::warn!(
+                "{}: robots[{i}] (match = {:?}) matches no robot",
                 root.join(dhx_batch::CONFIG_FILE).display(),
                 c.robots[i].pattern
             );
@@ -134,8 +134,8 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
     }
     for root in a.paths.iter().filter(|p| p.is_dir()) {
         for stray in dhx_batch::stray_configs(root, robots.iter().map(|r| r.path.as_path())) {
-            eprintln!(
-                "dhx: warning: {} is not read: only the {} at the top of a searched folder ({}) is",
+            crate::warn!(
+                "{} is not read: only the {} at the top of a searched folder ({}) is",
                 stray.display(),
                 dhx_batch::CONFIG_FILE,
                 root.display()

@@ -19,11 +19,11 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     )
     .map_err(input_failure)?;
     for n in &report.notes {
-        eprintln!("dhx: warning: {n}");
+        crate::warn!("{n}");
     }
     if report.checked() == 0 {
-        eprintln!(
-            "dhx: warning: {}: no joint has mesh evidence: nothing was checked",
+        crate::warn!(
+            "{}: no joint has mesh evidence: nothing was checked",
             report.file
         );
     }

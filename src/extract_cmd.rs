@@ -128,7 +128,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     })?;
     if !matches!(a.format, FormatArg::Table | FormatArg::Markdown) {
         for w in &dh.warnings {
-            eprintln!("dhx: warning: {w}");
+            crate::warn!("{w}");
         }
     }
     if let Some(glb) = &a.gltf_out {
@@ -142,7 +142,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         )
         .map_err(input_failure)?;
         for n in &annotated.notes {
-            eprintln!("dhx: warning: {n}");
+            crate::warn!("{n}");
         }
         output::write_atomic_bytes(glb, &annotated.bytes)?;
     }

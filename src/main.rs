@@ -5,6 +5,14 @@
 //! 3 bad input (the file names the element), 4 the table failed its own verification,
 //! 5 a batch in which some robot failed or differs from its expectation.
 
+/// A warning on standard error, unless `--quiet`: `warn!("joint {}: …", name)`.
+#[macro_export]
+macro_rules! warn {
+    ($($t:tt)*) => {
+        $crate::output::warn(&format!($($t)*))
+    };
+}
+
 mod args;
 mod axes_cmd;
 mod batch_cmd;
@@ -83,6 +91,7 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
         panic!("DHX_TEST_INTERNAL_PANIC is set");
     }
     let kind = cli.input_kind;
+    output::set_quiet(cli.quiet);
     // input `-`: standard input, staged as a file of its kind (kept while the command runs)
     let stage = |input: &mut std::path::PathBuf| -> Result<Option<stdin::Staged>, Failure> {
         let staged = stdin::stage(input, kind)?;

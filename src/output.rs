@@ -84,6 +84,20 @@ pub fn print(text: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `--quiet`: warnings are not printed (errors are).
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Prints a warning on standard error, unless `--quiet` (standard input shown as `<stdin>`).
+pub fn warn(message: &str) {
+    if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        eprintln!("dhx: warning: {}", crate::stdin::shown(message));
+    }
+}
+
 /// Whether the error is a closed pipe (`dhx ... | head`), which is not worth reporting.
 pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {

@@ -14,7 +14,7 @@ pub fn run(a: &XacroCmdArgs) -> Result<(), Failure> {
     let urdf = match dhx_pipeline::expand_xacro(&text, &a.input, &options).map_err(input_failure)? {
         Some(expanded) => {
             for w in &expanded.warnings {
-                eprintln!("dhx: warning: {w}");
+                crate::warn!("{w}");
             }
             expanded.text
         }

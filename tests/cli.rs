@@ -389,3 +389,18 @@ fn standard_input_is_read_as_the_file_would_be() {
     );
     assert!(!said.contains("/tmp"), "{said}");
 }
+
+/// `--quiet` keeps warnings off standard error (the document keeps them) and errors on it.
+#[test]
+fn quiet_silences_warnings_not_errors() {
+    let loud = run(&["extract", "assets/robots/ur5.urdf", "-f", "json"]);
+    assert!(loud.stderr.contains("dhx: warning:"), "{}", loud.stderr);
+    let quiet = run(&["extract", "assets/robots/ur5.urdf", "-f", "json", "--quiet"]);
+    assert_eq!(quiet.code, 0);
+    assert_eq!(quiet.stderr, "");
+    assert_eq!(quiet.stdout, loud.stdout);
+    assert!(!read_dh(&quiet.stdout).unwrap().warnings.is_empty());
+    let failed = run(&["-q", "extract", "assets/robots/no_such.urdf"]);
+    assert_eq!(failed.code, 3);
+    assert!(failed.stderr.contains("dhx: error:"), "{}", failed.stderr);
+}
