@@ -223,7 +223,7 @@ fn cases() -> Vec<Case> {
         case("xacro include of an endless device", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"/dev/zero\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["cannot read /dev/zero"]),
         case("xacro file including itself", vec![("r.urdf.xacro", xacro("<xacro:include filename=\"r.urdf.xacro\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["include cycle"]),
         case("xacro macro doubling its output 30 times", vec![("r.urdf.xacro", xacro(&doubling))], "chains {m}/r.urdf.xacro", 3, "r.urdf.xacro", &["more than 1000000 elements"]),
-        case("xacro macro calling itself without end", vec![("r.urdf.xacro", xacro("<xacro:macro name=\"m\"><xacro:m/></xacro:macro><xacro:m/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["nest deeper than 200"]),
+        case("xacro macro calling itself without end", vec![("r.urdf.xacro", xacro("<xacro:macro name=\"m\"><xacro:m/></xacro:macro><xacro:m/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["nest deeper than 1000"]),
         case("xacro nested 20,000 elements deep", vec![("r.urdf.xacro", xacro(&format!("{}{}", "<a>".repeat(20_000), "</a>".repeat(20_000))))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro", &["deeper than 512"]),
         case("xacro expression of a huge repetition", vec![("r.urdf.xacro", xacro("<link name=\"${'x' * 10**12}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["longer than 16 MB"]),
         case("xacro range of a billion", vec![("r.urdf.xacro", xacro("<link name=\"${len(python.range(10**9))}\"/>"))], "extract {m}/r.urdf.xacro", 3, "r.urdf.xacro:2", &["more than a million"]),

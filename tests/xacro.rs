@@ -128,7 +128,7 @@ fn bad_xacro_is_named_by_file_line_and_construct() {
         )],
         &[
             "a.xacro:3:",
-            "nest deeper than 200",
+            "nest deeper than 1000",
             "macro \"m\" called at",
         ],
     );

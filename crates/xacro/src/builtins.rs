@@ -191,6 +191,15 @@ fn domain(x: f64) -> Result<Value, String> {
     }
 }
 
+/// A math result from finite arguments that is infinite: Python's OverflowError.
+fn finite(x: f64, args: &[Value]) -> Result<Value, String> {
+    if x.is_infinite() && args.iter().all(|a| a.as_f64().is_some_and(f64::is_finite)) {
+        Err("math range error".into())
+    } else {
+        domain(x)
+    }
+}
+
 fn to_int(x: f64) -> Result<Value, String> {
     if !x.is_finite() {
         return Err("cannot convert an infinite or NaN float to an integer".into());
@@ -226,8 +235,8 @@ fn math(f: &str, args: &[Value]) -> Result<Value, String> {
         "asin" => domain(one(args)?.asin()),
         "acos" => domain(one(args)?.acos()),
         "atan" => Ok(Value::Float(one(args)?.atan())),
-        "sinh" => Ok(Value::Float(one(args)?.sinh())),
-        "cosh" => Ok(Value::Float(one(args)?.cosh())),
+        "sinh" => finite(one(args)?.sinh(), args),
+        "cosh" => finite(one(args)?.cosh(), args),
         "tanh" => Ok(Value::Float(one(args)?.tanh())),
         "asinh" => Ok(Value::Float(one(args)?.asinh())),
         "acosh" => domain(one(args)?.acosh()),
@@ -252,8 +261,8 @@ fn math(f: &str, args: &[Value]) -> Result<Value, String> {
             }
         }
         "cbrt" => Ok(Value::Float(one(args)?.cbrt())),
-        "exp" => Ok(Value::Float(one(args)?.exp())),
-        "expm1" => Ok(Value::Float(one(args)?.exp_m1())),
+        "exp" => finite(one(args)?.exp(), args),
+        "expm1" => finite(one(args)?.exp_m1(), args),
         "log" => {
             let x = match args {
                 [x] | [x, _] => float_arg(f, x)?,
@@ -282,7 +291,7 @@ fn math(f: &str, args: &[Value]) -> Result<Value, String> {
         }
         "pow" => {
             let (x, y) = two(args)?;
-            domain(x.powf(y))
+            finite(x.powf(y), args)
         }
         "fabs" => Ok(Value::Float(one(args)?.abs())),
         "floor" => match args {
@@ -422,11 +431,24 @@ fn python(f: &str, args: &[Value]) -> Result<Value, String> {
                 Some(Num::Float(x)) => to_int(x.round_ties_even()),
                 None => Err(format!("type {} doesn't define __round__", v.type_name())),
             },
+            [v, Value::None] => python("round", std::slice::from_ref(v)),
             [v, n] => {
                 let x = float_arg(f, v)?;
                 let n = ops::as_index(n)?;
-                if matches!(v.number(), Some(Num::Int(_))) && n >= 0 {
-                    return Ok(v.clone());
+                if let Some(Num::Int(i)) = v.number() {
+                    if n >= 0 {
+                        return Ok(Value::Int(i));
+                    }
+                    // an int rounded to tens, hundreds: an int, half to even
+                    let scale = 10i64.checked_pow(u32::try_from(-n).unwrap_or(u32::MAX));
+                    return Ok(Value::Int(match scale {
+                        Some(sc) => {
+                            let q = (i as f64 / sc as f64).round_ties_even() as i64;
+                            q.checked_mul(sc)
+                                .ok_or("integer overflow (beyond 64 bits)")?
+                        }
+                        None => 0,
+                    }));
                 }
                 if n >= 0 {
                     // the decimal text of the exact binary value, rounded half-even: Python's

@@ -16,8 +16,11 @@ use std::rc::Rc;
 
 /// Bounds no robot description reaches; a runaway or hostile file meets them.
 pub(crate) const MAX_ELEMENTS: usize = 1_000_000;
-/// Nested macro calls and includes, together.
-pub(crate) const MAX_NESTING: usize = 200;
+/// Nested macro calls and includes, together (the reference stops near 300, at Python's
+/// recursion limit).
+pub(crate) const MAX_NESTING: usize = 1000;
+/// All the text of an expansion's attributes and texts.
+pub(crate) const MAX_OUTPUT_BYTES: usize = 256 << 20;
 
 /// The macros and properties in scope where an element is evaluated.
 #[derive(Clone)]
@@ -35,6 +38,8 @@ pub(crate) struct Expander<'f> {
     /// Macro calls being expanded: the macro and where it was called.
     calls: Vec<(String, Origin)>,
     elements: usize,
+    /// Bytes of attribute and text values produced so far.
+    text_bytes: usize,
     /// The property tables of includes with `ns`, which `Value::Namespace` indexes.
     namespaces: Vec<Rc<Table>>,
     pub warnings: Vec<String>,
@@ -51,6 +56,7 @@ impl<'f> Expander<'f> {
             io,
             calls: Vec::new(),
             elements: 0,
+            text_bytes: 0,
             namespaces: Vec::new(),
             warnings: Vec::new(),
         }
@@ -58,18 +64,23 @@ impl<'f> Expander<'f> {
 
     fn err(&self, at: Origin, kind: XacroErrorKind) -> XacroError {
         let mut e = XacroError::new(&self.files[at.file as usize], at.line as usize, kind);
-        e.calls = self
-            .calls
-            .iter()
-            .rev()
-            .map(|(name, o)| {
-                format!(
-                    "macro {name:?} called at {}:{}",
-                    self.files[o.file as usize].display(),
-                    o.line
-                )
-            })
-            .collect();
+        let call = |(name, o): &(String, Origin)| {
+            format!(
+                "macro {name:?} called at {}:{}",
+                self.files[o.file as usize].display(),
+                o.line
+            )
+        };
+        // innermost first; a deep recursion shows its ends, not a thousand lines
+        let n = self.calls.len();
+        e.calls = if n <= 12 {
+            self.calls.iter().rev().map(call).collect()
+        } else {
+            let mut v: Vec<String> = self.calls[n - 8..].iter().rev().map(call).collect();
+            v.push(format!("… {} more macro calls …", n - 10));
+            v.extend(self.calls[..2].iter().rev().map(call));
+            v
+        };
         e
     }
 
@@ -162,8 +173,25 @@ impl<'f> Expander<'f> {
                         .push(Node::Text(Rc::from(text.as_str()), *origin));
                 }
                 Node::Element(c) => self.child(c, out, sc)?,
+                Node::CData(t) => out.children.push(Node::CData(t.clone())),
             }
         }
+        Ok(())
+    }
+
+    /// The children of a xacro element (`xacro:if`, a macro's body, an include, a `**`
+    /// block) evaluated in its place: their elements and text join `out`, but an
+    /// `xacro:attribute` among them sets the xacro element's own attribute, which is dropped
+    /// with it, as the reference drops it.
+    fn content(&mut self, e: &Element, out: &mut Element, sc: &Scopes) -> R<()> {
+        let mut own = Element {
+            name: e.name.clone(),
+            attrs: Vec::new(),
+            children: Vec::new(),
+            origin: e.origin,
+        };
+        self.children(e, &mut own, sc)?;
+        out.children.append(&mut own.children);
         Ok(())
     }
 
@@ -215,7 +243,7 @@ impl<'f> Expander<'f> {
                     keep = !keep;
                 }
                 if keep {
-                    self.children(c, out, sc)?;
+                    self.content(c, out, sc)?;
                 }
                 Ok(())
             }
@@ -262,7 +290,7 @@ impl<'f> Expander<'f> {
             },
         };
         if content_only {
-            self.children(&block, out, sc)
+            self.content(&block, out, sc)
         } else {
             let el = self.element(&block, sc)?;
             out.children.push(Node::Element(Rc::new(el)));
@@ -495,7 +523,7 @@ impl<'f> Expander<'f> {
                 macros: ns_macros.clone(),
                 symbols: ns_symbols.clone(),
             };
-            let result = self.children(&root, out, &inner);
+            let result = self.content(&root, out, &inner);
             self.stack.pop();
             result?;
             import_namespaces(out, &root);
@@ -610,7 +638,7 @@ impl<'f> Expander<'f> {
             macros: local_macros,
             symbols: local,
         };
-        let result = self.children(&m.body, out, &inner);
+        let result = self.content(&m.body, out, &inner);
         self.calls.pop();
         result?;
         import_namespaces(out, &m.body);
@@ -701,10 +729,24 @@ impl<'f> Expander<'f> {
 
     /// Text with `${…}` and `$(…)` evaluated, as text.
     pub(crate) fn text(&mut self, s: &str, symbols: &Rc<Table>, at: Origin) -> R<String> {
-        if !s.contains('$') {
-            return Ok(s.to_string());
+        let text = if s.contains('$') {
+            self.eval_text(s, symbols, at)?.to_text()
+        } else {
+            s.to_string()
+        };
+        self.text_bytes += text.len();
+        if self.text_bytes > MAX_OUTPUT_BYTES {
+            return Err(self.err(
+                at,
+                XacroErrorKind::Limit {
+                    message: format!(
+                        "the expansion's text passes {} MB: a file built to exhaust memory",
+                        MAX_OUTPUT_BYTES >> 20
+                    ),
+                },
+            ));
         }
-        Ok(self.eval_text(s, symbols, at)?.to_text())
+        Ok(text)
     }
 
     /// xacro's `eval_text`: a single `${…}` keeps its type; anything else joins into text.
@@ -721,6 +763,15 @@ impl<'f> Expander<'f> {
                     rest = &after[1..];
                     continue;
                 }
+                // the reference's lexer has no reading for `$$` before anything else
+                return Err(self.err(
+                    at,
+                    XacroErrorKind::Expression {
+                        expression: rest.chars().take(20).collect(),
+                        message: "invalid expression: `$$` not before `{` or `(` (write one `$`)"
+                            .into(),
+                    },
+                ));
             }
             if let Some(body) = rest.strip_prefix("${") {
                 let Some(end) = body.find('}') else {
@@ -767,7 +818,12 @@ impl<'f> Expander<'f> {
         Ok(match parts.len() {
             0 => Value::str(""),
             1 => parts.pop().unwrap_or(Value::None),
-            _ => Value::str(&parts.iter().map(Value::to_text).collect::<String>()),
+            _ => {
+                let joined: String = parts.iter().map(Value::to_text).collect();
+                crate::ops::bounded_text(joined.len())
+                    .map_err(|message| self.err(at, XacroErrorKind::Limit { message }))?;
+                Value::str(&joined)
+            }
         })
     }
 
@@ -828,13 +884,13 @@ impl<'f> Expander<'f> {
                     },
                 )),
             },
-            ["dirname"] => Ok(self
-                .current_file()
-                .parent()
-                .map(|p| p.canonicalize().unwrap_or_else(|_| p.to_path_buf()))
-                .unwrap_or_default()
-                .display()
-                .to_string()),
+            ["dirname"] => {
+                let dir = match self.current_file().parent() {
+                    Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                Ok(dir.canonicalize().unwrap_or(dir).display().to_string())
+            }
             ["env", var] => std::env::var(var)
                 .map_err(|_| fail(self, format!("the environment variable {var} is not set"))),
             ["optenv", var, default @ ..] => {
@@ -1058,6 +1114,12 @@ fn glob(pattern: &Path) -> Vec<PathBuf> {
     let (Some(dir), Some(name)) = (pattern.parent(), pattern.file_name()) else {
         return Vec::new();
     };
+    // a file name alone: the working folder
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
     let name = name.to_string_lossy();
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
@@ -1115,10 +1177,17 @@ mod tests {
         let mut ex = Expander::new(PathBuf::from("t.xacro"), HashMap::new(), &NoFiles);
         let table = Table::new(None, false);
         let at = Origin { file: 0, line: 1 };
-        for text in ["$܈x", "a$é$", "$$", "ü$€${1}ß", "$"] {
+        for (text, want) in [
+            ("$܈x", "$܈x"),
+            ("a$é$", "a$é$"),
+            ("ü$€${1}ß", "ü$€1ß"),
+            ("$", "$"),
+            ("$$${1}", "$${1}"),
+        ] {
             let got = ex.eval_text(text, &table, at).unwrap().to_text();
-            let want = text.replace("${1}", "1");
             assert_eq!(got, want, "{text:?}");
         }
+        // `$$` before anything but `{` or `(` is no expression, as in the reference
+        assert!(ex.eval_text("a$$b", &table, at).is_err());
     }
 }

@@ -78,6 +78,12 @@ fn lex(src: &str) -> Result<Vec<Tok>, String> {
                 }
             }
             let text: String = src[start..i].chars().filter(|c| *c != '_').collect();
+            if !float && text.len() > 1 && text.starts_with('0') && text.bytes().any(|b| b != b'0')
+            {
+                return Err(format!(
+                    "{text}: leading zeros in a decimal integer literal are not permitted (Python)"
+                ));
+            }
             if float {
                 out.push(Tok::Float(
                     text.parse().map_err(|_| format!("bad number {text:?}"))?,
@@ -85,10 +91,12 @@ fn lex(src: &str) -> Result<Vec<Tok>, String> {
             } else {
                 match text.parse::<i64>() {
                     Ok(v) => out.push(Tok::Int(v)),
-                    // beyond i64: Python would keep it exact; a float is as close as dhx gets
-                    Err(_) => out.push(Tok::Float(
-                        text.parse().map_err(|_| format!("bad number {text:?}"))?,
-                    )),
+                    // beyond i64: Python keeps it exact; dhx says so rather than round it
+                    Err(_) => {
+                        return Err(format!(
+                            "the integer {text} is beyond 64 bits, which dhx's xacro does not compute with"
+                        ));
+                    }
                 }
             }
         } else if c == b'\'' || c == b'"' {
@@ -154,13 +162,40 @@ fn lex_string(src: &str, start: usize, raw: bool) -> Result<(String, usize), Str
                 return Err("a string is not closed".into());
             };
             i += 1 + e.len_utf8();
+            let hex = |n: usize, i: &mut usize| -> Result<char, String> {
+                let digits = src.get(*i..*i + n).ok_or("a truncated escape")?;
+                let code = u32::from_str_radix(digits, 16)
+                    .map_err(|_| format!("a bad escape \\{e}{digits}"))?;
+                *i += n;
+                char::from_u32(code).ok_or_else(|| format!("a bad escape \\{e}{digits}"))
+            };
             match e {
                 'n' => out.push('\n'),
                 't' => out.push('\t'),
                 'r' => out.push('\r'),
-                '0' => out.push('\0'),
+                'a' => out.push('\u{7}'),
+                'b' => out.push('\u{8}'),
+                'f' => out.push('\u{c}'),
+                'v' => out.push('\u{b}'),
                 '\\' | '\'' | '"' => out.push(e),
                 '\n' => {}
+                'x' => out.push(hex(2, &mut i)?),
+                'u' => out.push(hex(4, &mut i)?),
+                'U' => out.push(hex(8, &mut i)?),
+                '0'..='7' => {
+                    // up to three octal digits, the first already read
+                    let mut code = e.to_digit(8).unwrap_or(0);
+                    for _ in 0..2 {
+                        match b.get(i) {
+                            Some(d @ b'0'..=b'7') => {
+                                code = code * 8 + u32::from(d - b'0');
+                                i += 1;
+                            }
+                            _ => break,
+                        }
+                    }
+                    out.push(char::from_u32(code).unwrap_or('\u{fffd}'));
+                }
                 other => {
                     out.push('\\');
                     out.push(other);
@@ -701,7 +736,14 @@ impl Eval<'_> {
             }
             Expr::Index(x, i) => {
                 let (v, i) = (self.eval(x)?, self.eval(i)?);
-                crate::ops::index(&v, &i)?
+                match (&v, &i) {
+                    // an include's namespace reads as a dict of its properties
+                    (Value::Namespace(t), Value::Str(name)) => self
+                        .scope
+                        .lookup_in(*t, name)?
+                        .ok_or_else(|| format!("name '{name}' is not defined in the namespace"))?,
+                    _ => crate::ops::index(&v, &i)?,
+                }
             }
             Expr::Slice(x, parts) => {
                 let v = self.eval(x)?;
@@ -918,6 +960,27 @@ mod tests {
         check("python.abs(-3)", "3");
         check("floor(2.7)", "2");
         check("atan2(1, 1)*4", "3.141592653589793");
+        // found by the differential review against the reference (CPython 3.11's output)
+        check("1 is 1.0", "False");
+        check("[] is not []", "True");
+        check("2**53 + 1 > 2.0**53", "True");
+        check("9007199254740993 == 9007199254740992.0", "False");
+        check(r"'\x41\101\u00e9'", "AAé");
+        check("'%.3d' % 5", "005");
+        check("'%5.3d' % 7", "  007");
+        check("'%5.2s|' % 'abc'", "   ab|");
+        check("'%.3s' % 1.23456", "1.2");
+        check("'% d' % 5", " 5");
+        check("'%.f' % 2.5", "2");
+        check("'%f' % nan", "nan");
+        check("'%F' % inf", "INF");
+        check("'%G' % 1e-20", "1E-20");
+        check("'%x' % 255", "ff");
+        check("round(1234, -2)", "1200");
+        check("round(2.5, None)", "2");
+        check("-0.0 % 1", "0.0");
+        check("0.0 % -1", "-0.0");
+        check("{'p': 1}['p']", "1");
     }
 
     #[test]
@@ -931,6 +994,14 @@ mod tests {
             ("lambda x: x", "lambda"),
             ("__import__('os')", "__"),
             ("abs(-1)", "name 'abs' is not defined"),
+            ("12345678901234567890", "beyond 64 bits"),
+            ("017", "leading zeros"),
+            ("10.0**400", "out of range"),
+            ("exp(1000)", "math range error"),
+            ("0**-1", "negative power"),
+            ("'%.65536f' % 1", "more than dhx's xacro formats"),
+            ("'%5%' % ()", "unsupported format character"),
+            ("'%d' % 1e20", "64 bits"),
         ] {
             let e = eval(src, &mut p).unwrap_err();
             assert!(e.contains(says), "{src}: {e}");

@@ -131,7 +131,8 @@ pub fn parse_arg(s: &str) -> Result<(String, String), String> {
     if name.trim().is_empty() {
         return Err(format!("{s:?} has no argument name before :="));
     }
-    Ok((name.trim().to_string(), value.to_string()))
+    // as the `xacro` command reads its NAME:=VALUE arguments: both sides stripped
+    Ok((name.trim().to_string(), value.trim().to_string()))
 }
 
 /// Expands `text`, the xacro file at `path`, reading includes from the disk confined to its

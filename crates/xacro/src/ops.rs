@@ -6,18 +6,51 @@ use crate::value::{Num, Value};
 use std::cmp::Ordering;
 use std::rc::Rc;
 
+/// The longest text a value may hold: far beyond any robot description, short of a file
+/// that doubles a string until memory is gone.
+pub(crate) const MAX_TEXT_BYTES: usize = 16 << 20;
+/// The most items a list may hold.
+pub(crate) const MAX_ITEMS: usize = 1 << 20;
+
+pub(crate) fn bounded_text(len: usize) -> Result<(), String> {
+    if len > MAX_TEXT_BYTES {
+        return Err(format!(
+            "a string longer than 16 MB ({len} bytes): dhx's xacro stops there"
+        ));
+    }
+    Ok(())
+}
+
+pub(crate) fn bounded_items(len: usize) -> Result<(), String> {
+    if len > MAX_ITEMS {
+        return Err(format!(
+            "a list of more than a million items ({len}): dhx's xacro stops there"
+        ));
+    }
+    Ok(())
+}
+
 pub(crate) fn binary(op: &str, l: &Value, r: &Value) -> Result<Value, String> {
     if let (Some(a), Some(b)) = (l.number(), r.number()) {
         return arith(op, a, b);
     }
     match (op, l, r) {
-        ("+", Value::Str(a), Value::Str(b)) => Ok(Value::str(&format!("{a}{b}"))),
-        ("+", Value::List(a), Value::List(b)) => Ok(Value::List(Rc::new(
-            a.iter().chain(b.iter()).cloned().collect(),
-        ))),
-        ("+", Value::Tuple(a), Value::Tuple(b)) => Ok(Value::Tuple(Rc::new(
-            a.iter().chain(b.iter()).cloned().collect(),
-        ))),
+        ("+", Value::Str(a), Value::Str(b)) => {
+            bounded_text(a.len() + b.len())?;
+            Ok(Value::str(&format!("{a}{b}")))
+        }
+        ("+", Value::List(a), Value::List(b)) => {
+            bounded_items(a.len() + b.len())?;
+            Ok(Value::List(Rc::new(
+                a.iter().chain(b.iter()).cloned().collect(),
+            )))
+        }
+        ("+", Value::Tuple(a), Value::Tuple(b)) => {
+            bounded_items(a.len() + b.len())?;
+            Ok(Value::Tuple(Rc::new(
+                a.iter().chain(b.iter()).cloned().collect(),
+            )))
+        }
         ("*", Value::Str(s), n) | ("*", n, Value::Str(s))
             if matches!(n.number(), Some(Num::Int(_))) =>
         {
@@ -25,9 +58,7 @@ pub(crate) fn binary(op: &str, l: &Value, r: &Value) -> Result<Value, String> {
                 unreachable!()
             };
             let k = usize::try_from(k.max(0)).unwrap_or(0);
-            if s.len().saturating_mul(k) > 1 << 24 {
-                return Err("a repeated string longer than 16 MB".into());
-            }
+            bounded_text(s.len().saturating_mul(k))?;
             Ok(Value::str(&s.repeat(k)))
         }
         ("*", Value::List(v), n) | ("*", n, Value::List(v))
@@ -37,9 +68,7 @@ pub(crate) fn binary(op: &str, l: &Value, r: &Value) -> Result<Value, String> {
                 unreachable!()
             };
             let k = usize::try_from(k.max(0)).unwrap_or(0);
-            if v.len().saturating_mul(k) > 1 << 20 {
-                return Err("a repeated list longer than a million items".into());
-            }
+            bounded_items(v.len().saturating_mul(k))?;
             let mut out = Vec::with_capacity(v.len() * k);
             for _ in 0..k {
                 out.extend(v.iter().cloned());
@@ -83,6 +112,7 @@ fn arith(op: &str, a: Num, b: Num) -> Result<Value, String> {
                     .and_then(|e| x.checked_pow(e))
                     .ok_or_else(overflow)?,
             ),
+            "**" if x == 0 => return Err("0.0 cannot be raised to a negative power".into()),
             "**" => Value::Float((x as f64).powf(y as f64)),
             "&" => Value::Int(x & y),
             "|" => Value::Int(x | y),
@@ -98,7 +128,18 @@ fn arith(op: &str, a: Num, b: Num) -> Result<Value, String> {
         });
     }
     let (x, y) = (a.f64(), b.f64());
-    Ok(Value::Float(match op {
+    let result = float_arith(op, x, y)?;
+    // Python raises where finite operands give an infinite result (10.0**400)
+    if result.is_infinite() && x.is_finite() && y.is_finite() {
+        return Err(format!(
+            "(34, 'Numerical result out of range') in {x} {op} {y}"
+        ));
+    }
+    Ok(Value::Float(result))
+}
+
+fn float_arith(op: &str, x: f64, y: f64) -> Result<f64, String> {
+    Ok(match op {
         "+" => x + y,
         "-" => x - y,
         "*" => x * y,
@@ -107,7 +148,10 @@ fn arith(op: &str, a: Num, b: Num) -> Result<Value, String> {
         "//" => (x / y).floor(),
         "%" => {
             let m = x % y;
-            if m != 0.0 && (m < 0.0) != (y < 0.0) {
+            if m == 0.0 {
+                // a zero remainder takes the divisor's sign, as Python's float_rem does
+                0.0f64.copysign(y)
+            } else if (m < 0.0) != (y < 0.0) {
                 m + y
             } else {
                 m
@@ -121,7 +165,7 @@ fn arith(op: &str, a: Num, b: Num) -> Result<Value, String> {
         }
         "**" => x.powf(y),
         _ => return Err(format!("unsupported operand type(s) for {op}: 'float'")),
-    }))
+    })
 }
 
 /// `fmt % args` with `%s %r %d %i %f %e %g %%`, widths and precisions.
@@ -141,7 +185,9 @@ fn percent_format(fmt: &str, args: &Value) -> Result<Value, String> {
         let mut spec = String::new();
         let conv = loop {
             match chars.next() {
-                Some(ch) if ch.is_ascii_digit() || matches!(ch, '.' | '-' | '+' | ' ' | '0') => {
+                Some(ch)
+                    if ch.is_ascii_digit() || matches!(ch, '.' | '-' | '+' | ' ' | '0' | '#') =>
+                {
                     spec.push(ch);
                 }
                 Some(ch) => break ch,
@@ -149,6 +195,9 @@ fn percent_format(fmt: &str, args: &Value) -> Result<Value, String> {
             }
         };
         if conv == '%' {
+            if !spec.is_empty() {
+                return Err("unsupported format character '%' after a width or flags".into());
+            }
             out.push('%');
             continue;
         }
@@ -163,58 +212,159 @@ fn percent_format(fmt: &str, args: &Value) -> Result<Value, String> {
     Ok(Value::str(&out))
 }
 
-/// One conversion of `%`-formatting or `format()` (`spec` without the type letter).
-pub(crate) fn format_one(spec: &str, conv: char, arg: &Value) -> Result<String, String> {
-    let left = spec.contains('-');
-    let plus = spec.contains('+');
-    let zero = spec.starts_with('0') || spec.trim_start_matches(['-', '+', ' ']).starts_with('0');
-    let (width, precision) = match spec.trim_start_matches(['-', '+', ' ']).split_once('.') {
-        Some((w, p)) => (w.parse::<usize>().ok(), p.parse::<usize>().ok()),
-        None => (
-            spec.trim_start_matches(['-', '+', ' ', '0'])
-                .parse::<usize>()
-                .ok(),
-            None,
-        ),
+/// The longest precision or width dhx's xacro formats: far beyond any number a robot
+/// description writes.
+const MAX_FORMAT_DIGITS: usize = 1000;
+
+/// A conversion's flags, width and precision (`spec` is what stands between `%` and the type
+/// letter, or after `:` in `format()`).
+struct Spec {
+    left: bool,
+    plus: bool,
+    space: bool,
+    zero: bool,
+    width: usize,
+    precision: Option<usize>,
+}
+
+fn parse_spec(spec: &str) -> Result<Spec, String> {
+    let flags_end = spec
+        .find(|c: char| !matches!(c, '-' | '+' | ' ' | '0' | '#'))
+        .unwrap_or(spec.len());
+    let flags = &spec[..flags_end];
+    let rest = &spec[flags_end..];
+    let (width, precision) = match rest.split_once('.') {
+        Some((w, p)) => (w, Some(p)),
+        None => (rest, None),
     };
+    let digits = |t: &str| -> Result<usize, String> {
+        if t.is_empty() {
+            return Ok(0);
+        }
+        let n: usize = t
+            .parse()
+            .map_err(|_| format!("unsupported format specification {spec:?}"))?;
+        if n > MAX_FORMAT_DIGITS {
+            return Err(format!(
+                "a width or precision of {n} is more than dhx's xacro formats ({MAX_FORMAT_DIGITS})"
+            ));
+        }
+        Ok(n)
+    };
+    Ok(Spec {
+        left: flags.contains('-'),
+        plus: flags.contains('+'),
+        space: flags.contains(' '),
+        zero: flags.contains('0'),
+        width: digits(width)?,
+        precision: precision.map(digits).transpose()?,
+    })
+}
+
+/// One conversion of `%`-formatting or `format()` (`spec` without the type letter), as
+/// Python's printf-style formatting does it.
+pub(crate) fn format_one(spec: &str, conv: char, arg: &Value) -> Result<String, String> {
+    let sp = parse_spec(spec)?;
     let num = || {
         arg.as_f64()
-            .ok_or_else(|| format!("a number is required, not {}", arg.type_name()))
+            .ok_or_else(|| format!("a real number is required, not {}", arg.type_name()))
     };
-    let mut body = match conv {
-        's' => arg.to_text(),
-        'r' => arg.repr(),
-        'd' | 'i' => match arg.number() {
-            Some(Num::Int(i)) => i.to_string(),
-            Some(Num::Float(f)) => format!("{}", f.trunc() as i64),
-            None => return Err(format!("a number is required, not {}", arg.type_name())),
-        },
-        'f' | 'F' => format!("{:.*}", precision.unwrap_or(6), num()?),
-        'e' | 'E' => {
-            let s = python_exp(num()?, precision.unwrap_or(6));
-            if conv == 'E' { s.to_uppercase() } else { s }
+    let int = || -> Result<i64, String> {
+        match arg.number() {
+            Some(Num::Int(i)) => Ok(i),
+            Some(Num::Float(f)) if f.is_finite() && f.abs() < 9.2e18 => Ok(f.trunc() as i64),
+            Some(Num::Float(f)) => Err(format!("cannot format {f} as an integer in 64 bits")),
+            None => Err(format!("a number is required, not {}", arg.type_name())),
         }
-        'g' | 'G' => python_general(num()?, precision.unwrap_or(6)),
+    };
+    let special = |x: f64, upper: bool| -> Option<String> {
+        let s = if x.is_nan() {
+            "nan"
+        } else if x == f64::INFINITY {
+            "inf"
+        } else if x == f64::NEG_INFINITY {
+            "-inf"
+        } else {
+            return None;
+        };
+        Some(if upper {
+            s.to_uppercase()
+        } else {
+            s.to_string()
+        })
+    };
+    let numeric = !matches!(conv, 's' | 'r' | 'c');
+    let mut body = match conv {
+        's' | 'r' => {
+            let t = if conv == 's' {
+                arg.to_text()
+            } else {
+                arg.repr()
+            };
+            match sp.precision {
+                Some(p) => t.chars().take(p).collect(),
+                None => t,
+            }
+        }
+        'c' => match arg {
+            Value::Str(s) if s.chars().count() == 1 => s.to_string(),
+            _ => char::from_u32(u32::try_from(int()?).map_err(|_| "%c arg not in range")?)
+                .ok_or("%c arg not in range")?
+                .to_string(),
+        },
+        'd' | 'i' | 'u' | 'x' | 'X' | 'o' => {
+            let i = int()?;
+            let magnitude = match conv {
+                'x' => format!("{:x}", i.unsigned_abs()),
+                'X' => format!("{:X}", i.unsigned_abs()),
+                'o' => format!("{:o}", i.unsigned_abs()),
+                _ => i.unsigned_abs().to_string(),
+            };
+            // a precision is the least number of digits
+            let padded = match sp.precision {
+                Some(p) if magnitude.len() < p => "0".repeat(p - magnitude.len()) + &magnitude,
+                _ => magnitude,
+            };
+            if i < 0 { format!("-{padded}") } else { padded }
+        }
+        'f' | 'F' => {
+            let x = num()?;
+            special(x, conv == 'F')
+                .unwrap_or_else(|| format!("{:.*}", sp.precision.unwrap_or(6), x))
+        }
+        'e' | 'E' => {
+            let x = num()?;
+            special(x, conv == 'E').unwrap_or_else(|| {
+                let s = python_exp(x, sp.precision.unwrap_or(6));
+                if conv == 'E' { s.to_uppercase() } else { s }
+            })
+        }
+        'g' | 'G' => {
+            let x = num()?;
+            special(x, conv == 'G').unwrap_or_else(|| {
+                let s = python_general(x, sp.precision.unwrap_or(6));
+                if conv == 'G' { s.to_uppercase() } else { s }
+            })
+        }
         other => return Err(format!("unsupported format character '{other}'")),
     };
-    if plus
-        && !body.starts_with('-')
-        && matches!(conv, 'd' | 'i' | 'f' | 'F' | 'e' | 'E' | 'g' | 'G')
-    {
-        body.insert(0, '+');
+    if numeric && !body.starts_with('-') {
+        if sp.plus {
+            body.insert(0, '+');
+        } else if sp.space {
+            body.insert(0, ' ');
+        }
     }
-    if let Some(w) = width {
-        let len = body.chars().count();
-        if len < w {
-            let pad = w - len;
-            if left {
-                body.extend(std::iter::repeat_n(' ', pad));
-            } else if zero && conv != 's' {
-                let sign = usize::from(body.starts_with(['-', '+']));
-                body.insert_str(sign, &"0".repeat(pad));
-            } else {
-                body.insert_str(0, &" ".repeat(pad));
-            }
+    let len = body.chars().count();
+    if len < sp.width {
+        let pad = sp.width - len;
+        if sp.left {
+            body.extend(std::iter::repeat_n(' ', pad));
+        } else if sp.zero && numeric && !body.ends_with("inf") && !body.ends_with("nan") {
+            let sign = usize::from(body.starts_with(['-', '+', ' ']));
+            body.insert_str(sign, &"0".repeat(pad));
+        } else {
+            body.insert_str(0, &" ".repeat(pad));
         }
     }
     Ok(body)
@@ -269,8 +419,10 @@ fn python_general(x: f64, p: usize) -> String {
 
 pub(crate) fn compare(op: &str, l: &Value, r: &Value) -> Result<bool, String> {
     Ok(match op {
-        "==" | "is" => l.equals(r),
-        "!=" | "is not" => !l.equals(r),
+        "==" => l.equals(r),
+        "!=" => !l.equals(r),
+        "is" => l.is(r),
+        "is not" => !l.is(r),
         "in" => contains(r, l)?,
         "not in" => !contains(r, l)?,
         _ => {
@@ -295,10 +447,7 @@ pub(crate) fn compare(op: &str, l: &Value, r: &Value) -> Result<bool, String> {
 /// Python's ordering where it has one (numbers, strings, lists).
 pub(crate) fn order(l: &Value, r: &Value) -> Option<Ordering> {
     if let (Some(a), Some(b)) = (l.number(), r.number()) {
-        return match (a, b) {
-            (Num::Int(x), Num::Int(y)) => Some(x.cmp(&y)),
-            (x, y) => x.f64().partial_cmp(&y.f64()),
-        };
+        return a.cmp_exact(b);
     }
     match (l, r) {
         (Value::Str(a), Value::Str(b)) => Some(a.cmp(b)),

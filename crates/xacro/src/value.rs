@@ -122,10 +122,7 @@ impl Value {
     /// Python's `==`.
     pub(crate) fn equals(&self, other: &Value) -> bool {
         if let (Some(a), Some(b)) = (self.number(), other.number()) {
-            return match (a, b) {
-                (Num::Int(x), Num::Int(y)) => x == y,
-                (x, y) => x.f64() == y.f64(),
-            };
+            return a.cmp_exact(b) == Some(std::cmp::Ordering::Equal);
         }
         match (self, other) {
             (Value::None, Value::None) => true,
@@ -139,6 +136,23 @@ impl Value {
                         .all(|(k, v)| b.iter().any(|(k2, v2)| k.equals(k2) && v.equals(v2)))
             }
             (Value::Func(a), Value::Func(b)) => a == b,
+            _ => false,
+        }
+    }
+
+    /// Python's `is`, as far as values of an expression can tell: the same object for lists
+    /// and dicts, the same type and value for the rest (`1 is 1.0` is false).
+    pub(crate) fn is(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::List(a), Value::List(b)) | (Value::Tuple(a), Value::Tuple(b)) => {
+                Rc::ptr_eq(a, b)
+            }
+            (Value::Dict(a), Value::Dict(b)) => Rc::ptr_eq(a, b),
+            (Value::None, Value::None) => true,
+            (Value::Bool(a), Value::Bool(b)) => a == b,
+            (Value::Int(a), Value::Int(b)) => a == b,
+            (Value::Float(a), Value::Float(b)) => a.to_bits() == b.to_bits(),
+            (Value::Str(a), Value::Str(b)) => a == b,
             _ => false,
         }
     }
@@ -171,6 +185,35 @@ impl Num {
         match self {
             Num::Int(i) => i as f64,
             Num::Float(f) => f,
+        }
+    }
+
+    /// Python's comparison of numbers: an int against a float exactly, not through a
+    /// rounded float (2**53 + 1 > 2.0**53). `None` when a NaN is involved.
+    pub(crate) fn cmp_exact(self, other: Num) -> Option<std::cmp::Ordering> {
+        use std::cmp::Ordering;
+        let int_float = |i: i64, f: f64| -> Option<Ordering> {
+            if f.is_nan() {
+                return None;
+            }
+            // 2^63 and beyond, or below -2^63: past every i64
+            if f >= 9_223_372_036_854_775_808.0 {
+                return Some(Ordering::Less);
+            }
+            if f < -9_223_372_036_854_775_808.0 {
+                return Some(Ordering::Greater);
+            }
+            let whole = f.trunc();
+            match i.cmp(&(whole as i64)) {
+                Ordering::Equal => 0.0f64.partial_cmp(&(f - whole)),
+                o => Some(o),
+            }
+        };
+        match (self, other) {
+            (Num::Int(x), Num::Int(y)) => Some(x.cmp(&y)),
+            (Num::Int(x), Num::Float(y)) => int_float(x, y),
+            (Num::Float(x), Num::Int(y)) => int_float(y, x).map(Ordering::reverse),
+            (Num::Float(x), Num::Float(y)) => x.partial_cmp(&y),
         }
     }
 }
@@ -272,6 +315,13 @@ pub(crate) fn parse_int(text: &str) -> Option<i64> {
     Some(if neg { -v } else { v })
 }
 
+/// Whether `text` is an integer literal (of any size).
+fn is_integer_text(text: &str) -> bool {
+    let t = text.trim();
+    let body = t.strip_prefix(['-', '+']).unwrap_or(t);
+    !body.is_empty() && body.bytes().all(|b| b.is_ascii_digit())
+}
+
 /// Python's `float(text)`: decimal and exponent forms, `inf`, `infinity`, `nan` in any case,
 /// surrounding whitespace.
 pub(crate) fn parse_float(text: &str) -> Option<f64> {
@@ -315,6 +365,11 @@ pub(crate) fn literal(text: &str) -> Value {
     }
     if let Some(i) = parse_int(text) {
         return Value::Int(i);
+    }
+    if is_integer_text(text) {
+        // beyond 64 bits: Python would keep the exact integer; dhx keeps the text, which
+        // prints as the reference prints it and is an error, not a rounded float, in arithmetic
+        return Value::str(text);
     }
     if let Some(f) = parse_float(text) {
         return Value::Float(f);
@@ -379,5 +434,9 @@ mod tests {
         assert!(matches!(literal("1_000"), Value::Str(_)));
         assert!(matches!(literal("'0.5'"), Value::Str(s) if &*s == "0.5"));
         assert!(matches!(literal("0 0 1"), Value::Str(_)));
+        // beyond 64 bits: text, printed as written, never a rounded float
+        assert!(
+            matches!(literal("12345678901234567890"), Value::Str(s) if &*s == "12345678901234567890")
+        );
     }
 }

@@ -57,6 +57,8 @@ impl Element {
 pub(crate) enum Node {
     Element(Rc<Element>),
     Text(Rc<str>, Origin),
+    /// A CDATA section: kept as written, not evaluated (as the reference keeps it).
+    CData(Rc<str>),
 }
 
 /// How deep elements may nest: far beyond any robot description, and short of what the
@@ -91,6 +93,7 @@ fn memchr_newlines(text: &str) -> impl Iterator<Item = usize> + '_ {
 /// # Errors
 /// [`XacroErrorKind::Xml`] with the line where the text stops being XML.
 pub(crate) fn parse(text: &str, file: u32, path: &Path) -> Result<Element, XacroError> {
+    well_formed(text, path)?;
     let lines = LineStarts::new(text);
     let mut reader = quick_xml::Reader::from_str(text);
     reader.config_mut().trim_text(false);
@@ -146,9 +149,10 @@ pub(crate) fn parse(text: &str, file: u32, path: &Path) -> Result<Element, Xacro
             }
             Event::CData(t) => {
                 let s = t.decode().map_err(|e| fail(start, e.to_string()))?;
-                push_text(&mut stack, &s, origin, |_| {
-                    fail(start, "text outside the root element".into())
-                })?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(Node::CData(Rc::from(&*s))),
+                    None => return Err(fail(start, "CDATA outside the root element".into())),
+                }
             }
             Event::GeneralRef(r) => {
                 let c = match r
@@ -187,6 +191,26 @@ pub(crate) fn parse(text: &str, file: u32, path: &Path) -> Result<Element, Xacro
         ));
     }
     root.ok_or_else(|| fail(0, "no root element".into()))
+}
+
+/// What the reference's XML reader (expat, with namespaces) refuses, refused here too: `<`
+/// in a value, `--` in a comment, a prefix never declared, a control character. quick-xml,
+/// which builds the tree below, is more lenient; roxmltree is as strict as expat.
+fn well_formed(text: &str, path: &Path) -> Result<(), XacroError> {
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    match roxmltree::Document::parse_with_options(text, options) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(XacroError::new(
+            path,
+            e.pos().row as usize,
+            XacroErrorKind::Xml {
+                message: e.to_string(),
+            },
+        )),
+    }
 }
 
 fn predefined_entity(name: &str) -> Option<char> {
@@ -316,12 +340,20 @@ impl Writer {
             return;
         }
         self.out.push('>');
-        let has_elements = e.children.iter().any(|n| matches!(n, Node::Element(_)));
+        let has_elements = e
+            .children
+            .iter()
+            .any(|n| matches!(n, Node::Element(_) | Node::CData(_)));
         for child in &e.children {
             match child {
                 Node::Element(c) => {
                     self.newline(c.origin);
                     self.element(c, depth + 1);
+                }
+                Node::CData(t) => {
+                    self.out.push_str("<![CDATA[");
+                    self.out.push_str(&t.replace("]]>", "]]]]><![CDATA[>"));
+                    self.out.push_str("]]>");
                 }
                 // between elements, whitespace is layout; text beside elements is kept
                 Node::Text(t, _) if has_elements && t.trim().is_empty() => {}
@@ -346,8 +378,8 @@ fn escape_into(out: &mut String, s: &str, attribute: bool) {
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
             '"' if attribute => out.push_str("&quot;"),
-            '\n' if attribute => out.push_str("&#10;"),
-            '\t' if attribute => out.push_str("&#9;"),
+            // a line break or tab in a value is written as it is (a reader makes it a space),
+            // as the reference writes it
             '\r' => out.push_str("&#13;"),
             c => out.push(c),
         }
@@ -360,8 +392,7 @@ mod tests {
 
     #[test]
     fn names_entities_and_lines_are_kept() {
-        let text =
-            "<robot xmlns:xacro=\"x\">\n  <link name=\"a&amp;b\"/>\n  <x:y>t&lt;1</x:y>\n</robot>";
+        let text = "<robot xmlns:xacro=\"x\" xmlns:x=\"y\">\n  <link name=\"a&amp;b\"/>\n  <x:y>t&lt;1</x:y>\n</robot>";
         let root = parse(text, 0, Path::new("t.xacro")).unwrap();
         assert_eq!(root.name, "robot");
         let kids: Vec<_> = root.elements().collect();

@@ -19,10 +19,17 @@ enum Frame {
     ),
 }
 
+/// The most values a YAML file may hold, aliases counted at the size of what they repeat.
+const MAX_NODES: usize = 1 << 20;
+
 /// The first (and only) document of `text`.
 pub(crate) fn load(text: &str) -> Result<Value, String> {
     let mut stack: Vec<Frame> = Vec::new();
-    let mut anchors: HashMap<usize, Value> = HashMap::new();
+    let mut anchors: HashMap<usize, (Value, usize)> = HashMap::new();
+    // values read, aliases counted at the size of what they repeat: a file of nested aliases
+    // (a "billion laughs") is refused before it is printed
+    let mut nodes = 0usize;
+    let mut sizes: Vec<usize> = Vec::new();
     let mut doc: Option<Value> = None;
     let mut documents = 0usize;
     for item in Parser::new_from_str(text) {
@@ -52,29 +59,36 @@ pub(crate) fn load(text: &str) -> Result<Value, String> {
                     None => Value::str(&value),
                 };
                 if anchor_id != 0 {
-                    anchors.insert(anchor_id, v.clone());
+                    anchors.insert(anchor_id, (v.clone(), 1));
                 }
+                nodes += 1;
                 Some(v)
             }
-            Event::Alias { anchor_id, .. } => Some(
-                anchors
+            Event::Alias { anchor_id, .. } => {
+                let (v, size) = anchors
                     .get(&anchor_id)
                     .cloned()
-                    .ok_or_else(|| format!("line {line}: an alias to an unknown anchor"))?,
-            ),
+                    .ok_or_else(|| format!("line {line}: an alias to an unknown anchor"))?;
+                nodes = nodes.saturating_add(size);
+                Some(v)
+            }
             Event::SequenceStart { anchor_id, .. } => {
                 stack.push(Frame::Seq(Vec::new(), anchor_id));
+                sizes.push(nodes);
                 None
             }
             Event::MappingStart { anchor_id, .. } => {
                 stack.push(Frame::Map(Vec::new(), None, anchor_id, Vec::new()));
+                sizes.push(nodes);
                 None
             }
             Event::SequenceEnd { .. } => match stack.pop() {
                 Some(Frame::Seq(items, anchor)) => {
                     let v = Value::List(Rc::new(items));
+                    let size = nodes - sizes.pop().unwrap_or(0) + 1;
+                    nodes += 1;
                     if anchor != 0 {
-                        anchors.insert(anchor, v.clone());
+                        anchors.insert(anchor, (v.clone(), size));
                     }
                     Some(v)
                 }
@@ -92,8 +106,10 @@ pub(crate) fn load(text: &str) -> Result<Value, String> {
                         }
                     }
                     let v = Value::Dict(Rc::new(items));
+                    let size = nodes - sizes.pop().unwrap_or(0) + 1;
+                    nodes += 1;
                     if anchor != 0 {
-                        anchors.insert(anchor, v.clone());
+                        anchors.insert(anchor, (v.clone(), size));
                     }
                     Some(v)
                 }
@@ -101,6 +117,11 @@ pub(crate) fn load(text: &str) -> Result<Value, String> {
             },
             _ => None,
         };
+        if nodes > MAX_NODES {
+            return Err(format!(
+                "line {line}: more than {MAX_NODES} values (aliases count as what they repeat): dhx's xacro stops there"
+            ));
+        }
         let Some(v) = done else { continue };
         match stack.last_mut() {
             Some(Frame::Seq(items, _)) => items.push(v),

@@ -44,10 +44,14 @@ fn a_macro_recursing_to_the_bound_expands_and_past_it_is_named() {
             "<xacro:macro name=\"down\" params=\"n\"><xacro:if value=\"${{n > 0}}\"><link name=\"l${{n}}\"/><xacro:down n=\"${{n-1}}\"/></xacro:if></xacro:macro><xacro:down n=\"{n}\"/>"
         ))
     };
-    let out = expand_small_stack(counting(190)).unwrap();
-    assert_eq!(out.matches("<link ").count(), 190);
-    let e = expand_small_stack(counting(1000)).unwrap_err();
-    assert!(e.contains("nest deeper than 200"), "{e}");
+    let out = expand_small_stack(counting(900)).unwrap();
+    assert_eq!(out.matches("<link ").count(), 900);
+    let e = expand_small_stack(counting(5000)).unwrap_err();
+    assert!(e.contains("nest deeper than 1000"), "{e}");
+    assert!(
+        e.contains("more macro calls") && e.lines().count() < 15,
+        "{e}"
+    );
 }
 
 #[test]
