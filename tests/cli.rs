@@ -34,8 +34,9 @@ fn every_machine_format_says_the_same() {
     let csv = run(&["extract", PUMA, "-f", "csv"]);
     let mut reader = csv::Reader::from_reader(csv.stdout.as_bytes());
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
-    assert_eq!(rows.len(), doc.joints.len());
-    for (rec, j) in rows.iter().zip(&doc.joints) {
+    // a base row, a row per joint, a tool row
+    assert_eq!(rows.len(), doc.joints.len() + 2);
+    for (rec, j) in rows[1..].iter().zip(&doc.joints) {
         assert_eq!(&rec[0], j.name);
         assert_eq!(rec[3].parse::<f64>().unwrap(), j.d);
         assert_eq!(rec[5].parse::<f64>().unwrap(), j.alpha);
@@ -403,4 +404,115 @@ fn quiet_silences_warnings_not_errors() {
     let failed = run(&["-q", "extract", "assets/robots/no_such.urdf"]);
     assert_eq!(failed.code, 3);
     assert!(failed.stderr.contains("dhx: error:"), "{}", failed.stderr);
+}
+
+/// The forward kinematics of a `--format csv` table, read from the CSV alone: its base and
+/// tool rows (position and unit quaternion), its rows by their convention.
+fn csv_fk(text: &str, q: &[f64]) -> nalgebra::Matrix4<f64> {
+    use nalgebra::{Matrix4, Quaternion, UnitQuaternion, Vector3};
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let num = |r: &csv::StringRecord, name: &str| r[col(name)].parse::<f64>().unwrap();
+    let frame = |r: &csv::StringRecord| {
+        let rot = UnitQuaternion::from_quaternion(Quaternion::new(
+            num(r, "qw"),
+            num(r, "qx"),
+            num(r, "qy"),
+            num(r, "qz"),
+        ));
+        let mut m = rot.to_homogeneous();
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&Vector3::new(
+            num(r, "x"),
+            num(r, "y"),
+            num(r, "z"),
+        ));
+        m
+    };
+    let rx = |t: f64| Matrix4::from_axis_angle(&Vector3::x_axis(), t);
+    let ry = |t: f64| Matrix4::from_axis_angle(&Vector3::y_axis(), t);
+    let rz = |t: f64| Matrix4::from_axis_angle(&Vector3::z_axis(), t);
+    let tr = |x: f64, z: f64| Matrix4::new_translation(&Vector3::new(x, 0.0, z));
+    let mut t = Matrix4::identity();
+    let mut k = 0;
+    for r in reader.records().map(Result::unwrap) {
+        match &r[col("type")] {
+            "base" | "tool" => t *= frame(&r),
+            kind => {
+                let (mut theta, mut d) = (num(&r, "theta"), num(&r, "d"));
+                let s = num(&r, "sign");
+                if kind == "revolute" {
+                    theta += s * q[k];
+                } else {
+                    d += s * q[k];
+                }
+                k += 1;
+                let mut twist = rx(num(&r, "alpha"));
+                if !r[col("beta")].is_empty() {
+                    twist *= ry(num(&r, "beta"));
+                }
+                let a = num(&r, "a");
+                t *= match &r[col("convention")] {
+                    "standard" => rz(theta) * tr(0.0, d) * tr(a, 0.0) * twist,
+                    _ => twist * tr(a, 0.0) * rz(theta) * tr(0.0, d),
+                };
+            }
+        }
+    }
+    t
+}
+
+/// `--format csv` alone reproduces the robot: its FK equals the JSON document's at random
+/// joint positions, in both conventions and with Hayati rows; limits are carried.
+#[test]
+fn the_csv_alone_reproduces_the_forward_kinematics() {
+    for (input, extra) in [
+        ("assets/robots/ur5.urdf", vec!["--convention", "standard"]),
+        ("assets/robots/ur5.urdf", vec!["--convention", "modified"]),
+        ("assets/robots/iiwa14.urdf", vec![]),
+        (
+            "assets/robots/tilted.urdf",
+            vec!["--convention", "modified"],
+        ),
+        (PUMA, vec!["--hayati"]),
+        (
+            "assets/robots/ur5_gripper.urdf",
+            vec!["--tip", "finger_left"],
+        ),
+    ] {
+        let mut args = vec!["extract", input, "-f", "csv"];
+        args.extend(extra.iter().copied());
+        let csv = run(&args);
+        assert_eq!(csv.code, 0, "{input}: {}", csv.stderr);
+        args[3] = "json";
+        let doc = read_dh(&run(&args).stdout).unwrap();
+        let table = doc.table().unwrap();
+        assert_eq!(
+            csv.stdout.lines().next().unwrap(),
+            dhx_formats::CSV_COLUMNS.join(",")
+        );
+        for q in joint_samples(doc.joints.len(), 30, 11) {
+            let want = table.fk(&q).to_homogeneous();
+            let got = csv_fk(&csv.stdout, &q);
+            let d = (want - got).abs().max();
+            assert!(
+                d < 1e-12,
+                "{input} {extra:?}: the CSV's FK differs by {d:e}"
+            );
+        }
+        let mut reader = csv::Reader::from_reader(csv.stdout.as_bytes());
+        for (r, j) in reader
+            .records()
+            .map(Result::unwrap)
+            .skip(1)
+            .zip(&doc.joints)
+        {
+            if let Some([lo, hi]) = j.limits {
+                assert_eq!(
+                    (r[9].parse::<f64>().unwrap(), r[10].parse::<f64>().unwrap()),
+                    (lo, hi)
+                );
+            }
+        }
+    }
 }

@@ -30,7 +30,7 @@ pub use dh_file::{
 };
 pub use error::FormatError;
 pub use python::render_python;
-pub use render::{LengthUnit, OutputFormat, render};
+pub use render::{CSV_COLUMNS, LengthUnit, OutputFormat, render};
 
 /// The format version dhx writes; readers accept any `"1"` or `"1.x"`.
 pub const FORMAT_VERSION: &str = "1";

@@ -79,18 +79,39 @@ pub fn render(
     }
 }
 
+/// The CSV layout (docs/formats.md): one rectangular table, a row per joint between a `base`
+/// row and a `tool` row that carry those frames as a position and a unit quaternion, so that
+/// the CSV alone reproduces the forward kinematics. Joint rows carry their limits; every row
+/// its convention. Numbers in their shortest round-trip form (SI).
 fn csv(doc: &DhDocument) -> Result<String, FormatError> {
     let err = |e: csv::Error| FormatError::Write {
         format: "csv",
         message: e.to_string(),
     };
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "name", "type", "theta", "d", "a", "alpha", "beta", "sign", "relation",
-    ])
-    .map_err(err)?;
+    w.write_record(CSV_COLUMNS).map_err(err)?;
+    let frame = |name: &str, m: &[[f64; 4]; 4]| -> Vec<String> {
+        let rot =
+            nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|r, c| m[r][c]));
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(&rot);
+        // one sign of the two that name the rotation: w >= 0
+        let q = if q.w < 0.0 {
+            -q.into_inner()
+        } else {
+            q.into_inner()
+        };
+        let mut row = vec![name.to_string(), name.to_string()];
+        row.extend(std::iter::repeat_n(String::new(), 9));
+        row.extend([m[0][3], m[1][3], m[2][3], q.i, q.j, q.k, q.w].map(|v| (v + 0.0).to_string()));
+        row.push(doc.convention.clone());
+        row
+    };
+    w.write_record(frame("base", &doc.base)).map_err(err)?;
     for j in &doc.joints {
-        w.write_record([
+        let (lower, upper) = j.limits.map_or((String::new(), String::new()), |[l, u]| {
+            (l.to_string(), u.to_string())
+        });
+        let mut row = vec![
             j.name.clone(),
             j.kind.clone(),
             j.theta.to_string(),
@@ -100,15 +121,43 @@ fn csv(doc: &DhDocument) -> Result<String, FormatError> {
             j.beta.map(|b| b.to_string()).unwrap_or_default(),
             j.sign.to_string(),
             j.relation.clone(),
-        ])
-        .map_err(err)?;
+            lower,
+            upper,
+        ];
+        row.extend(std::iter::repeat_n(String::new(), 7));
+        row.push(doc.convention.clone());
+        w.write_record(row).map_err(err)?;
     }
+    w.write_record(frame("tool", &doc.tool)).map_err(err)?;
     let bytes = w.into_inner().map_err(|e| FormatError::Write {
         format: "csv",
         message: e.to_string(),
     })?;
     Ok(String::from_utf8(bytes).expect("csv of UTF-8 fields is UTF-8"))
 }
+
+/// The CSV columns, in order (docs/formats.md).
+pub const CSV_COLUMNS: [&str; 19] = [
+    "name",
+    "type",
+    "theta",
+    "d",
+    "a",
+    "alpha",
+    "beta",
+    "sign",
+    "relation",
+    "lower",
+    "upper",
+    "x",
+    "y",
+    "z",
+    "qx",
+    "qy",
+    "qz",
+    "qw",
+    "convention",
+];
 
 /// Column headers: modified rows hold a, alpha of the previous axis.
 fn headers(doc: &DhDocument, unit: LengthUnit) -> [String; 9] {
