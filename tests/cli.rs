@@ -463,7 +463,8 @@ fn csv_fk(text: &str, q: &[f64]) -> nalgebra::Matrix4<f64> {
 }
 
 /// `--format csv` alone reproduces the robot: its FK equals the JSON document's at random
-/// joint positions, in both conventions and with Hayati rows; limits are carried.
+/// joint positions, in both conventions and with Hayati rows (arithmetic noise below 1e-12
+/// is printed as zero, so "equal" is within 1e-11); limits are carried.
 #[test]
 fn the_csv_alone_reproduces_the_forward_kinematics() {
     for (input, extra) in [
@@ -496,7 +497,7 @@ fn the_csv_alone_reproduces_the_forward_kinematics() {
             let got = csv_fk(&csv.stdout, &q);
             let d = (want - got).abs().max();
             assert!(
-                d < 1e-12,
+                d < 1e-11,
                 "{input} {extra:?}: the CSV's FK differs by {d:e}"
             );
         }
@@ -515,4 +516,52 @@ fn the_csv_alone_reproduces_the_forward_kinematics() {
             }
         }
     }
+}
+
+/// Rounding noise: the JSON keeps every number and says which tolerances the extraction
+/// took as zero; the table prints what is zero within them as zero (a rounded π/2's θ of
+/// -1.8e-9 rad); CSV and Python print only arithmetic noise (below 1e-12) as zero and keep
+/// the θ, so their FK stays the source's within 1e-9.
+#[test]
+fn rounding_noise_is_zero_for_people_and_kept_for_programs() {
+    let json =
+        read_dh(&run(&["extract", "assets/robots/ur5.urdf", "-f", "json", "-q"]).stdout).unwrap();
+    let tol = json.tolerance.expect("the document says its tolerances");
+    assert!(tol.linear > 0.0 && tol.angular >= 1e-9);
+    let lift = &json.joints[1];
+    assert!(
+        lift.theta != 0.0 && lift.theta.abs() <= tol.angular,
+        "{}",
+        lift.theta
+    );
+    let noisy: Vec<f64> = json
+        .joints
+        .iter()
+        .flat_map(|j| [j.theta, j.d, j.a, j.alpha])
+        .filter(|v| *v != 0.0 && v.abs() < 1e-12)
+        .collect();
+    let csv = run(&["extract", "assets/robots/ur5.urdf", "-f", "csv", "-q"]).stdout;
+    let python = run(&["extract", "assets/robots/ur5.urdf", "-f", "python", "-q"]).stdout;
+    for v in &noisy {
+        assert!(
+            !csv.contains(&format!("{v:?}")) && !python.contains(&format!("{v:?}")),
+            "{v:e} printed"
+        );
+    }
+    assert!(
+        csv.contains(&format!("{:?}", lift.theta)),
+        "the CSV keeps θ: {csv}"
+    );
+    assert!(
+        !csv.contains("-0.0,") && !csv.contains("e-17") && !csv.contains("e-33"),
+        "{csv}"
+    );
+    let table = run(&["extract", "assets/robots/ur5.urdf", "-q"]).stdout;
+    assert!(
+        !table.contains("-0.0000 ") && !table.contains("-0.000000 "),
+        "{table}"
+    );
+    let cleaned = json.cleaned();
+    assert_eq!(cleaned.joints[1].theta, 0.0);
+    assert_eq!(json.denoised().joints[1].theta, lift.theta);
 }

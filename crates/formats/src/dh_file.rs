@@ -154,6 +154,21 @@ pub struct DhDocument {
     /// With `--nominal`: the table against the nominal one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalEntry>,
+    /// The tolerances the extraction took as zero. This document keeps every number at full
+    /// precision; the table and Markdown print a value within them of zero as zero
+    /// ([`DhDocument::cleaned`]), CSV and Python only arithmetic noise
+    /// ([`DhDocument::denoised`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<ToleranceEntry>,
+}
+
+/// `"tolerance"`: what the extraction took as zero.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ToleranceEntry {
+    /// Distances up to this are zero (m).
+    pub linear: f64,
+    /// Angles up to this are zero, and directions this close are parallel (rad).
+    pub angular: f64,
 }
 
 /// One joint's fit from measured traces.
@@ -248,7 +263,66 @@ impl DhDocument {
             chain: None,
             measurement: None,
             nominal: None,
+            tolerance: Some(ToleranceEntry {
+                linear: x.tolerance.linear,
+                angular: x.tolerance.angular,
+            }),
         }
+    }
+
+    /// For people (table, Markdown): every value within the extraction's tolerance of zero
+    /// made zero (and `-0` made `0`): a θ of `-1.8e-9` rad left by a URDF's rounded π/2,
+    /// which the extraction took as zero, reads `0`. Lengths are compared with the linear
+    /// tolerance, angles and the base and tool rotations' entries with the angular one. A
+    /// document without a `tolerance` is returned as it is.
+    #[must_use]
+    pub fn cleaned(&self) -> DhDocument {
+        match self.tolerance {
+            Some(tol) => self.zeroed(tol),
+            None => self.clone(),
+        }
+    }
+
+    /// For code (CSV, Python): only arithmetic noise made zero — lengths within a thousandth
+    /// of the linear tolerance (1e-12 of the model's size by default), angles within 1e-12
+    /// rad (`a = -3.5e-17`, `d = 3.1e-33`). Code rebuilds the robot from these numbers, so
+    /// a value the file really holds (the θ of a rounded π/2) stays: the model's FK stays
+    /// within 1e-9 of its source.
+    #[must_use]
+    pub fn denoised(&self) -> DhDocument {
+        match self.tolerance {
+            Some(tol) => self.zeroed(ToleranceEntry {
+                linear: tol.linear * 1e-3,
+                angular: 1e-12,
+            }),
+            None => self.clone(),
+        }
+    }
+
+    fn zeroed(&self, tol: ToleranceEntry) -> DhDocument {
+        let zero = |v: f64, t: f64| if v.abs() <= t { 0.0 } else { v + 0.0 };
+        let len = |v: f64| zero(v, tol.linear);
+        let ang = |v: f64| zero(v, tol.angular);
+        let pose = |m: &[[f64; 4]; 4]| {
+            let mut out = *m;
+            for row in out.iter_mut().take(3) {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = if c == 3 { len(*v) } else { ang(*v) };
+                }
+            }
+            out
+        };
+        let mut doc = self.clone();
+        doc.base = pose(&self.base);
+        doc.tool = pose(&self.tool);
+        for j in &mut doc.joints {
+            j.theta = ang(j.theta);
+            j.d = len(j.d);
+            j.a = len(j.a);
+            j.alpha = ang(j.alpha);
+            j.beta = j.beta.map(ang);
+        }
+        doc
     }
 
     /// The table this document describes.

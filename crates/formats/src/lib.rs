@@ -26,7 +26,7 @@ pub use check_file::{
 };
 pub use dh_file::{
     ChainEntry, DeviationEntry, DhDocument, JointEntry, MeasurementEntry, NominalEntry, SnapEntry,
-    VerificationEntry, read_dh,
+    ToleranceEntry, VerificationEntry, read_dh,
 };
 pub use error::FormatError;
 pub use python::render_python;

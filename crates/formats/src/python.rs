@@ -34,6 +34,8 @@ fn matrix(m: &[[f64; 4]; 4]) -> String {
 /// # Errors
 /// [`FormatError::Unsupported`] for Hayati rows, which the toolbox's links cannot express.
 pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
+    // arithmetic noise written as zero (values the source holds are kept)
+    let doc = &doc.denoised();
     let modified = doc.convention == "modified";
     let suffix = if modified { "MDH" } else { "DH" };
     let mut out = String::new();

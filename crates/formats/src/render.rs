@@ -73,9 +73,11 @@ pub fn render(
         OutputFormat::Yaml => Err(FormatError::Unsupported(
             "this dhx was built without YAML output (the `yaml` feature): use --format json".into(),
         )),
-        OutputFormat::Csv => csv(doc),
-        OutputFormat::Table => Ok(table(doc, unit)),
-        OutputFormat::Markdown => Ok(markdown(doc, unit)),
+        // for code: arithmetic noise printed as zero; for people: what is zero within the
+        // extraction's tolerance
+        OutputFormat::Csv => csv(&doc.denoised()),
+        OutputFormat::Table => Ok(table(&doc.cleaned(), unit)),
+        OutputFormat::Markdown => Ok(markdown(&doc.cleaned(), unit)),
     }
 }
 
@@ -102,23 +104,23 @@ fn csv(doc: &DhDocument) -> Result<String, FormatError> {
         };
         let mut row = vec![name.to_string(), name.to_string()];
         row.extend(std::iter::repeat_n(String::new(), 9));
-        row.extend([m[0][3], m[1][3], m[2][3], q.i, q.j, q.k, q.w].map(|v| (v + 0.0).to_string()));
+        row.extend([m[0][3], m[1][3], m[2][3], q.i, q.j, q.k, q.w].map(csv_num));
         row.push(doc.convention.clone());
         row
     };
     w.write_record(frame("base", &doc.base)).map_err(err)?;
     for j in &doc.joints {
         let (lower, upper) = j.limits.map_or((String::new(), String::new()), |[l, u]| {
-            (l.to_string(), u.to_string())
+            (csv_num(l), csv_num(u))
         });
         let mut row = vec![
             j.name.clone(),
             j.kind.clone(),
-            j.theta.to_string(),
-            j.d.to_string(),
-            j.a.to_string(),
-            j.alpha.to_string(),
-            j.beta.map(|b| b.to_string()).unwrap_or_default(),
+            csv_num(j.theta),
+            csv_num(j.d),
+            csv_num(j.a),
+            csv_num(j.alpha),
+            j.beta.map(csv_num).unwrap_or_default(),
             j.sign.to_string(),
             j.relation.clone(),
             lower,
@@ -134,6 +136,12 @@ fn csv(doc: &DhDocument) -> Result<String, FormatError> {
         message: e.to_string(),
     })?;
     Ok(String::from_utf8(bytes).expect("csv of UTF-8 fields is UTF-8"))
+}
+
+/// A CSV number: the shortest text that reads back to the same f64, with an exponent for
+/// the very small and large (`-1.7948965189957027e-9`, not 26 decimals), `-0` as `0`.
+fn csv_num(v: f64) -> String {
+    format!("{:?}", v + 0.0)
 }
 
 /// The CSV columns, in order (docs/formats.md).

@@ -160,6 +160,11 @@ def test_extraction_releases_the_interpreter():
     assert len(out) == 40 and all(np.array_equal(out[0], t) for t in out)
 
 
+def test_str_shows_no_negative_zeros():
+    text = str(dhx.extract(REPO / "assets/robots/ur5.urdf"))
+    assert "-0.000000" not in text and "0.425000" in text
+
+
 def test_repr_and_str_say_what_it_is():
     r = dhx.extract(REPO / "assets/robots/ur5.urdf")
     assert "6 joints" in repr(r) and "passed" in repr(r)

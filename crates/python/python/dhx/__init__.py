@@ -232,9 +232,14 @@ class Extraction:
     def __str__(self) -> str:
         lines = [f"{self.robot} ({self.convention} DH, m and rad, from {self.source})"]
         lines.append(f"{'joint':<24} {'type':<10} {'theta':>12} {'d':>12} {'a':>12} {'alpha':>12}")
+        def shown(v: float) -> str:
+            # six decimals, without the "-0.000000" of rounding noise
+            text = f"{v:>12.6f}"
+            return f"{0.0:>12.6f}" if text.strip() == "-0.000000" else text
+
         for j in self.joints:
             lines.append(
-                f"{j.name:<24} {j.type:<10} {j.theta:>12.6f} {j.d:>12.6f} {j.a:>12.6f} {j.alpha:>12.6f}"
+                f"{j.name:<24} {j.type:<10} {shown(j.theta)} {shown(j.d)} {shown(j.a)} {shown(j.alpha)}"
             )
         lines.append(f"verification: {'passed' if self.passed else 'FAILED'}")
         return "\n".join(lines)
