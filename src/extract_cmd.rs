@@ -117,8 +117,14 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
                 Some(c) => (c.base.clone(), c.tip.clone()),
                 None => ("base_link".to_string(), "tool".to_string()),
             };
-            let text = dhx_urdf::dh_to_urdf(&outcome.extraction.table, &dh.robot, &base, &tip)
-                .map_err(|e| Failure::from(anyhow!(e)))?;
+            let text = dhx_urdf::dh_to_urdf(
+                &outcome.extraction.table,
+                &dh.robot,
+                &base,
+                &tip,
+                outcome.loaded.chain(),
+            )
+            .map_err(|e| Failure::from(anyhow!(e)))?;
             Ok(text)
         }
     };

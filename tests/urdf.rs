@@ -726,3 +726,42 @@ fn first_mistakes_get_messages_that_say_what_to_do() {
         r.stderr
     );
 }
+
+/// `--format urdf` carries each joint's effort and velocity limits (MoveIt and ros2_control
+/// read them; zeros would stop the joint): the `<limit>` attributes of the written file,
+/// read as plain XML, equal the source's, joint by joint.
+#[test]
+fn the_written_urdf_keeps_effort_and_velocity_limits() {
+    fn limits(text: &str) -> std::collections::HashMap<String, (f64, f64)> {
+        let doc = roxmltree::Document::parse(text).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("joint"))
+            .filter_map(|j| {
+                let l = j.children().find(|c| c.has_tag_name("limit"))?;
+                let num = |a: &str| l.attribute(a).map(|v| v.trim().parse::<f64>().unwrap());
+                Some((
+                    j.attribute("name")?.to_string(),
+                    (num("effort")?, num("velocity")?),
+                ))
+            })
+            .collect()
+    }
+    for name in ["ur5", "puma560", "iiwa14", "kuka_kr5_arc"] {
+        let path = root().join(format!("assets/robots/{name}.urdf"));
+        let source = limits(&std::fs::read_to_string(&path).unwrap());
+        let r = run(&["extract", path.to_str().unwrap(), "-f", "urdf", "-q"]);
+        assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+        let written = limits(&r.stdout);
+        let movable: Vec<_> = source
+            .iter()
+            .filter(|(_, (e, v))| *e > 0.0 || *v > 0.0)
+            .collect();
+        assert!(
+            !movable.is_empty(),
+            "{name}: the source has no effort or velocity"
+        );
+        for (joint, want) in movable {
+            assert_eq!(written.get(joint), Some(want), "{name}: joint {joint}");
+        }
+    }
+}

@@ -111,6 +111,7 @@ fn urdf_joint(
         rpy: rpy(&origin.rotation),
         axis: [1.0, 0.0, 0.0],
         limits: None,
+        drive: None,
         mimic: None,
         line: None,
         exact_origin: Some(*origin),

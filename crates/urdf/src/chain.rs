@@ -642,6 +642,7 @@ mod tests {
                     rpy,
                     axis: [0.0, 0.0, 1.0],
                     limits: None,
+                    drive: None,
                     mimic: None,
                     line: None,
                     exact_origin: None,
@@ -691,7 +692,7 @@ mod tests {
             let joint = |name: String, kind, xyz, rpy, axis: [f64; 3]| UrdfJoint {
                 name, kind, parent: "p".into(), child: "c".into(), xyz, rpy,
                 axis: if axis.iter().all(|a| a.abs() < 0.1) { [0.0, 0.0, 1.0] } else { axis },
-                limits: None, mimic: None, line: None, exact_origin: None,
+                limits: None, drive: None, mimic: None, line: None, exact_origin: None,
             };
             let kinds_of = [
                 crate::UrdfJointKind::Revolute,

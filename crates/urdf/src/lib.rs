@@ -35,7 +35,7 @@ mod write;
 
 pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
 pub use error::UrdfError;
-pub use model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+pub use model::{Drive, Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
 pub use note::UrdfNote;
 pub use read::read_urdf;
 pub use to_urdf::dh_to_urdf;

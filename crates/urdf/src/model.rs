@@ -78,6 +78,9 @@ pub struct UrdfJoint {
     pub axis: [f64; 3],
     /// `<limit lower upper>` when both are finite and `lower < upper`.
     pub limits: Option<(f64, f64)>,
+    /// `<limit effort velocity>`, when both are given, finite and not negative: what a
+    /// controller (ros2_control, MoveIt) reads as the joint's force or torque and speed.
+    pub drive: Option<Drive>,
     /// `<mimic>`.
     pub mimic: Option<Mimic>,
     /// 1-based line of the element in its file, when known.
@@ -88,6 +91,15 @@ pub struct UrdfJoint {
     /// MJCF's quarter turns about Y are). `None` for a URDF joint, whose numbers are its
     /// origin.
     pub exact_origin: Option<Pose>,
+}
+
+/// A joint's `<limit effort velocity>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Largest force (N) or torque (N m).
+    pub effort: f64,
+    /// Largest speed (m/s or rad/s).
+    pub velocity: f64,
 }
 
 impl UrdfJoint {

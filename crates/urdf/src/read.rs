@@ -294,6 +294,7 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
     };
     let line = r.lines.of(&j);
     let mut limits = None;
+    let mut drive = None;
     if let Some(l) = r.child(j, "limit")
         && matches!(kind, UrdfJointKind::Revolute | UrdfJointKind::Prismatic)
     {
@@ -305,6 +306,16 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
                 Some(v) => Ok(Some(v.trim().parse::<f64>().unwrap_or(f64::NAN))),
             }
         };
+        // effort and velocity, which URDF requires of these joints: carried when both are
+        // numbers a controller can use
+        if let (Some(effort), Some(velocity)) = (bound("effort")?, bound("velocity")?)
+            && effort.is_finite()
+            && velocity.is_finite()
+            && effort >= 0.0
+            && velocity >= 0.0
+        {
+            drive = Some(crate::model::Drive { effort, velocity });
+        }
         match (bound("lower")?, bound("upper")?) {
             (None, None) => {}
             (lo, hi) => {
@@ -339,6 +350,7 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         rpy,
         axis,
         limits,
+        drive,
         mimic,
         line: Some(line),
         exact_origin: None,

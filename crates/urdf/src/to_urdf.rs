@@ -1,6 +1,7 @@
 //! A DH table written as a URDF: one joint per row about its DH Z axis, so any URDF tool can
 //! load the DH model and its kinematics equal the source's.
 
+use crate::Chain;
 use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
 use crate::{UrdfError, write_urdf};
 use dhx_extract::{Convention, DhTable, JointKind, Pose};
@@ -46,7 +47,9 @@ fn xyz_rpy(p: &Pose) -> ([f64; 3], [f64; 3]) {
 }
 
 /// The URDF of `table`: links `base_link`, `<joint>_link` for each row, and `tip_link`;
-/// joint origins from the table, axes `0 0 1`, limits carried, the tool as a fixed joint.
+/// joint origins from the table, axes `0 0 1`, position limits carried, the tool as a fixed
+/// joint. `source`, the chain the table came from, gives each joint (by name) its effort
+/// and velocity limits; without one they are written as URDF's defaults, 0.
 ///
 /// # Errors
 /// [`UrdfError::Write`] if the writer fails.
@@ -55,6 +58,7 @@ pub fn dh_to_urdf(
     robot: &str,
     base_link: &str,
     tip_link: &str,
+    source: Option<&Chain>,
 ) -> Result<String, UrdfError> {
     let mut links = vec![base_link.to_string()];
     let mut joints = Vec::new();
@@ -78,6 +82,9 @@ pub fn dh_to_urdf(
             rpy,
             axis: [0.0, 0.0, row.sign],
             limits: row.limits,
+            drive: source
+                .and_then(|c| c.joints.iter().find(|j| j.name == row.name))
+                .and_then(|j| j.drive),
             mimic: None,
             line: None,
             exact_origin: None,
@@ -96,6 +103,7 @@ pub fn dh_to_urdf(
         rpy,
         axis: [1.0, 0.0, 0.0],
         limits: None,
+        drive: None,
         mimic: None,
         line: None,
         exact_origin: None,

@@ -49,6 +49,8 @@ pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
             limit: urdf_rs::JointLimit {
                 lower: j.limits.map_or(0.0, |l| l.0),
                 upper: j.limits.map_or(0.0, |l| l.1),
+                effort: j.drive.map_or(0.0, |d| d.effort),
+                velocity: j.drive.map_or(0.0, |d| d.velocity),
                 ..urdf_rs::JointLimit::default()
             },
             calibration: None,
