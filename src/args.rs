@@ -9,6 +9,15 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Colour in messages: on a terminal unless NO_COLOR is set (auto), always, or never
+    #[arg(
+        long,
+        global = true,
+        value_enum,
+        default_value = "auto",
+        value_name = "WHEN"
+    )]
+    pub color: ColorArg,
     /// No warnings on standard error (errors are still printed; the documents keep their
     /// warnings)
     #[arg(long, short = 'q', global = true)]
@@ -16,6 +25,17 @@ pub struct Cli {
     /// With input `-` (standard input): its kind, where how it starts does not say
     #[arg(long, global = true, value_enum, value_name = "KIND")]
     pub input_kind: Option<InputKindArg>,
+}
+
+/// When messages are coloured.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ColorArg {
+    /// On a terminal, unless NO_COLOR is set
+    Auto,
+    /// Always (CLICOLOR_FORCE)
+    Always,
+    /// Never
+    Never,
 }
 
 /// What standard input holds.
@@ -135,12 +155,26 @@ pub struct XacroCmdArgs {
     pub output: Option<PathBuf>,
 }
 
+/// The chain of a robot description, and its xacro arguments: what `dhx check` takes of the
+/// source options (snapping, units and prismatic joints are the other inputs').
+#[derive(Args)]
+pub struct ChainEnds {
+    /// The chain's base link (default: the root link)
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// The chain's tip link (default: the arm's tool frame)
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
+}
+
 #[derive(Args)]
 pub struct CheckArgs {
-    /// The URDF
+    /// The URDF, xacro file or MJCF model
     pub input: PathBuf,
     #[command(flatten)]
-    pub source: SourceArgs,
+    pub chain: ChainEnds,
     /// Folders searched for `package://` meshes (besides ROS_PACKAGE_PATH and the folders
     /// above the URDF)
     #[arg(long, value_name = "DIR")]

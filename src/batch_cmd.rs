@@ -65,8 +65,14 @@ fn failure_summary(s: &dhx_batch::Summary) -> String {
 
 /// A robot's verdict, id and time.
 fn verdict(r: &RobotResult) -> String {
+    let color = match r.status {
+        Status::Pass | Status::Updated => anstyle::AnsiColor::Green,
+        Status::Missing | Status::Representation => anstyle::AnsiColor::Yellow,
+        _ => anstyle::AnsiColor::Red,
+    };
+    let s = output::style(color);
     format!(
-        "{:<14} {} ({:.1} ms)",
+        "{s}{:<14}{s:#} {} ({:.1} ms)",
         status_word(r.status),
         r.id,
         r.milliseconds
@@ -188,7 +194,7 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
         order.sort_by(|x, y| x.id.cmp(&y.id));
         for r in order {
             if a.verbose || r.status.fails() || r.status == Status::Updated {
-                eprintln!("{}", log_line(r));
+                anstream::eprintln!("{}", log_line(r));
             }
         }
     }

@@ -1,7 +1,7 @@
 //! `dhx check`: a URDF's joints against its own visual meshes.
 
 use crate::args::{CheckArgs, CheckFormatArg};
-use crate::extract_cmd::{input_failure, package_path, source_options};
+use crate::extract_cmd::{input_failure, package_path};
 use crate::{Failure, output};
 use anyhow::anyhow;
 use dhx_pipeline::CheckTolerance;
@@ -13,7 +13,13 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     };
     let report = dhx_pipeline::check_urdf(
         &a.input,
-        &source_options(&a.source, &a.package_path),
+        &dhx_pipeline::SourceOptions {
+            base: a.chain.base.clone(),
+            tip: a.chain.tip.clone(),
+            xacro_args: a.chain.xacro.xacro_args.clone(),
+            package_path: a.package_path.clone(),
+            ..dhx_pipeline::SourceOptions::default()
+        },
         &package_path(&a.package_path),
         &tol,
     )

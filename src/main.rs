@@ -63,6 +63,7 @@ const INTERNAL_ERROR: u8 = 70;
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
+    output::set_color(cli.color);
     // the boundary: a panic anywhere below (worker threads included, which rayon hands back
     // here) is reported as an internal error with its place, and dhx exits with its own code
     // instead of aborting; temporary output files are removed as the stack unwinds
@@ -76,7 +77,7 @@ fn main() -> ExitCode {
         Ok(Err(f)) => {
             if !output::is_broken_pipe(&f.error) {
                 // library errors already say their causes; printing the chain too would repeat them
-                eprintln!("dhx: error: {}", stdin::shown(&f.error.to_string()));
+                output::error(&f.error.to_string());
             }
             ExitCode::from(f.code)
         }

@@ -91,11 +91,47 @@ pub fn set_quiet(quiet: bool) {
     QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
 }
 
+/// Sets when messages are coloured (`--color`; `auto` also honours NO_COLOR).
+pub fn set_color(choice: crate::args::ColorArg) {
+    let c = match choice {
+        crate::args::ColorArg::Auto => anstream::ColorChoice::Auto,
+        crate::args::ColorArg::Always => anstream::ColorChoice::Always,
+        crate::args::ColorArg::Never => anstream::ColorChoice::Never,
+    };
+    c.write_global();
+}
+
+/// The style of a message's or verdict's word: plain where standard error is not coloured
+/// (text that does not go through anstream, like the progress bar's lines, is not stripped).
+pub fn style(color: anstyle::AnsiColor) -> anstyle::Style {
+    use std::io::IsTerminal;
+    let on = match anstream::ColorChoice::global() {
+        anstream::ColorChoice::Always | anstream::ColorChoice::AlwaysAnsi => true,
+        anstream::ColorChoice::Never => false,
+        anstream::ColorChoice::Auto => {
+            std::io::stderr().is_terminal()
+                && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+        }
+    };
+    if on {
+        anstyle::Style::new().bold().fg_color(Some(color.into()))
+    } else {
+        anstyle::Style::new()
+    }
+}
+
 /// Prints a warning on standard error, unless `--quiet` (standard input shown as `<stdin>`).
 pub fn warn(message: &str) {
     if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
-        eprintln!("dhx: warning: {}", crate::stdin::shown(message));
+        let s = style(anstyle::AnsiColor::Yellow);
+        anstream::eprintln!("{s}dhx: warning:{s:#} {}", crate::stdin::shown(message));
     }
+}
+
+/// Prints an error on standard error.
+pub fn error(message: &str) {
+    let s = style(anstyle::AnsiColor::Red);
+    anstream::eprintln!("{s}dhx: error:{s:#} {}", crate::stdin::shown(message));
 }
 
 /// Whether the error is a closed pipe (`dhx ... | head`), which is not worth reporting.

@@ -565,3 +565,39 @@ fn rounding_noise_is_zero_for_people_and_kept_for_programs() {
     assert_eq!(cleaned.joints[1].theta, 0.0);
     assert_eq!(json.denoised().joints[1].theta, lift.theta);
 }
+
+/// `--color`: escape codes only when asked (`always`), or on a terminal without NO_COLOR
+/// (`auto`, the default: the tests' standard error is no terminal); the words are the same.
+#[test]
+fn colour_is_used_only_where_it_is_wanted() {
+    let plain = run(&["extract", "assets/robots/no_such.urdf"]);
+    assert!(!plain.stderr.contains('\u{1b}'), "{:?}", plain.stderr);
+    let never = run(&["--color", "never", "extract", "assets/robots/no_such.urdf"]);
+    assert_eq!(never.stderr, plain.stderr);
+    let always = run(&["extract", "assets/robots/no_such.urdf", "--color", "always"]);
+    assert!(always.stderr.contains("\u{1b}["), "{:?}", always.stderr);
+    let stripped: String = {
+        let mut out = String::new();
+        let mut chars = always.stderr.chars();
+        while let Some(c) = chars.next() {
+            if c == '\u{1b}' {
+                for d in chars.by_ref() {
+                    if d == 'm' {
+                        break;
+                    }
+                }
+            } else {
+                out.push(c);
+            }
+        }
+        out
+    };
+    assert_eq!(stripped, plain.stderr);
+    let no_color = dhx()
+        .args(["extract", "assets/robots/no_such.urdf", "--color", "auto"])
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&no_color.stderr).contains('\u{1b}'));
+    assert_eq!(run(&["--color", "sometimes", "chains", "x"]).code, 2);
+}
