@@ -155,8 +155,9 @@ pub struct XacroCmdArgs {
     pub output: Option<PathBuf>,
 }
 
-/// The chain of a robot description, and its xacro arguments: what `dhx check` takes of the
-/// source options (snapping, units and prismatic joints are the other inputs').
+/// The chain of a robot description (URDF, xacro, MJCF), and its xacro arguments: all that
+/// `dhx check` takes of the source options (snapping, units and prismatic joints are the
+/// other inputs').
 #[derive(Args)]
 pub struct ChainEnds {
     /// The chain's base link (default: the root link)
@@ -231,12 +232,8 @@ pub struct ChainsArgs {
 /// How the input is read.
 #[derive(Args)]
 pub struct SourceArgs {
-    /// URDF: the chain's base link (default: the root link).
-    #[arg(long, value_name = "LINK")]
-    pub base: Option<String>,
-    /// URDF: the chain's tip link (default: the leaf at the end of the longest chain).
-    #[arg(long, value_name = "LINK")]
-    pub tip: Option<String>,
+    #[command(flatten)]
+    pub chain: ChainEnds,
     /// URDF: round rpy angles near multiples of 90 deg, axes near coordinate axes and tiny
     /// lengths to exact values, and report how far that moves the robot.
     #[arg(long)]
@@ -253,8 +250,6 @@ pub struct SourceArgs {
     /// Traces: the joints that are prismatic (names, or 1-based numbers), comma-separated.
     #[arg(long, value_name = "J,...", value_delimiter = ',')]
     pub prismatic: Vec<String>,
-    #[command(flatten)]
-    pub xacro: XacroArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

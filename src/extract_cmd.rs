@@ -53,13 +53,13 @@ pub fn extract_source_options(
 /// `--package-path`, for xacro's `$(find pkg)`).
 pub fn source_options(s: &SourceArgs, package_path: &[std::path::PathBuf]) -> SourceOptions {
     SourceOptions {
-        base: s.base.clone(),
-        tip: s.tip.clone(),
+        base: s.chain.base.clone(),
+        tip: s.chain.tip.clone(),
         snap: s.snap.then_some((s.snap_angle, s.snap_length)),
         units: s.units.map(|u| u.metres()),
         prismatic: s.prismatic.clone(),
         written_angles: false,
-        xacro_args: s.xacro.xacro_args.clone(),
+        xacro_args: s.chain.xacro.xacro_args.clone(),
         package_path: package_path.to_vec(),
     }
 }
