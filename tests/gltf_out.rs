@@ -43,7 +43,21 @@ fn world_nodes(doc: &gltf::Document) -> Vec<(String, Matrix4<f64>, Option<usize>
     let mut out = Vec::new();
     let scene = doc.default_scene().expect("a default scene");
     for n in scene.nodes() {
-        walk(n, Matrix4::identity(), &mut out);
+        if n.name() == Some(dhx_annotate::Z_UP_NODE) {
+            // the model's own (Z-up) frame is below this node, which stands it up in glTF's
+            // Y-up world: the source's Z is glTF's Y, its Y glTF's -Z
+            let m = n.transform().matrix();
+            let up = Matrix4::from_fn(|r, c| f64::from(m[c][r]));
+            let z = up.transform_vector(&nalgebra::Vector3::z());
+            let y = up.transform_vector(&nalgebra::Vector3::y());
+            assert!((z - nalgebra::Vector3::y()).norm() < 1e-7, "{z}");
+            assert!((y + nalgebra::Vector3::z()).norm() < 1e-7, "{y}");
+            for c in n.children() {
+                walk(c, Matrix4::identity(), &mut out);
+            }
+        } else {
+            walk(n, Matrix4::identity(), &mut out);
+        }
     }
     out
 }

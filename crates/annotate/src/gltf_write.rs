@@ -58,6 +58,11 @@ pub enum SceneSource<'a> {
     Empty,
 }
 
+/// The root node of a model dhx builds (from a URDF, parts or axes): it turns the source's
+/// Z-up frame into glTF's Y-up one, so that the robot stands in any viewer; everything below
+/// it is in the source's own frame.
+pub const Z_UP_NODE: &str = "dhx: the source's Z-up frame, turned to glTF's Y-up";
+
 /// Triad arrow length and axis length and thickness, as fractions of the model size.
 const TRIAD: f64 = 0.12;
 const AXIS_LENGTH: f64 = 0.45;
@@ -140,13 +145,27 @@ pub fn annotated_gltf(
         bin: &mut bin,
         buffer: json::Index::new(buffer as u32),
     };
-    if let SceneSource::Parts(parts) = source {
-        let nodes: Vec<_> = parts.iter().map(|p| w.part(p)).collect();
-        let scene = w.scene();
-        w.root.scenes[scene].nodes.extend(nodes);
-    }
     let frames = w.frames(annotation);
     let scene = w.scene();
+    if !matches!(source, SceneSource::Gltf(_)) {
+        // a robot description or CAD parts are Z-up, glTF is Y-up: one root node turns the
+        // whole model (parts and frames, in the source's own frame below it) upright in any
+        // viewer; a glTF input keeps its own frame
+        let mut nodes: Vec<_> = match source {
+            SceneSource::Parts(parts) => parts.iter().map(|p| w.part(p)).collect(),
+            _ => Vec::new(),
+        };
+        nodes.push(frames);
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let up = w.root.push(json::Node {
+            children: Some(nodes),
+            name: Some(Z_UP_NODE.into()),
+            // -90 degrees about X: the source's Z becomes glTF's Y
+            rotation: Some(json::scene::UnitQuaternion([-h, 0.0, 0.0, h])),
+            ..Default::default()
+        });
+        w.root.scenes[scene].nodes.push(up);
+    }
     // annotating an annotated file replaces its frames (the old nodes stay, unused)
     let old: Vec<usize> = w.root.scenes[scene]
         .nodes
@@ -164,7 +183,9 @@ pub fn annotated_gltf(
     w.root.scenes[scene]
         .nodes
         .retain(|n| !old.contains(&n.value()));
-    w.root.scenes[scene].nodes.push(frames);
+    if matches!(source, SceneSource::Gltf(_)) {
+        w.root.scenes[scene].nodes.push(frames);
+    }
     if !root.extensions_used.iter().any(|e| e == UNLIT) {
         root.extensions_used.push(UNLIT.into());
     }

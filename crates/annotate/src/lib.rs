@@ -8,5 +8,5 @@ mod gltf_write;
 
 pub use error::AnnotateError;
 pub use gltf_write::{
-    Annotation, FrameMark, PlacedPart, SceneSource, annotated_gltf, assembly_glb,
+    Annotation, FrameMark, PlacedPart, SceneSource, Z_UP_NODE, annotated_gltf, assembly_glb,
 };
