@@ -113,6 +113,11 @@ fn robot(body: &str) -> String {
 
 #[test]
 fn bad_xacro_is_named_by_file_line_and_construct() {
+    // in a text, the line of the expression itself
+    check_bad(
+        &[("a.xacro", &robot("<t>\nfirst\n${nope}\n</t>"))],
+        &["a.xacro:4:", "name 'nope' is not defined"],
+    );
     check_bad(
         &[(
             "a.xacro",

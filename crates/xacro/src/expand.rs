@@ -750,10 +750,21 @@ impl<'f> Expander<'f> {
     }
 
     /// xacro's `eval_text`: a single `${…}` keeps its type; anything else joins into text.
-    pub(crate) fn eval_text(&mut self, s: &str, symbols: &Rc<Table>, at: Origin) -> R<Value> {
+    pub(crate) fn eval_text(&mut self, s: &str, symbols: &Rc<Table>, text_at: Origin) -> R<Value> {
         let mut parts: Vec<Value> = Vec::new();
         let mut rest = s;
+        // the line of what is read now: a text keeps its line breaks (an attribute's became
+        // spaces, so it stays on its element's line); counted as the text is consumed
+        let (mut counted, mut breaks) = (0usize, 0u32);
+        let mut at = text_at;
         while !rest.is_empty() {
+            let here = s.len() - rest.len();
+            breaks += u32::try_from(s[counted..here].matches('\n').count()).unwrap_or(0);
+            counted = here;
+            at = Origin {
+                file: text_at.file,
+                line: text_at.line.saturating_add(breaks),
+            };
             if rest.starts_with("$$") {
                 // `$$…{` or `$$…(`: one `$` less, the rest as written
                 let dollars = rest.len() - rest.trim_start_matches('$').len();
