@@ -31,6 +31,11 @@ struct Scopes {
 
 pub(crate) struct Expander<'f> {
     pub files: Vec<PathBuf>,
+    /// Each file's canonical path (the include-cycle check compares these).
+    canonical: Vec<PathBuf>,
+    /// Files included so far, by canonical path: their index and tree, read and parsed once
+    /// however often a macro includes them.
+    included: HashMap<PathBuf, (u32, Rc<Element>)>,
     /// The files being read, innermost last (indices into `files`).
     stack: Vec<u32>,
     pub args: HashMap<String, String>,
@@ -49,7 +54,10 @@ type R<T> = Result<T, XacroError>;
 
 impl<'f> Expander<'f> {
     pub(crate) fn new(file: PathBuf, args: HashMap<String, String>, io: &'f dyn Files) -> Self {
+        let canonical = file.canonicalize().unwrap_or_else(|_| file.clone());
         Self {
+            canonical: vec![canonical],
+            included: HashMap::new(),
             files: vec![file],
             stack: vec![0],
             args,
@@ -184,6 +192,13 @@ impl<'f> Expander<'f> {
     /// `xacro:attribute` among them sets the xacro element's own attribute, which is dropped
     /// with it, as the reference drops it.
     fn content(&mut self, e: &Element, out: &mut Element, sc: &Scopes) -> R<()> {
+        let mut own = self.inside(e, sc)?;
+        out.children.append(&mut own.children);
+        Ok(())
+    }
+
+    /// The children of `e` evaluated into a bare element of its name (no attributes).
+    fn inside(&mut self, e: &Element, sc: &Scopes) -> R<Element> {
         let mut own = Element {
             name: e.name.clone(),
             attrs: Vec::new(),
@@ -191,8 +206,7 @@ impl<'f> Expander<'f> {
             origin: e.origin,
         };
         self.children(e, &mut own, sc)?;
-        out.children.append(&mut own.children);
-        Ok(())
+        Ok(own)
     }
 
     fn child(&mut self, c: &Rc<Element>, out: &mut Element, sc: &Scopes) -> R<()> {
@@ -489,7 +503,7 @@ impl<'f> Expander<'f> {
             if self
                 .stack
                 .iter()
-                .any(|&f| self.files[f as usize].canonicalize().ok().as_ref() == Some(&canonical))
+                .any(|&f| self.canonical[f as usize] == canonical)
             {
                 let chain: Vec<String> = self
                     .stack
@@ -505,19 +519,27 @@ impl<'f> Expander<'f> {
                     ),
                 ));
             }
-            let text = match self.io.read(&path) {
-                Ok(t) => t,
-                Err(_) if optional => continue,
-                Err(e) => {
-                    return Err(include_err(
-                        self,
-                        format!("cannot read {}: {e}", path.display()),
-                    ));
+            let (index, root) = match self.included.get(&canonical) {
+                Some((index, root)) => (*index, root.clone()),
+                None => {
+                    let text = match self.io.read(&path) {
+                        Ok(t) => t,
+                        Err(_) if optional => continue,
+                        Err(e) => {
+                            return Err(include_err(
+                                self,
+                                format!("cannot read {}: {e}", path.display()),
+                            ));
+                        }
+                    };
+                    let index = u32::try_from(self.files.len()).unwrap_or(u32::MAX);
+                    let root = Rc::new(crate::xml::parse(&text, index, &path)?);
+                    self.files.push(path.clone());
+                    self.canonical.push(canonical.clone());
+                    self.included.insert(canonical, (index, root.clone()));
+                    (index, root)
                 }
             };
-            let index = u32::try_from(self.files.len()).unwrap_or(u32::MAX);
-            self.files.push(path.clone());
-            let root = crate::xml::parse(&text, index, &path)?;
             self.stack.push(index);
             let inner = Scopes {
                 macros: ns_macros.clone(),
@@ -572,13 +594,7 @@ impl<'f> Expander<'f> {
             local.set(k, value, false, node.origin);
         }
         // the blocks, evaluated where they are written
-        let mut blocks = Element {
-            name: node.name.clone(),
-            attrs: Vec::new(),
-            children: Vec::new(),
-            origin: node.origin,
-        };
-        self.children(node, &mut blocks, sc)?;
+        let blocks = self.inside(node, sc)?;
         let mut given = blocks.elements().cloned().collect::<Vec<_>>().into_iter();
         let mut left = Vec::new();
         for p in params {
@@ -1166,20 +1182,7 @@ fn wildcard(pattern: &str, name: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    struct NoFiles;
-
-    impl Files for NoFiles {
-        fn read(&self, p: &Path) -> std::io::Result<String> {
-            Err(std::io::Error::new(
-                std::io::ErrorKind::NotFound,
-                p.display().to_string(),
-            ))
-        }
-        fn find_package(&self, name: &str) -> Result<PathBuf, String> {
-            Err(format!("no package {name}"))
-        }
-    }
+    use crate::files::NoFiles;
 
     /// Text between and after `$`s is copied whole, whatever its characters (a fuzzed file
     /// with `$` before a two-byte character once cut it inside the character).

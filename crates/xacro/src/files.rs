@@ -21,6 +21,24 @@ pub trait Files: Sync {
     fn find_package(&self, name: &str) -> Result<PathBuf, String>;
 }
 
+/// Files for a text that includes nothing: every read is refused and no package is found,
+/// without touching the disk (tests, fuzzing, text held in memory).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoFiles;
+
+impl Files for NoFiles {
+    fn read(&self, path: &Path) -> io::Result<String> {
+        Err(io::Error::new(
+            io::ErrorKind::NotFound,
+            format!("{}: this expansion reads no files", path.display()),
+        ))
+    }
+
+    fn find_package(&self, name: &str) -> Result<PathBuf, String> {
+        Err(format!("this expansion finds no packages ({name})"))
+    }
+}
+
 /// The largest file an include or `load_yaml` reads: far beyond any robot description.
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
 

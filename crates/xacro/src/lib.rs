@@ -9,18 +9,8 @@
 //! robot.
 //!
 //! ```
-//! use dhx_xacro::{Files, expand_with};
-//! use std::path::{Path, PathBuf};
-//!
-//! struct NoFiles;
-//! impl Files for NoFiles {
-//!     fn read(&self, p: &Path) -> std::io::Result<String> {
-//!         Err(std::io::Error::new(std::io::ErrorKind::NotFound, p.display().to_string()))
-//!     }
-//!     fn find_package(&self, name: &str) -> Result<PathBuf, String> {
-//!         Err(format!("no package {name}"))
-//!     }
-//! }
+//! use dhx_xacro::{NoFiles, expand_with};
+//! use std::path::Path;
 //!
 //! let text = r#"<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro">
 //!   <xacro:property name="l" value="0.5"/>
@@ -50,7 +40,7 @@ mod xml;
 mod yaml;
 
 pub use error::{XacroError, XacroErrorKind};
-pub use files::{Disk, Files, MAX_FILE_BYTES};
+pub use files::{Disk, Files, MAX_FILE_BYTES, NoFiles};
 pub use xml::Origin;
 
 use std::collections::HashMap;

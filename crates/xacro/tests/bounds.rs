@@ -2,22 +2,8 @@
 //! bounded below what a worker thread's stack holds (batch and the Python module expand on
 //! threads of 2 MiB), and each bound is an error naming itself, never a crash.
 
-use dhx_xacro::{Files, XacroErrorKind, expand_with};
-use std::path::{Path, PathBuf};
-
-struct NoFiles;
-
-impl Files for NoFiles {
-    fn read(&self, p: &Path) -> std::io::Result<String> {
-        Err(std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            p.display().to_string(),
-        ))
-    }
-    fn find_package(&self, name: &str) -> Result<PathBuf, String> {
-        Err(format!("no package {name}"))
-    }
-}
+use dhx_xacro::{NoFiles, XacroErrorKind, expand_with};
+use std::path::Path;
 
 /// Expands on a thread with a 2 MiB stack, as a rayon worker has.
 fn expand_small_stack(text: String) -> Result<String, String> {
