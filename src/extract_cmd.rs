@@ -122,7 +122,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
                 &dh.robot,
                 &base,
                 &tip,
-                outcome.loaded.chain(),
+                outcome.loaded.urdf_source(),
             )
             .map_err(|e| Failure::from(anyhow!(e)))?;
             Ok(text)

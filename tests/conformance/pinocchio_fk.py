@@ -106,7 +106,8 @@ def robots_dir():
     sys.exit("example-robot-data is not installed (pip install example-robot-data)")
 
 
-def pin_fk(model, data, names, base, tip, q):
+def to_config(model, names, q):
+    """Pinocchio's configuration of joint values `q` of joints `names` (others neutral)."""
     full = pin.neutral(model)
     for name, qi in zip(names, q):
         j = model.joints[model.getJointId(name)]
@@ -116,7 +117,11 @@ def pin_fk(model, data, names, base, tip, q):
             full[j.idx_q], full[j.idx_q + 1] = math.cos(qi), math.sin(qi)
         else:
             raise ValueError(f"joint {name} has nq = {j.nq}")
-    pin.framesForwardKinematics(model, data, full)
+    return full
+
+
+def pin_fk(model, data, names, base, tip, q):
+    pin.framesForwardKinematics(model, data, to_config(model, names, q))
     rel = data.oMf[model.getFrameId(base)].inverse() * data.oMf[model.getFrameId(tip)]
     return rel.homogeneous
 

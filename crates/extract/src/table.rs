@@ -306,6 +306,23 @@ impl DhTable {
         out
     }
 
+    /// The world pose, at `q`, of the frame each link carries, links 1..n (the body joint i
+    /// moves): `base · A1 ⋯ Ai` in both conventions. A standard link's frame sits at its
+    /// far end (Z on the next joint's axis), a modified link's at its own joint; the
+    /// Robotics Toolbox gives a link's centre of mass and inertia in this frame.
+    pub fn link_frames(&self, q: &[f64]) -> Vec<Pose> {
+        assert_eq!(q.len(), self.rows.len(), "one joint position per DH row");
+        let mut t = self.base;
+        self.rows
+            .iter()
+            .zip(q)
+            .map(|(row, &qi)| {
+                t *= row.transform(self.convention, qi);
+                t
+            })
+            .collect()
+    }
+
     /// The joint axes of this table at the home pose, and its tool frame: the input the
     /// engine would need to rebuild the table. Used to make assets from published tables and
     /// as one side of round-trip tests.

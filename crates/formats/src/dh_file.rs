@@ -41,6 +41,47 @@ pub struct JointEntry {
     /// The joint position range `[lower, upper]` of q (rad or m), when the source gives one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limits: Option<[f64; 2]>,
+    /// The largest joint speed (rad/s or m/s), when the source gives one (URDF
+    /// `<limit velocity>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
+    /// The largest joint torque or force (N m or N), when the source gives one (URDF
+    /// `<limit effort>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort: Option<f64>,
+    /// The link this joint moves, as one rigid body, when the source has masses (a URDF's
+    /// `<inertial>`s); absent for kinematic-only sources.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertial: Option<InertialEntry>,
+}
+
+/// `"inertial"` of a row: the mass properties of the link the joint moves (everything
+/// rigidly attached to it included), in the frame that link carries (`base · A1 ⋯ Ai` at the
+/// home pose: for standard DH the frame at the link's far end, for modified the frame at
+/// its joint), as the Robotics Toolbox's `m`, `r` and `I` take them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InertialEntry {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    pub com: [f64; 3],
+    /// Inertia tensor about the centre of mass, axes of the link frame, row-major (kg m²).
+    pub inertia: [[f64; 3]; 3],
+    /// The source's links welded into this one.
+    pub links: Vec<String>,
+}
+
+impl InertialEntry {
+    /// The entry of `body`, made of the source links `links`.
+    pub fn new(body: &dhx_geom::RigidInertia, links: Vec<String>) -> Self {
+        let i = &body.inertia;
+        Self {
+            mass: body.mass + 0.0,
+            com: [body.com.x + 0.0, body.com.y + 0.0, body.com.z + 0.0],
+            inertia: std::array::from_fn(|r| std::array::from_fn(|c| i[(r, c)] + 0.0)),
+            links,
+        }
+    }
 }
 
 /// `"verification"`: the residuals of the table against its own input.
@@ -321,6 +362,20 @@ impl DhDocument {
             j.a = len(j.a);
             j.alpha = ang(j.alpha);
             j.beta = j.beta.map(ang);
+            if let Some(m) = &mut j.inertial {
+                // a tensor's rotation noise: entries a trillionth of its largest
+                let scale = m
+                    .inertia
+                    .iter()
+                    .flatten()
+                    .fold(0.0f64, |s, v| s.max(v.abs()));
+                for v in m.inertia.iter_mut().flatten() {
+                    *v = zero(*v, scale * 1e-12);
+                }
+                for v in &mut m.com {
+                    *v = len(*v);
+                }
+            }
         }
         doc
     }
@@ -377,6 +432,9 @@ fn entry(r: &DhRow) -> JointEntry {
         sign: if r.sign < 0.0 { -1 } else { 1 },
         relation: r.relation.as_str().into(),
         limits: r.limits.map(|(lo, hi)| [lo, hi]),
+        velocity: None,
+        effort: None,
+        inertial: None,
     }
 }
 

@@ -25,8 +25,8 @@ pub use check_file::{
     CheckAxis, CheckDocument, CheckFeature, CheckJoint, CheckSplit, CircleCounts,
 };
 pub use dh_file::{
-    ChainEntry, DeviationEntry, DhDocument, JointEntry, MeasurementEntry, NominalEntry, SnapEntry,
-    ToleranceEntry, VerificationEntry, read_dh,
+    ChainEntry, DeviationEntry, DhDocument, InertialEntry, JointEntry, MeasurementEntry,
+    NominalEntry, SnapEntry, ToleranceEntry, VerificationEntry, read_dh,
 };
 pub use error::FormatError;
 pub use python::render_python;

@@ -29,7 +29,10 @@ fn matrix(m: &[[f64; 4]; 4]) -> String {
 /// Python source defining `robot`, a `roboticstoolbox.DHRobot` (standard) or one of
 /// `RevoluteMDH`/`PrismaticMDH` links (modified), with the base, tool, joint names and limits.
 /// `theta` (revolute) or `d` (prismatic) at the home pose becomes the toolbox's `offset`, so
-/// the toolbox's q is the source's q.
+/// the toolbox's q is the source's q. Where the document has them, each link carries the
+/// speed and torque limits (`qdlim`, `tlim`) and its mass properties (`m`, `r`, `I` in the
+/// link's frame; motor inertia, gearing and friction explicitly none, as a URDF has none),
+/// so `robot.rne` and `robot.inertia` work as written.
 ///
 /// # Errors
 /// [`FormatError::Unsupported`] for Hayati rows, which the toolbox's links cannot express.
@@ -57,6 +60,32 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
             .limits
             .map(|[lo, hi]| format!(", qlim=[{}, {}]", num(lo), num(hi)))
             .unwrap_or_default();
+        let mut extra = String::new();
+        if let Some(v) = j.velocity {
+            let _ = write!(extra, ", qdlim={}", num(v));
+        }
+        if let Some(e) = j.effort {
+            let _ = write!(extra, ", tlim={}", num(e));
+        }
+        if let Some(m) = &j.inertial {
+            let [x, y, z] = m.com;
+            let rows: Vec<String> = m
+                .inertia
+                .iter()
+                .map(|r| format!("[{}, {}, {}]", num(r[0]), num(r[1]), num(r[2])))
+                .collect();
+            let _ = write!(
+                extra,
+                ",\n        m={}, r=[{}, {}, {}], I=np.array([{}]), Jm=0.0, G=1.0, B=0.0, Tc=[0.0, 0.0]",
+                num(m.mass),
+                num(x),
+                num(y),
+                num(z),
+                rows.join(", ")
+            );
+        }
+        let qlim = format!("{qlim}{flip}{extra}");
+        let flip = "";
         let link = if j.kind == "prismatic" {
             format!(
                 "Prismatic{suffix}(theta={}, a={}, alpha={}, offset={}{qlim}{flip}, name={:?})",
@@ -86,5 +115,17 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
         matrix(&doc.base),
         matrix(&doc.tool)
     );
+    if modified
+        && doc
+            .joints
+            .iter()
+            .any(|j| j.kind == "prismatic" && j.inertial.is_some())
+    {
+        // robot.inertia and the others call robot.rne, so they follow
+        out.insert_str(
+            out.rfind("\n\nif __name__").unwrap_or(out.len()),
+            "\n# The toolbox's compiled rne (frne) gives wrong torques for a modified-DH prismatic\n# link with mass (roboticstoolbox-python 1.5.0, against Pinocchio and the toolbox's\n# own rne_python); its Python Newton-Euler is right.\nrobot.rne = robot.rne_python",
+        );
+    }
     Ok(out)
 }

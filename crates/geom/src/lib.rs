@@ -31,6 +31,7 @@ mod disjoint_sets;
 mod dual;
 mod error;
 mod fit;
+mod inertia;
 mod levenberg_marquardt;
 mod line;
 mod line_pair;
@@ -45,6 +46,7 @@ pub use fit::{
     fit_coaxial_circles_weighted, fit_line, fit_plane, orthonormal_basis, refine_circle,
     refine_circle_until, register_points,
 };
+pub use inertia::RigidInertia;
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};
 pub use tolerance::Tolerance;

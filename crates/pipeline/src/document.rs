@@ -4,7 +4,9 @@ use crate::PipelineError;
 use crate::input::{SOURCE_SAMPLES, SourceOptions, load, read_text};
 use crate::outcome::{Loaded, Outcome, Source};
 use dhx_extract::{Config, ExtractError, Extraction};
-use dhx_formats::{ChainEntry, DeviationEntry, DhDocument, MeasurementEntry, NominalEntry};
+use dhx_formats::{
+    ChainEntry, DeviationEntry, DhDocument, InertialEntry, MeasurementEntry, NominalEntry,
+};
 use std::path::Path;
 
 /// Joint positions at which a measured and a nominal robot are compared.
@@ -106,7 +108,24 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         .warnings
         .extend(loaded.notes.iter().map(ToString::to_string));
     match &loaded.source {
-        Source::Urdf { chain, snap, .. } => {
+        Source::Urdf { model, chain, snap } => {
+            let table = &extraction.table;
+            let frames = table.link_frames(&vec![0.0; table.rows.len()]);
+            if let Some(dynamics) = dhx_urdf::chain_dynamics(model, chain, &frames) {
+                let pairs = dynamics.links.iter().zip(dynamics.sources);
+                for (j, (body, links)) in document.joints.iter_mut().zip(pairs) {
+                    j.inertial = Some(InertialEntry::new(body, links));
+                }
+                document
+                    .warnings
+                    .extend(dynamics.notes.iter().map(ToString::to_string));
+            }
+            for (j, source) in document.joints.iter_mut().zip(chain.movable()) {
+                if let Some(drive) = source.drive {
+                    j.velocity = Some(drive.velocity);
+                    j.effort = Some(drive.effort);
+                }
+            }
             if let Some(rule) = &chain.tip_rule {
                 document.choices.push(rule.describe(&chain.tip));
             }

@@ -64,6 +64,14 @@ impl Loaded {
             _ => None,
         }
     }
+
+    /// What of a URDF (or MJCF) source `--format urdf` carries over, if it is one.
+    pub fn urdf_source(&self) -> Option<dhx_urdf::UrdfSource<'_>> {
+        match &self.source {
+            Source::Urdf { model, chain, .. } => Some(dhx_urdf::UrdfSource { model, chain }),
+            _ => None,
+        }
+    }
 }
 
 /// A verified extraction of one file.

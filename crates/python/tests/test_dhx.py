@@ -71,6 +71,34 @@ def test_fk_and_toolbox_model_equal_pinocchio(rel, base, tip, convention):
             assert max(dp, dr) <= TOL, f"{what} at q={q}: {dp:.1e} m, {dr:.1e} rad"
 
 
+@pytest.mark.parametrize("rel,base,tip,convention", chain_cases())
+def test_toolbox_dynamics_equal_pinocchio(rel, base, tip, convention):
+    """``to_rtb()``'s ``rne`` and ``inertia`` against Pinocchio's RNEA and CRBA on the
+    source, every joint outside the chain held at zero (tests/conformance/dynamics_rt.py)."""
+    pf = conformance()
+    pytest.importorskip("roboticstoolbox")
+    import dynamics_rt
+
+    path = REPO / rel[5:] if rel.startswith("repo:") else pf.robots_dir() / rel
+    r = dhx.extract(path, base=base, tip=tip, convention=convention)
+    doc = r.to_dict()
+    names = [j.name for j in r.joints]
+    ref, gravity = dynamics_rt.reference(path, names, doc["chain"]["base"], doc["chain"]["tip"])
+    if not any("inertial" in j for j in doc["joints"]):
+        first = ref.model.getJointId(names[0])
+        moved = [i for i in range(1, ref.model.njoints) if first in ref.model.supports[i]]
+        assert sum(ref.model.inertias[i].mass for i in moved) == 0.0, "masses not carried"
+        pytest.skip("no masses in the chain")
+    robot = r.to_rtb()
+    robot.gravity = gravity
+    taus, masses = [], []
+    for q, v, a in dynamics_rt.states(doc, np.random.default_rng(7)):
+        taus.append((ref.rnea(q, v, a), np.asarray(robot.rne(q, v, a), dtype=float)))
+        masses.append((ref.crba(q), np.asarray(robot.inertia(q), dtype=float)))
+    assert dynamics_rt.worst_relative(taus) <= TOL
+    assert dynamics_rt.worst_relative(masses) <= TOL
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "assets/robots").glob("*.urdf")))
 def test_the_document_is_the_commands(name):
     binary = os.environ.get("DHX_BIN")

@@ -25,20 +25,25 @@
 //! ```
 
 mod chain;
+mod dynamics;
 mod error;
 mod model;
 mod note;
 mod read;
+mod rpy;
 mod to_urdf;
 mod visuals;
 mod write;
 
 pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
+pub use dynamics::{ChainDynamics, chain_dynamics};
 pub use error::UrdfError;
-pub use model::{Drive, Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+pub use model::{
+    Drive, Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry,
+};
 pub use note::UrdfNote;
 pub use read::read_urdf;
-pub use to_urdf::dh_to_urdf;
+pub use to_urdf::{UrdfSource, dh_to_urdf};
 pub use visuals::{
     VisualScene, chain_bodies, chain_body_of, chain_visual_parts, visual_parts, visual_parts_of,
 };

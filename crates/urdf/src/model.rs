@@ -3,7 +3,8 @@
 use crate::UrdfError;
 use crate::note::UrdfNote;
 use dhx_extract::Pose;
-use nalgebra::{Rotation3, Translation3, Unit, Vector3};
+use dhx_geom::RigidInertia;
+use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
 use std::collections::HashMap;
 
 /// URDF joint types.
@@ -187,6 +188,31 @@ pub struct UrdfVisual {
     pub geometry: VisualGeometry,
 }
 
+/// One `<inertial>` of a link, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfInertial {
+    /// The link it belongs to.
+    pub link: String,
+    /// `<origin>`: the centre of mass and the inertia's axes, in the link frame.
+    pub origin: Pose,
+    /// `<mass value>` (kg), finite and not negative.
+    pub mass: f64,
+    /// `<inertia ixx ixy ixz iyy iyz izz>` (kg m²) about the centre of mass, in the origin's
+    /// axes.
+    pub inertia: [f64; 6],
+    /// The element's line.
+    pub line: usize,
+}
+
+impl UrdfInertial {
+    /// The mass properties in the link frame.
+    pub fn in_link(&self) -> RigidInertia {
+        let [xx, xy, xz, yy, yz, zz] = self.inertia;
+        let tensor = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        RigidInertia::new(self.mass, Vector3::zeros(), tensor).transformed(&self.origin)
+    }
+}
+
 /// A validated URDF: every joint joins existing links, every link has at most one parent,
 /// and there are no cycles.
 #[derive(Debug, Clone)]
@@ -200,6 +226,8 @@ pub struct UrdfModel {
     /// siblings is walked in linear time, not by a scan of every joint per link).
     child_joints: HashMap<String, Vec<usize>>,
     visuals: Vec<UrdfVisual>,
+    collisions: Vec<UrdfVisual>,
+    inertials: Vec<UrdfInertial>,
     /// Visuals that could not be read, each named.
     visual_notes: Vec<UrdfNote>,
     reading_notes: Vec<UrdfNote>,
@@ -289,6 +317,8 @@ impl UrdfModel {
             parent_joint,
             child_joints,
             visuals: Vec::new(),
+            collisions: Vec::new(),
+            inertials: Vec::new(),
             visual_notes: Vec::new(),
             reading_notes: Vec::new(),
         };
@@ -314,6 +344,27 @@ impl UrdfModel {
         self.visuals = visuals;
         self.visual_notes = notes;
         self
+    }
+
+    /// The model with its links' `<collision>` geometry and `<inertial>`s.
+    pub fn with_bodies(
+        mut self,
+        collisions: Vec<UrdfVisual>,
+        inertials: Vec<UrdfInertial>,
+    ) -> Self {
+        self.collisions = collisions;
+        self.inertials = inertials;
+        self
+    }
+
+    /// Every `<collision>`, in file order (the geometry types are a visual's).
+    pub fn collisions(&self) -> &[UrdfVisual] {
+        &self.collisions
+    }
+
+    /// Every readable `<inertial>`, in file order, at most one a link.
+    pub fn inertials(&self) -> &[UrdfInertial] {
+        &self.inertials
     }
 
     /// The model with what reading it took (a namespace declared, limits ignored).

@@ -54,6 +54,23 @@ pub enum UrdfNote {
         /// The element and its fault.
         why: String,
     },
+    /// An `<inertial>` that could not be read: the outputs carry no dynamics.
+    InertialUnreadable {
+        /// The link.
+        link: String,
+        /// The line of the element at fault.
+        line: usize,
+        /// The element and its fault.
+        why: String,
+    },
+    /// An inertia tensor no rigid body can have (a principal moment negative, or larger than
+    /// the other two together): carried as written, but a simulator may refuse it.
+    InertiaNotPhysical {
+        /// The link.
+        link: String,
+        /// The `<inertial>`'s line.
+        line: usize,
+    },
     /// An attribute the format does not have (a typo: MuJoCo refuses it), not read.
     UnknownAttribute {
         /// The file it is in.
@@ -121,6 +138,14 @@ impl fmt::Display for UrdfNote {
             UrdfNote::VisualUnreadable { link, line, why } => {
                 write!(f, "line {line}: link {link:?}: a visual left out: {why}")
             }
+            UrdfNote::InertialUnreadable { link, line, why } => write!(
+                f,
+                "line {line}: link {link:?}: its inertial cannot be read ({why}): the outputs carry no masses or inertias"
+            ),
+            UrdfNote::InertiaNotPhysical { link, line } => write!(
+                f,
+                "line {line}: link {link:?}: its inertia tensor is not one a rigid body can have (a principal moment is negative or exceeds the other two together); carried as written"
+            ),
             UrdfNote::MeshSkipped {
                 link,
                 filename,

@@ -5,11 +5,14 @@
 //! Why not urdf-rs's reader: it goes through serde-xml-rs and an element tree of its own
 //! (half the time of a batch of URDFs), knows no line numbers, and refuses a whole robot for
 //! a colour of five numbers or a `<texture/>` without a file, which cost a cascade of
-//! retries. Materials, collisions, inertials, transmissions and vendor extensions are not
-//! read here, so nothing in them can refuse a robot.
+//! retries. Materials, transmissions and vendor extensions are not read here, and a collision
+//! or inertial that cannot be read is a note (it costs the outputs' geometry or dynamics),
+//! so nothing in them can refuse a robot.
 
 use crate::UrdfError;
-use crate::model::{Mimic, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry};
+use crate::model::{
+    Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry,
+};
 use crate::note::UrdfNote;
 use dhx_extract::Pose;
 use nalgebra::{Rotation3, Translation3};
@@ -229,18 +232,44 @@ fn read_document(
     let mut link_lines = HashMap::new();
     let mut visuals = Vec::new();
     let mut visual_notes = Vec::new();
+    let mut collisions = Vec::new();
+    let mut inertials = Vec::new();
     for link in r.children(root, "link") {
         let link_name = r.required(&link, "name", "")?;
         links.push(link_name.to_string());
         link_lines
             .entry(link_name.to_string())
             .or_insert(r.lines.of(&link));
-        for v in r.children(link, "visual") {
-            match read_visual(&r, v, link_name) {
-                Ok(Some(visual)) => visuals.push(visual),
-                Ok(None) => {}
+        for (role, into) in [("visual", &mut visuals), ("collision", &mut collisions)] {
+            for v in r.children(link, role) {
+                match read_visual(&r, v, link_name) {
+                    Ok(Some(visual)) => into.push(visual),
+                    Ok(None) => {}
+                    Err(UrdfError::Malformed { line, element, why }) => {
+                        visual_notes.push(UrdfNote::VisualUnreadable {
+                            link: link_name.to_string(),
+                            line,
+                            why: format!("{element} {why}"),
+                        });
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+        }
+        for (k, i) in r.children(link, "inertial").enumerate() {
+            let read = if k == 0 {
+                read_inertial(&r, i, link_name)
+            } else {
+                Err(r.malformed(
+                    &i,
+                    &format!("link {link_name:?}"),
+                    "is a second one: a URDF link has at most one".into(),
+                ))
+            };
+            match read {
+                Ok(inertial) => inertials.push(inertial),
                 Err(UrdfError::Malformed { line, element, why }) => {
-                    visual_notes.push(UrdfNote::VisualUnreadable {
+                    notes.push(UrdfNote::InertialUnreadable {
                         link: link_name.to_string(),
                         line,
                         why: format!("{element} {why}"),
@@ -256,6 +285,7 @@ fn read_document(
         .collect::<Result<Vec<_>, _>>()?;
     Ok(UrdfModel::new(name, links, joints, &link_lines)?
         .with_visuals(visuals, visual_notes)
+        .with_bodies(collisions, inertials)
         .with_notes(notes))
 }
 
@@ -296,7 +326,7 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
     let mut limits = None;
     let mut drive = None;
     if let Some(l) = r.child(j, "limit")
-        && matches!(kind, UrdfJointKind::Revolute | UrdfJointKind::Prismatic)
+        && kind.is_movable()
     {
         // URDF's defaults are 0 and 0: a joint that cannot move, which nobody means; a
         // missing range is no range, a range written but unusable is said
@@ -306,8 +336,8 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
                 Some(v) => Ok(Some(v.trim().parse::<f64>().unwrap_or(f64::NAN))),
             }
         };
-        // effort and velocity, which URDF requires of these joints: carried when both are
-        // numbers a controller can use
+        // effort and velocity, which URDF requires of revolute and prismatic joints (and a
+        // continuous one may give): carried when both are numbers a controller can use
         if let (Some(effort), Some(velocity)) = (bound("effort")?, bound("velocity")?)
             && effort.is_finite()
             && velocity.is_finite()
@@ -316,7 +346,13 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         {
             drive = Some(crate::model::Drive { effort, velocity });
         }
-        match (bound("lower")?, bound("upper")?) {
+        // a continuous joint has no range (urdfdom ignores one written)
+        let range = if kind == UrdfJointKind::Continuous {
+            (None, None)
+        } else {
+            (bound("lower")?, bound("upper")?)
+        };
+        match range {
             (None, None) => {}
             (lo, hi) => {
                 let (lo, hi) = (lo.unwrap_or(0.0), hi.unwrap_or(0.0));
@@ -357,9 +393,53 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
     })
 }
 
-/// One `<visual>`; `None` for one without geometry (URDF requires it, nothing is lost).
+/// A link's `<inertial>`: `<mass value>` and all six `<inertia>` numbers are required (as
+/// urdfdom requires them), the mass must not be negative.
+fn read_inertial(r: &Reader, i: Node, link: &str) -> Result<UrdfInertial, UrdfError> {
+    let owner = format!("link {link:?}");
+    let [xyz, rpy] = r.origin(i, &owner)?;
+    let mass_node = r
+        .child(i, "mass")
+        .ok_or_else(|| r.malformed(&i, &owner, "has no <mass>".into()))?;
+    let [mass] = r.numbers(&mass_node, "value", [f64::NAN], &owner)?;
+    if mass.is_nan() {
+        return Err(r.malformed(&mass_node, &owner, "has no `value`".into()));
+    }
+    if mass < 0.0 {
+        return Err(r.malformed(
+            &mass_node,
+            &owner,
+            format!("`value` is {mass}: a mass is not negative"),
+        ));
+    }
+    let tensor = r
+        .child(i, "inertia")
+        .ok_or_else(|| r.malformed(&i, &owner, "has no <inertia>".into()))?;
+    let mut inertia = [0.0; 6];
+    for (v, name) in inertia
+        .iter_mut()
+        .zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"])
+    {
+        [*v] = r.numbers(&tensor, name, [f64::NAN], &owner)?;
+        if v.is_nan() {
+            return Err(r.malformed(&tensor, &owner, format!("has no `{name}`")));
+        }
+    }
+    Ok(UrdfInertial {
+        link: link.to_string(),
+        origin: Pose::from_parts(
+            Translation3::from(nalgebra::Vector3::from(xyz)),
+            Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+        ),
+        mass,
+        inertia,
+        line: r.lines.of(&i),
+    })
+}
+
+/// One `<visual>` or `<collision>`; `None` for one without geometry (URDF requires it, nothing is lost).
 fn read_visual(r: &Reader, v: Node, link: &str) -> Result<Option<UrdfVisual>, UrdfError> {
-    let owner = format!("a visual of link {link:?}");
+    let owner = format!("a {} of link {link:?}", v.tag_name().name());
     let [xyz, rpy] = r.origin(v, &owner)?;
     let Some(g) = r.child(v, "geometry") else {
         return Ok(None);

@@ -2,7 +2,9 @@
 //! load the DH model and its kinematics equal the source's.
 
 use crate::Chain;
-use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
+use crate::dynamics::{chain_dynamics, held_body_of};
+use crate::model::{UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual};
+use crate::rpy::xyz_rpy;
 use crate::{UrdfError, write_urdf};
 use dhx_extract::{Convention, DhTable, JointKind, Pose};
 use std::collections::HashMap;
@@ -18,38 +20,23 @@ fn split(table: &DhTable, i: usize) -> (Pose, Pose) {
     }
 }
 
-/// URDF's fixed-axis roll, pitch, yaw of `m` (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
-///
-/// The pitch comes from `atan2(−r20, √(r00² + r10²))`, not `asin(−r20)`, which loses half
-/// the digits near ±90°; at ±90° exactly (gimbal lock) roll is 0 and yaw takes the rest.
-/// The recomposed rotation is exact to rounding everywhere.
-fn rpy(m: &nalgebra::Matrix3<f64>) -> [f64; 3] {
-    let c = m[(0, 0)].hypot(m[(1, 0)]);
-    let pitch = (-m[(2, 0)]).atan2(c);
-    if c > 1e-12 {
-        [
-            m[(2, 1)].atan2(m[(2, 2)]),
-            pitch,
-            m[(1, 0)].atan2(m[(0, 0)]),
-        ]
-    } else {
-        [0.0, pitch, (-m[(0, 1)]).atan2(m[(1, 1)])]
-    }
-}
-
-fn xyz_rpy(p: &Pose) -> ([f64; 3], [f64; 3]) {
-    let t = p.translation.vector;
-    let [r, pi, y] = rpy(p.rotation.matrix());
-    (
-        [t.x + 0.0, t.y + 0.0, t.z + 0.0],
-        [r + 0.0, pi + 0.0, y + 0.0],
-    )
+/// What of the source a written URDF carries over: its joints' effort and velocity limits,
+/// its links' inertials, visuals and collisions, re-expressed in the DH links that hold them.
+#[derive(Debug, Clone, Copy)]
+pub struct UrdfSource<'a> {
+    /// The source model.
+    pub model: &'a UrdfModel,
+    /// The chain the table came from.
+    pub chain: &'a Chain,
 }
 
 /// The URDF of `table`: links `base_link`, `<joint>_link` for each row, and `tip_link`;
 /// joint origins from the table, axes `0 0 1`, position limits carried, the tool as a fixed
-/// joint. `source`, the chain the table came from, gives each joint (by name) its effort
-/// and velocity limits; without one they are written as URDF's defaults, 0.
+/// joint. With a `source`, each joint (by name) gets its effort and velocity limits, and
+/// each DH link the mass properties (one `<inertial>` of the links welded into it, as
+/// [`chain_dynamics`] finds them) and the visuals and collisions of the source links it
+/// carries, placed where they were at the home pose (mesh file names as written). Without
+/// one, the limits are URDF's defaults, 0, and the links bare.
 ///
 /// # Errors
 /// [`UrdfError::Write`] if the writer fails.
@@ -58,15 +45,19 @@ pub fn dh_to_urdf(
     robot: &str,
     base_link: &str,
     tip_link: &str,
-    source: Option<&Chain>,
+    source: Option<UrdfSource>,
 ) -> Result<String, UrdfError> {
     let mut links = vec![base_link.to_string()];
     let mut joints = Vec::new();
     let mut carry = table.base;
     let mut parent = base_link.to_string();
+    // each written link's frame at the home pose, in the base link's frame
+    let mut frames = vec![Pose::identity()];
     for (i, row) in table.rows.iter().enumerate() {
         let (pre, post) = split(table, i);
-        let (xyz, rpy) = xyz_rpy(&(carry * pre));
+        let origin = carry * pre;
+        frames.push(frames[i] * origin);
+        let (xyz, rpy) = xyz_rpy(&origin);
         let child = format!("{}_link", row.name);
         links.push(child.clone());
         joints.push(UrdfJoint {
@@ -83,7 +74,7 @@ pub fn dh_to_urdf(
             axis: [0.0, 0.0, row.sign],
             limits: row.limits,
             drive: source
-                .and_then(|c| c.joints.iter().find(|j| j.name == row.name))
+                .and_then(|s| s.chain.joints.iter().find(|j| j.name == row.name))
                 .and_then(|j| j.drive),
             mimic: None,
             line: None,
@@ -108,26 +99,61 @@ pub fn dh_to_urdf(
         line: None,
         exact_origin: None,
     });
-    let model = UrdfModel::new(robot.to_string(), links, joints, &HashMap::new())?;
+    let mut model = UrdfModel::new(robot.to_string(), links, joints, &HashMap::new())?;
+    if let Some(source) = source {
+        model = carried_over(model, source, &frames);
+    }
     write_urdf(&model)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::Rotation3;
-    use proptest::prelude::*;
-
-    proptest! {
-        /// rpy → matrix → rpy → matrix is exact, near gimbal lock too.
-        #[test]
-        fn rpy_recomposes_exactly(r in -3.1..3.1f64, p in -1.0..1.0f64, y in -3.1..3.1f64, near in any::<bool>()) {
-            // half the cases within 1e-6 of pitch = ±90°
-            let p = if near { p.signum() * (std::f64::consts::FRAC_PI_2 - 1e-6 * p.abs()) } else { p * 1.5 };
-            let m = Rotation3::from_euler_angles(r, p, y);
-            let [a, b, c] = rpy(m.matrix());
-            let back = Rotation3::from_euler_angles(a, b, c);
-            prop_assert!((back.matrix() - m.matrix()).norm() < 1e-14);
-        }
-    }
+/// `model` (the DH robot, link k's home frame `frames[k]`) with the source's inertials,
+/// visuals and collisions moved into its links.
+fn carried_over(model: UrdfModel, source: UrdfSource, frames: &[Pose]) -> UrdfModel {
+    let written: Vec<String> = model.links().to_vec();
+    let inertials = chain_dynamics(source.model, source.chain, &frames[1..])
+        .map(|d| {
+            d.links
+                .iter()
+                .zip(&written[1..])
+                .map(|(body, link)| {
+                    let i = &body.inertia;
+                    UrdfInertial {
+                        link: link.clone(),
+                        origin: Pose::translation(body.com.x, body.com.y, body.com.z),
+                        mass: body.mass,
+                        inertia: [
+                            i[(0, 0)],
+                            i[(0, 1)],
+                            i[(0, 2)],
+                            i[(1, 1)],
+                            i[(1, 2)],
+                            i[(2, 2)],
+                        ],
+                        line: 0,
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let body_of = held_body_of(source.model, source.chain);
+    let home = source.model.home_poses(&source.chain.base);
+    let moved = |geometry: &[UrdfVisual]| -> Vec<UrdfVisual> {
+        geometry
+            .iter()
+            .filter_map(|v| {
+                let (&b, pose) = (body_of.get(&v.link)?, home.get(&v.link)?);
+                Some(UrdfVisual {
+                    link: written[b].clone(),
+                    name: v.name.clone(),
+                    origin: frames[b].inverse() * pose * v.origin,
+                    geometry: v.geometry.clone(),
+                })
+            })
+            .collect()
+    };
+    let visuals = moved(source.model.visuals());
+    let collisions = moved(source.model.collisions());
+    model
+        .with_visuals(visuals, Vec::new())
+        .with_bodies(collisions, inertials)
 }

@@ -2,21 +2,97 @@
 //! robotics crates share).
 
 use crate::UrdfError;
-use crate::model::{UrdfJointKind, UrdfModel};
+use crate::model::{UrdfInertial, UrdfJointKind, UrdfModel, VisualGeometry};
+use crate::rpy::xyz_rpy;
+use dhx_extract::Pose;
+use std::collections::HashMap;
 
-/// Writes a model as URDF text (links carry no geometry or inertia).
+fn pose(p: &Pose) -> urdf_rs::Pose {
+    let (xyz, rpy) = xyz_rpy(p);
+    urdf_rs::Pose {
+        xyz: urdf_rs::Vec3(xyz),
+        rpy: urdf_rs::Vec3(rpy),
+    }
+}
+
+fn geometry(g: &VisualGeometry) -> urdf_rs::Geometry {
+    match g {
+        VisualGeometry::Box { size } => urdf_rs::Geometry::Box {
+            size: urdf_rs::Vec3(*size),
+        },
+        VisualGeometry::Cylinder { radius, length } => urdf_rs::Geometry::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        VisualGeometry::Capsule { radius, length } => urdf_rs::Geometry::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        VisualGeometry::Sphere { radius } => urdf_rs::Geometry::Sphere { radius: *radius },
+        VisualGeometry::Mesh { filename, scale } => urdf_rs::Geometry::Mesh {
+            filename: filename.clone(),
+            scale: (*scale != [1.0; 3]).then_some(urdf_rs::Vec3(*scale)),
+        },
+    }
+}
+
+/// Writes a model as URDF text: links with their inertial, visuals and collisions, joints
+/// with their limits.
 ///
 /// # Errors
 /// [`UrdfError::Write`] if the XML writer fails.
 pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
+    let mut inertials: HashMap<&str, &UrdfInertial> = HashMap::new();
+    for i in model.inertials() {
+        inertials.entry(i.link.as_str()).or_insert(i);
+    }
+    let mut visuals: HashMap<&str, Vec<urdf_rs::Visual>> = HashMap::new();
+    for v in model.visuals() {
+        visuals
+            .entry(v.link.as_str())
+            .or_default()
+            .push(urdf_rs::Visual {
+                name: v.name.clone(),
+                origin: pose(&v.origin),
+                geometry: geometry(&v.geometry),
+                material: None,
+            });
+    }
+    let mut collisions: HashMap<&str, Vec<urdf_rs::Collision>> = HashMap::new();
+    for c in model.collisions() {
+        collisions
+            .entry(c.link.as_str())
+            .or_default()
+            .push(urdf_rs::Collision {
+                name: c.name.clone(),
+                origin: pose(&c.origin),
+                geometry: geometry(&c.geometry),
+            });
+    }
     let links = model
         .links()
         .iter()
         .map(|name| urdf_rs::Link {
             name: name.clone(),
-            inertial: urdf_rs::Inertial::default(),
-            visual: Vec::new(),
-            collision: Vec::new(),
+            inertial: inertials
+                .get(name.as_str())
+                .map_or_else(urdf_rs::Inertial::default, |i| {
+                    let [ixx, ixy, ixz, iyy, iyz, izz] = i.inertia;
+                    urdf_rs::Inertial {
+                        origin: pose(&i.origin),
+                        mass: urdf_rs::Mass { value: i.mass },
+                        inertia: urdf_rs::Inertia {
+                            ixx,
+                            ixy,
+                            ixz,
+                            iyy,
+                            iyz,
+                            izz,
+                        },
+                    }
+                }),
+            visual: visuals.remove(name.as_str()).unwrap_or_default(),
+            collision: collisions.remove(name.as_str()).unwrap_or_default(),
         })
         .collect();
     let joints = model

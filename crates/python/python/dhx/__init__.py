@@ -187,7 +187,9 @@ class Extraction:
 
     def to_rtb(self) -> Any:
         """The table as a Robotics Toolbox for Python ``DHRobot`` (needs
-        ``roboticstoolbox-python``): the same links as ``dhx extract --format python``."""
+        ``roboticstoolbox-python``): the same links as ``dhx extract --format python``,
+        with the source's speed and torque limits and link masses where it has them, so
+        ``rne`` and ``inertia`` work."""
         try:
             import numpy as np
             from roboticstoolbox import DHRobot, PrismaticDH, PrismaticMDH, RevoluteDH, RevoluteMDH
@@ -198,7 +200,8 @@ class Extraction:
             ) from e
         modified = self._convention == "modified"
         links = []
-        for j in self._rows:
+        massive_prismatic = False
+        for j, entry in zip(self._rows, self._doc["joints"]):
             if j.beta is not None:
                 raise DhxError(
                     f"joint {j.name!r} is a Hayati row (beta): the toolbox's DH links cannot "
@@ -209,18 +212,40 @@ class Extraction:
                 extra["qlim"] = list(j.limits)
             if j.sign < 0:
                 extra["flip"] = True
+            if "velocity" in entry:
+                extra["qdlim"] = entry["velocity"]
+            if "effort" in entry:
+                extra["tlim"] = entry["effort"]
+            inertial = entry.get("inertial")
+            if inertial is not None:
+                # the link's mass properties in its own frame; a URDF has no motor model
+                extra.update(
+                    m=inertial["mass"],
+                    r=list(inertial["com"]),
+                    I=np.array(inertial["inertia"], dtype=float),
+                    Jm=0.0,
+                    G=1.0,
+                    B=0.0,
+                    Tc=[0.0, 0.0],
+                )
+                massive_prismatic |= j.type == "prismatic"
             if j.type == "prismatic":
                 cls = PrismaticMDH if modified else PrismaticDH
                 links.append(cls(theta=j.theta, a=j.a, alpha=j.alpha, offset=j.d, **extra))
             else:
                 cls = RevoluteMDH if modified else RevoluteDH
                 links.append(cls(d=j.d, a=j.a, alpha=j.alpha, offset=j.theta, **extra))
-        return DHRobot(
+        robot = DHRobot(
             links,
             name=self._robot,
             base=SE3(np.array(self._base, dtype=float), check=False),
             tool=SE3(np.array(self._tool, dtype=float), check=False),
         )
+        if modified and massive_prismatic:
+            # the toolbox's compiled rne is wrong for a modified-DH prismatic link with
+            # mass (roboticstoolbox-python 1.5.0); its Python Newton-Euler is right
+            robot.rne = robot.rne_python
+        return robot
 
     def __repr__(self) -> str:
         state = "passed" if self.passed else "FAILED"
