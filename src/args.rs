@@ -336,6 +336,10 @@ pub struct ExtractArgs {
     /// Also write the model with its DH frames inserted, as glTF (.glb binary or .gltf text)
     #[arg(long, value_name = "FILE.glb", value_parser = gltf_file)]
     pub gltf_out: Option<PathBuf>,
+    /// Opacity of the model in the --gltf-out file, in (0, 1]: 0.3 shows the frames inside
+    /// the links (the frame markers stay opaque)
+    #[arg(long, value_name = "OPACITY", default_value = "1", value_parser = opacity, requires = "gltf_out")]
+    pub gltf_opacity: f32,
     /// Folders searched for URDF `package://` meshes (besides ROS_PACKAGE_PATH and the
     /// folders above the URDF)
     #[arg(long, value_name = "DIR")]
@@ -420,6 +424,16 @@ pub struct BatchArgs {
     pub package_path: Vec<PathBuf>,
     #[command(flatten)]
     pub engine: EngineArgs,
+}
+
+/// An opacity: a number above 0 and at most 1.
+fn opacity(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v > 0.0 && v <= 1.0 => Ok(v),
+        _ => Err(format!(
+            "{s} is no opacity: give a number above 0 and at most 1"
+        )),
+    }
 }
 
 /// A glTF output name: `.glb` or `.gltf` says which of the two to write.

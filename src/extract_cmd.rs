@@ -145,6 +145,7 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
             &outcome,
             glb,
             &search,
+            a.gltf_opacity,
         )
         .map_err(input_failure)?;
         for n in &annotated.notes {

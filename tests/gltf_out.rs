@@ -548,3 +548,44 @@ fn bad_and_mirrored_visuals() {
     );
     assert!(pos.iter().all(|p| p.y < 0.0), "mirrored into -y");
 }
+
+/// `--gltf-opacity`: every material of the model blended at that opacity (a glTF input's
+/// own alpha multiplied, primitives without one given a grey translucent one), the markers'
+/// unlit materials opaque; an opacity outside (0, 1] is a bad argument.
+#[test]
+fn translucent_models_keep_opaque_markers() {
+    for (input, name) in [
+        ("assets/assemblies/puma560.glb", "puma560-translucent.glb"),
+        ("assets/assemblies/puma560", "puma560-parts-translucent.glb"),
+    ] {
+        let out = out_dir().join(name);
+        let (doc, _) = check_frames(input, &["--gltf-opacity", "0.3"], &out);
+        let mut model_prims = 0;
+        for mesh in doc.meshes() {
+            let marker = mesh.name().is_some_and(|n| n.starts_with("DH "));
+            for p in mesh.primitives() {
+                let m = p.material();
+                let alpha = m.pbr_metallic_roughness().base_color_factor()[3];
+                if marker {
+                    assert_eq!(m.alpha_mode(), gltf::material::AlphaMode::Opaque);
+                    assert_eq!(alpha, 1.0);
+                } else {
+                    model_prims += 1;
+                    assert_eq!(m.alpha_mode(), gltf::material::AlphaMode::Blend, "{name}");
+                    assert!((alpha - 0.3).abs() < 1e-6, "{name}: alpha {alpha}");
+                }
+            }
+        }
+        assert!(model_prims > 0, "{name}: no model primitives");
+    }
+    for bad in ["0", "-1", "1.5", "NaN", "x"] {
+        let out = out_dir().join("never.glb");
+        let r = gltf_out(
+            "assets/assemblies/puma560",
+            out.to_str().unwrap(),
+            &["--gltf-opacity", bad],
+        );
+        assert_eq!(r.code, 2, "--gltf-opacity {bad}: {}", r.stderr);
+        assert!(!out.exists());
+    }
+}

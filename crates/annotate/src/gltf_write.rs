@@ -45,6 +45,10 @@ pub struct Annotation {
     pub scene_unit: f64,
     /// The `extras` of the `DH frames` node.
     pub extras: Value,
+    /// The model's opacity, in (0, 1]: below 1 every material of the model (the input's own,
+    /// or the grey one given to parts) is blended at that opacity, so the frames inside the
+    /// links show through; the markers stay opaque. 1 leaves the model as it is.
+    pub opacity: f32,
 }
 
 /// Where the scene's own geometry comes from.
@@ -66,7 +70,9 @@ pub const Z_UP_NODE: &str = "dhx: the source's Z-up frame, turned to glTF's Y-up
 /// Triad arrow length and axis length and thickness, as fractions of the model size.
 const TRIAD: f64 = 0.12;
 const AXIS_LENGTH: f64 = 0.45;
-const AXIS_RADIUS: f64 = 0.003;
+/// Half the triad shafts' radius (0.025 × TRIAD): the blue Z arrow stays in sight where it
+/// runs along the joint axis.
+const AXIS_RADIUS: f64 = 0.0015;
 
 /// A rotation of marker geometry, as a map of points.
 type Turn = fn(&Point3<f64>) -> Point3<f64>;
@@ -145,6 +151,37 @@ pub fn annotated_gltf(
         bin: &mut bin,
         buffer: json::Index::new(buffer as u32),
     };
+    // the model's materials first, so that the markers' own stay as they are
+    let opacity = annotation.opacity;
+    let model_material = if opacity < 1.0 {
+        if matches!(source, SceneSource::Gltf(_)) {
+            fade(w.root, opacity);
+        }
+        Some(w.root.push(json::Material {
+            name: Some("dhx: the model, translucent".into()),
+            alpha_mode: json::validation::Checked::Valid(json::material::AlphaMode::Blend),
+            double_sided: true,
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor([0.8, 0.8, 0.8, opacity]),
+                metallic_factor: json::material::StrengthFactor(0.0),
+                roughness_factor: json::material::StrengthFactor(0.8),
+                ..Default::default()
+            },
+            ..Default::default()
+        }))
+    } else {
+        None
+    };
+    if let (Some(m), SceneSource::Gltf(_)) = (model_material, source) {
+        for p in w
+            .root
+            .meshes
+            .iter_mut()
+            .flat_map(|m| m.primitives.iter_mut())
+        {
+            p.material.get_or_insert(m);
+        }
+    }
     let frames = w.frames(annotation);
     let scene = w.scene();
     if !matches!(source, SceneSource::Gltf(_)) {
@@ -152,7 +189,7 @@ pub fn annotated_gltf(
         // whole model (parts and frames, in the source's own frame below it) upright in any
         // viewer; a glTF input keeps its own frame
         let mut nodes: Vec<_> = match source {
-            SceneSource::Parts(parts) => parts.iter().map(|p| w.part(p)).collect(),
+            SceneSource::Parts(parts) => parts.iter().map(|p| w.part(p, model_material)).collect(),
             _ => Vec::new(),
         };
         nodes.push(frames);
@@ -246,7 +283,7 @@ pub fn assembly_glb(
     let nodes: Vec<_> = parts
         .iter()
         .map(|p| {
-            let node = w.part(&p.part);
+            let node = w.part(&p.part, None);
             set_pose(&mut w.root.nodes[node.value()], &p.pose);
             node
         })
@@ -267,6 +304,14 @@ pub fn assembly_glb(
     };
     let json = serde_json::to_vec(&root).map_err(|e| fail(e.to_string()))?;
     glb(json, Some(bin)).map_err(fail)
+}
+
+/// Every material of a carried-through file blended at `opacity` (its own alpha times it).
+fn fade(root: &mut json::Root, opacity: f32) {
+    for m in &mut root.materials {
+        m.alpha_mode = json::validation::Checked::Valid(json::material::AlphaMode::Blend);
+        m.pbr_metallic_roughness.base_color_factor.0[3] *= opacity;
+    }
 }
 
 /// The buffer that is a GLB's binary chunk (no URI; its length is set when written).
@@ -784,13 +829,18 @@ impl Writer<'_> {
         })
     }
 
-    /// A part as a node of its own, its meshes (already in world coordinates) untransformed.
-    fn part(&mut self, part: &Part) -> json::Index<json::Node> {
+    /// A part as a node of its own, its meshes (already in world coordinates) untransformed,
+    /// drawn in `material` (or the viewer's default).
+    fn part(
+        &mut self,
+        part: &Part,
+        material: Option<json::Index<json::Material>>,
+    ) -> json::Index<json::Node> {
         let prims: Vec<_> = part
             .meshes
             .iter()
             .filter(|m| !m.triangles.is_empty())
-            .map(|m| self.primitive(m, None))
+            .map(|m| self.primitive(m, material))
             .collect();
         let mesh = (!prims.is_empty()).then(|| self.mesh(&part.name, prims));
         self.root.push(json::Node {

@@ -47,6 +47,13 @@ fn write(truth: &DhTable, spec: &FixtureSpec, scale: f64) -> tempfile::TempDir {
     dir
 }
 
+/// `truth` as a Y-up glTF file holds it: turned −90° about X.
+fn y_up(truth: &DhTable) -> DhTable {
+    let mut t = truth.clone();
+    t.base = Pose::rotation(Vector3::x() * -FRAC_PI_2) * t.base;
+    t
+}
+
 fn check(truth: &DhTable, spec: &FixtureSpec, scale: f64) {
     let dir = write(truth, spec, scale);
     let asm = load_folder(dir.path(), Some(1.0 / scale)).unwrap();
@@ -175,7 +182,12 @@ fn single_file_glb_assemblies_with_nested_transforms() {
             let asm = load_gltf_assembly(&path, None).unwrap();
             assert_eq!(asm.parts.len(), 7);
             assert_eq!(asm.parts[0].name, "00_base");
-            check_assembly(&truth, &spec, &asm);
+            // a nested file is Y-up, as glTF is: the robot stands along the file's +Y
+            check_assembly(
+                &if nested { y_up(&truth) } else { truth.clone() },
+                &spec,
+                &asm,
+            );
         }
     }
     // a GLB per part in a folder works too
@@ -189,7 +201,11 @@ fn single_file_glb_assemblies_with_nested_transforms() {
         )
         .unwrap();
     }
-    check_assembly(&truth, &spec, &load_folder(dir.path(), None).unwrap());
+    check_assembly(
+        &y_up(&truth),
+        &spec,
+        &load_folder(dir.path(), None).unwrap(),
+    );
     // a .gltf whose buffer file is missing is a named error
     let lonely = dir.path().join("lonely.gltf");
     std::fs::write(

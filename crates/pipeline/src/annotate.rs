@@ -104,6 +104,7 @@ pub fn annotated_gltf(
     outcome: &Outcome,
     out: &Path,
     package_path: &[PathBuf],
+    opacity: f32,
 ) -> Result<Annotated, PipelineError> {
     let file = input.display().to_string();
     let x = &outcome.extraction;
@@ -136,6 +137,7 @@ pub fn annotated_gltf(
             "joints": x.table.rows.len(),
             "units": { "length": "m", "angle": "rad" },
         }),
+        opacity,
     };
     let bytes = dhx_annotate::annotated_gltf(source, &annotation, out)
         .map_err(|source| PipelineError::Annotate { file, source })?;

@@ -436,7 +436,9 @@ pub fn to_stl(part: &Part, scale: f64) -> Vec<u8> {
 /// The parts as one GLB assembly, written by `dhx-annotate`'s glTF writer: a node per part
 /// (named after it) under a grouping root, each part's shells as separate primitives, f32
 /// positions. With `nested`, the root and every part node carry a rigid transform (the
-/// vertices are stored in the node's own frame), as real exporters nest them.
+/// vertices are stored in the node's own frame), as real exporters nest them, and the
+/// root also turns the parts' Z-up frame to glTF's +Y up (−90° about X), as exporters from
+/// Z-up CAD do: the file stands upright in any viewer.
 pub fn to_glb(parts: &[Part], nested: bool) -> Vec<u8> {
     use nalgebra::{Translation3, UnitQuaternion};
     let pose = |k: usize| {
@@ -476,5 +478,10 @@ pub fn to_glb(parts: &[Part], nested: bool) -> Vec<u8> {
             }
         })
         .collect();
-    dhx_annotate::assembly_glb(&placed, "robot", &root).expect("plain parts serialise")
+    let y_up = if nested {
+        dhx_extract::Pose::rotation(Vector3::x() * -std::f64::consts::FRAC_PI_2)
+    } else {
+        dhx_extract::Pose::identity()
+    };
+    dhx_annotate::assembly_glb(&placed, "robot", &(y_up * root)).expect("plain parts serialise")
 }
