@@ -111,8 +111,26 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         FormatArg::Csv => dhx_formats::render(dh, OutputFormat::Csv, unit),
         FormatArg::Markdown => dhx_formats::render(dh, OutputFormat::Markdown, unit),
         FormatArg::Yaml => dhx_formats::render(dh, OutputFormat::Yaml, unit),
-        FormatArg::Python => dhx_formats::render_python(dh),
+        FormatArg::Python => {
+            if !dh.joints.iter().any(|j| j.inertial.is_some()) {
+                crate::warn!(
+                    "no masses in the source (or none read): the toolbox model written has no dynamics (robot.rne needs them)"
+                );
+            }
+            dhx_formats::render_python(dh)
+        }
         FormatArg::Urdf => {
+            if let Some(source) = outcome.loaded.urdf_source() {
+                // what the written URDF cannot carry over, said
+                for n in source.model.visual_notes() {
+                    crate::warn!("{n}");
+                }
+            }
+            if !dh.joints.iter().any(|j| j.inertial.is_some()) {
+                crate::warn!(
+                    "no masses in the source (or none read): the URDF written has no dynamics (its links no <inertial>)"
+                );
+            }
             let (base, tip) = match outcome.loaded.chain() {
                 Some(c) => (c.base.clone(), c.tip.clone()),
                 None => ("base_link".to_string(), "tool".to_string()),

@@ -15,6 +15,7 @@ const ROBOTS: &[(&str, Option<&str>)] = &[
     ("tilted", None),
     ("rounded", None),
     ("iiwa14", None),
+    ("tilted_masses", Some("tool")),
 ];
 
 fn extract_json(name: &str, tip: Option<&str>, extra: &[&str]) -> dhx_formats::DhDocument {
@@ -450,7 +451,7 @@ fn real_world_urdf_quirks_are_read_or_refused_by_name() {
     assert!(!r.stderr.contains("rgba"), "{}", r.stderr);
     assert!(
         r.stderr.contains(
-            "line 4: link \"l1\": a visual left out: <mesh> of a visual of link \"l1\" has no `filename` attribute"
+            "line 4: link \"l1\": geometry left out: <mesh> of a visual of link \"l1\" has no `filename` attribute"
         ),
         "{}",
         r.stderr
@@ -764,4 +765,87 @@ fn the_written_urdf_keeps_effort_and_velocity_limits() {
             assert_eq!(written.get(joint), Some(want), "{name}: joint {joint}");
         }
     }
+}
+
+/// `--format urdf` of a robot with masses whose base is turned against the root: the written
+/// URDF keeps the root above the base at the base's home pose (so gravity, the root's -Z,
+/// acts as in the source), its DH links hold every moved mass, and the JSON gives gravity in
+/// the base frame. Pinocchio checks the dynamics themselves (tests/conformance/dynamics_rt.py).
+#[test]
+fn written_urdf_keeps_the_root_and_the_masses() {
+    let r = run(&[
+        "extract",
+        "assets/robots/tilted_masses.urdf",
+        "--base",
+        "base",
+        "--tip",
+        "tool",
+        "-f",
+        "urdf",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let written = dhx_urdf::read_urdf(&r.stdout, "written.urdf").unwrap();
+    let source_text =
+        std::fs::read_to_string(root().join("assets/robots/tilted_masses.urdf")).unwrap();
+    let source = dhx_urdf::read_urdf(&source_text, "tilted_masses.urdf").unwrap();
+    assert_eq!(written.roots(), vec!["world"]);
+    let gap = written.pose_in_root("base").to_homogeneous()
+        - source.pose_in_root("base").to_homogeneous();
+    assert!(gap.abs().max() < 1e-15, "{gap}");
+    // every mass the chain moves (the finger's too, held), none of the base's
+    let mass: f64 = written.inertials().iter().map(|i| i.mass).sum();
+    assert!(
+        (mass - (2.0 + 0.3 + 1.5 + 0.8 + 0.5 + 0.1)).abs() < 1e-12,
+        "{mass}"
+    );
+    assert!(
+        written
+            .inertials()
+            .iter()
+            .all(|i| i.link.ends_with("_link"))
+    );
+    // gravity in the base frame: the root's -Z turned by the base's home pose
+    let doc = extract_json("tilted_masses", Some("tool"), &["--base", "base"]);
+    let g = nalgebra::Vector3::from(doc.chain.unwrap().gravity.unwrap());
+    let want =
+        source.pose_in_root("base").rotation.inverse() * nalgebra::Vector3::new(0.0, 0.0, -9.81);
+    assert!(
+        (g - want).norm() < 1e-14 && (g.norm() - 9.81).abs() < 1e-14,
+        "{g}"
+    );
+    assert!(
+        g.z > -9.5,
+        "the base is turned: gravity is not its -Z ({g})"
+    );
+}
+
+/// A massless URDF writes no `<inertial>` (not a mass of 0 spelt out), says so, and a
+/// written link whose name the source's tip has is renamed, not a duplicate.
+#[test]
+fn written_urdf_names_and_massless_links() {
+    let r = run(&["extract", "assets/robots/puma560.urdf", "-f", "urdf"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stdout.contains("<inertial"), "{}", r.stdout);
+    assert!(r.stderr.contains("no masses in the source"), "{}", r.stderr);
+    let (_dir, path) = temp_file(
+        "clash.urdf",
+        r#"<robot name="c"><link name="b"/><link name="j1_link"/>
+  <joint name="j1" type="continuous"><parent link="b"/><child link="j1_link"/><axis xyz="0 0 1"/>
+    <limit effort="3"/></joint></robot>"#,
+    );
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "urdf"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let written = dhx_urdf::read_urdf(&r.stdout, "written.urdf").unwrap();
+    assert!(
+        written.links().iter().any(|l| l == "j1_link_dh"),
+        "{:?}",
+        written.links()
+    );
+    // a <limit> of effort without velocity: neither carried, said with the line
+    assert!(
+        r.stderr
+            .contains("line 2: joint \"j1\": <limit effort=\"3\" velocity=\"(none)\">"),
+        "{}",
+        r.stderr
+    );
 }

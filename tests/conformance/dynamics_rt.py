@@ -6,15 +6,17 @@ in both conventions:
 - the source URDF in Pinocchio, every joint outside the chain held at zero, is the
   reference;
 - `dhx extract --format urdf` is loaded in Pinocchio: the tip's forward kinematics, the joint
-  limits (position, effort, velocity), RNEA torques and the CRBA mass matrix must equal the
-  reference's;
+  limits (position, effort, velocity), damping and friction, RNEA torques and the CRBA mass
+  matrix must equal the reference's;
 - `dhx extract --format python` is run as written: the Robotics Toolbox's `fkine`, `rne` and
-  `inertia` must equal the reference's.
+  `inertia` must equal the reference's (its `rne` with the joints' damping and Coulomb
+  friction, which Pinocchio's RNEA leaves out, added to Pinocchio's).
 
 Torques and inertias are compared relative to the largest magnitude of the reference over
 the samples (N m and kg m² have no scale of their own): within 1e-9. Positions within 1e-9 m
-per metre of reach, angles within 1e-9 rad. Gravity is the reference's (the source root's
--Z), expressed in the chain's base link, which is the frame both outputs start from.
+per metre of reach, angles within 1e-9 rad. Both outputs are taken as written: gravity is
+the source root's -Z, which the URDF keeps (the root stays above the base) and the Python
+model sets in the base link's frame.
 
     python tests/conformance/dynamics_rt.py path/to/dhx
 """
@@ -72,8 +74,14 @@ class Side:
             lo = hi = None
             if j.nq == 1:
                 lo, hi = self.model.lowerPositionLimit[j.idx_q], self.model.upperPositionLimit[j.idx_q]
-            out.append((lo, hi, self.model.effortLimit[j.idx_v], self.model.velocityLimit[j.idx_v]))
+            out.append((lo, hi, self.model.effortLimit[j.idx_v], self.model.velocityLimit[j.idx_v],
+                        self.model.damping[j.idx_v], self.model.friction[j.idx_v]))
         return out
+
+    def resistance(self, v):
+        """The joints' damping and Coulomb friction torques at speeds `v` (URDF `<dynamics>`,
+        which RNEA leaves out and the toolbox's rne adds)."""
+        return self.model.damping[self.iv] * v + self.model.friction[self.iv] * np.sign(v)
 
 
 def reference(path, names, base, tip):
@@ -131,11 +139,13 @@ def check(dhx, path, base, tip, convention):
         written = Side(pin.buildModelFromUrdf(f.name), names, base_link, tip_link)
     finally:
         os.unlink(f.name)
-    written.model.gravity.linear = gravity
     scope = {}
     exec(compile(run_dhx(dhx, path, base, tip, "python", ["--convention", convention]), "robot.py", "exec"), scope)
     robot = scope["robot"]
-    robot.gravity = gravity
+    # both outputs as written: the URDF keeps the source's root above the base, the Python
+    # model sets gravity in the base frame
+    if np.abs(np.asarray(robot.gravity) - gravity).max() > 1e-12:
+        return False, f"the toolbox model's gravity {robot.gravity} is not the source's {gravity}"
     reach = max(1.0, sum(abs(j["a"]) + abs(j["d"]) for j in doc["joints"]))
     fk = [0.0, 0.0]
     tau_u, tau_r, m_u, m_r = [], [], [], []
@@ -148,12 +158,12 @@ def check(dhx, path, base, tip, convention):
         tau, mass = ref.rnea(q, v, a), ref.crba(q)
         tau_u.append((tau, written.rnea(q, v, a)))
         m_u.append((mass, written.crba(q)))
-        tau_r.append((tau, np.asarray(robot.rne(q, v, a), dtype=float)))
+        tau_r.append((tau + ref.resistance(v), np.asarray(robot.rne(q, v, a), dtype=float)))
         m_r.append((mass, np.asarray(robot.inertia(q), dtype=float)))
     limits = 0.0
     ignored = 0
-    for (lo, hi, e, vel), (lo2, hi2, e2, vel2) in zip(ref.limits(), written.limits()):
-        pairs = [(e, e2), (vel, vel2)]
+    for (lo, hi, e, vel, b, c), (lo2, hi2, e2, vel2, b2, c2) in zip(ref.limits(), written.limits()):
+        pairs = [(e, e2), (vel, vel2), (b, b2), (c, c2)]
         if lo is not None and lo2 is None and not lo < hi:
             # a range that is none (lower = upper): dhx takes the joint as unlimited and says so
             ignored += 1

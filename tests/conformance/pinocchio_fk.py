@@ -73,6 +73,9 @@ CHAINS = [
     ("repo:assets/robots/tilted.urdf", None, None),
     ("repo:assets/robots/rounded.urdf", None, None),
     ("repo:assets/robots/iiwa14.urdf", None, None),
+    # masses, and a base turned against the root: gravity in the base frame is not -Z
+    ("repo:assets/robots/tilted_masses.urdf", "base", "tool"),
+    ("repo:assets/robots/tilted_masses.urdf", None, "tool"),
 ]
 
 # With no --base and no --tip, the chain dhx chooses for every arm (pinned: base, tip).

@@ -49,6 +49,13 @@ pub struct JointEntry {
     /// `<limit effort>`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub effort: Option<f64>,
+    /// Viscous damping (N m s/rad or N s/m), when the source gives one (URDF
+    /// `<dynamics damping>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Coulomb friction (N m or N), when the source gives one (URDF `<dynamics friction>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
     /// The link this joint moves, as one rigid body, when the source has masses (a URDF's
     /// `<inertial>`s); absent for kinematic-only sources.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -279,6 +286,11 @@ pub struct ChainEntry {
     pub base: String,
     /// The tip link (`tool` ends at it).
     pub tip: String,
+    /// Gravity in the base link's frame (m/s²): 9.81 along the source root's −Z (the value
+    /// Pinocchio and the Robotics Toolbox take), turned by the base's home pose in the root.
+    /// `[0, 0, -9.81]` unless the base is turned against the root.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 3]>,
 }
 
 impl DhDocument {
@@ -434,6 +446,8 @@ fn entry(r: &DhRow) -> JointEntry {
         limits: r.limits.map(|(lo, hi)| [lo, hi]),
         velocity: None,
         effort: None,
+        damping: None,
+        friction: None,
         inertial: None,
     }
 }

@@ -30,9 +30,10 @@ fn matrix(m: &[[f64; 4]; 4]) -> String {
 /// `RevoluteMDH`/`PrismaticMDH` links (modified), with the base, tool, joint names and limits.
 /// `theta` (revolute) or `d` (prismatic) at the home pose becomes the toolbox's `offset`, so
 /// the toolbox's q is the source's q. Where the document has them, each link carries the
-/// speed and torque limits (`qdlim`, `tlim`) and its mass properties (`m`, `r`, `I` in the
-/// link's frame; motor inertia, gearing and friction explicitly none, as a URDF has none),
-/// so `robot.rne` and `robot.inertia` work as written.
+/// speed and torque limits (`qdlim`, `tlim`), its mass properties (`m`, `r`, `I` in the
+/// link's frame) and the joint's damping and Coulomb friction (`B`, `Tc`; no motor inertia,
+/// gearing 1, as a URDF has no motor model), so `robot.rne` and `robot.inertia` work as
+/// written.
 ///
 /// # Errors
 /// [`FormatError::Unsupported`] for Hayati rows, which the toolbox's links cannot express.
@@ -76,12 +77,15 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
                 .collect();
             let _ = write!(
                 extra,
-                ",\n        m={}, r=[{}, {}, {}], I=np.array([{}]), Jm=0.0, G=1.0, B=0.0, Tc=[0.0, 0.0]",
+                ",\n        m={}, r=[{}, {}, {}], I=np.array([{}]), Jm=0.0, G=1.0, B={}, Tc=[{}, {}]",
                 num(m.mass),
                 num(x),
                 num(y),
                 num(z),
-                rows.join(", ")
+                rows.join(", "),
+                num(j.damping.unwrap_or(0.0)),
+                num(j.friction.unwrap_or(0.0)),
+                num(-j.friction.unwrap_or(0.0)),
             );
         }
         let qlim = format!("{qlim}{flip}{extra}");
@@ -108,9 +112,24 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
         let _ = writeln!(out, "    {link},");
     }
     out += "]\n";
+    // with masses, gravity as the source has it in the base frame
+    let gravity = doc
+        .chain
+        .as_ref()
+        .and_then(|c| c.gravity)
+        .filter(|_| doc.joints.iter().any(|j| j.inertial.is_some()))
+        .map(|[x, y, z]| {
+            format!(
+                "    # the source root's -Z, in the base link's frame\n    gravity=[{}, {}, {}],\n",
+                num(x),
+                num(y),
+                num(z)
+            )
+        })
+        .unwrap_or_default();
     let _ = writeln!(
         out,
-        "robot = DHRobot(\n    links,\n    name={:?},\n    base=SE3({}, check=False),\n    tool=SE3({}, check=False),\n)\n\nif __name__ == \"__main__\":\n    print(robot)",
+        "robot = DHRobot(\n    links,\n    name={:?},\n    base=SE3({}, check=False),\n    tool=SE3({}, check=False),\n{gravity})\n\nif __name__ == \"__main__\":\n    print(robot)",
         doc.robot,
         matrix(&doc.base),
         matrix(&doc.tool)

@@ -115,6 +115,7 @@ fn urdf_joint(
         mimic: None,
         line: None,
         exact_origin: Some(*origin),
+        friction: None,
     }
 }
 

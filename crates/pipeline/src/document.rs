@@ -69,6 +69,9 @@ pub fn compare_nominal(path: &Path, x: &Extraction) -> Result<NominalEntry, Pipe
     })
 }
 
+/// Gravity's magnitude (m/s²) as Pinocchio and the Robotics Toolbox take it by default.
+const STANDARD_GRAVITY: f64 = 9.81;
+
 /// Extracts the DH table of loaded axes, verifies it (against the URDF chain too), and builds
 /// its document.
 ///
@@ -111,28 +114,39 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         Source::Urdf { model, chain, snap } => {
             let table = &extraction.table;
             let frames = table.link_frames(&vec![0.0; table.rows.len()]);
-            if let Some(dynamics) = dhx_urdf::chain_dynamics(model, chain, &frames) {
-                let pairs = dynamics.links.iter().zip(dynamics.sources);
-                for (j, (body, links)) in document.joints.iter_mut().zip(pairs) {
-                    j.inertial = Some(InertialEntry::new(body, links));
+            match dhx_urdf::chain_dynamics(model, chain, &frames) {
+                Ok(Some(dynamics)) => {
+                    let pairs = dynamics.links.iter().zip(dynamics.sources);
+                    for (j, (body, links)) in document.joints.iter_mut().zip(pairs) {
+                        j.inertial = Some(InertialEntry::new(body, links));
+                    }
+                    document
+                        .warnings
+                        .extend(dynamics.notes.iter().map(ToString::to_string));
                 }
-                document
-                    .warnings
-                    .extend(dynamics.notes.iter().map(ToString::to_string));
+                Ok(None) => {}
+                Err(note) => document.warnings.push(note.to_string()),
             }
             for (j, source) in document.joints.iter_mut().zip(chain.movable()) {
                 if let Some(drive) = source.drive {
                     j.velocity = Some(drive.velocity);
                     j.effort = Some(drive.effort);
                 }
+                if let Some(f) = source.friction {
+                    j.damping = Some(f.damping);
+                    j.friction = Some(f.friction);
+                }
             }
             if let Some(rule) = &chain.tip_rule {
                 document.choices.push(rule.describe(&chain.tip));
             }
             document.snap.clone_from(snap);
+            let turn = model.pose_in_root(&chain.base).rotation;
+            let g = turn.inverse() * nalgebra::Vector3::new(0.0, 0.0, -STANDARD_GRAVITY);
             document.chain = Some(ChainEntry {
                 base: chain.base.clone(),
                 tip: chain.tip.clone(),
+                gravity: Some([g.x + 0.0, g.y + 0.0, g.z + 0.0]),
             });
         }
         Source::Traces { fits } => document.measurement = Some(measurement(fits)),

@@ -90,10 +90,10 @@ def test_toolbox_dynamics_equal_pinocchio(rel, base, tip, convention):
         assert sum(ref.model.inertias[i].mass for i in moved) == 0.0, "masses not carried"
         pytest.skip("no masses in the chain")
     robot = r.to_rtb()
-    robot.gravity = gravity
+    assert np.abs(np.asarray(robot.gravity) - gravity).max() <= 1e-12
     taus, masses = [], []
     for q, v, a in dynamics_rt.states(doc, np.random.default_rng(7)):
-        taus.append((ref.rnea(q, v, a), np.asarray(robot.rne(q, v, a), dtype=float)))
+        taus.append((ref.rnea(q, v, a) + ref.resistance(v), np.asarray(robot.rne(q, v, a), dtype=float)))
         masses.append((ref.crba(q), np.asarray(robot.inertia(q), dtype=float)))
     assert dynamics_rt.worst_relative(taus) <= TOL
     assert dynamics_rt.worst_relative(masses) <= TOL

@@ -646,6 +646,7 @@ mod tests {
                     mimic: None,
                     line: None,
                     exact_origin: None,
+                    friction: None,
                 })
                 .collect(),
         };
@@ -692,7 +693,7 @@ mod tests {
             let joint = |name: String, kind, xyz, rpy, axis: [f64; 3]| UrdfJoint {
                 name, kind, parent: "p".into(), child: "c".into(), xyz, rpy,
                 axis: if axis.iter().all(|a| a.abs() < 0.1) { [0.0, 0.0, 1.0] } else { axis },
-                limits: None, drive: None, mimic: None, line: None, exact_origin: None,
+                limits: None, drive: None, mimic: None, line: None, exact_origin: None, friction: None,
             };
             let kinds_of = [
                 crate::UrdfJointKind::Revolute,

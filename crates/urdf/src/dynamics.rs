@@ -65,6 +65,42 @@ pub(crate) fn held_body_of(model: &UrdfModel, chain: &Chain) -> HashMap<String, 
     body_of
 }
 
+/// Every link's pose at the home position in the chain base's frame, the chain's links where
+/// the chain puts them (after `--snap`, its rounded joints) and every other link rigid to the
+/// nearest chain link above it, as the model has it there: a body stays rigid to its link.
+pub(crate) fn held_home_poses(model: &UrdfModel, chain: &Chain) -> HashMap<String, Pose> {
+    let mut home = model.home_poses(&chain.base);
+    let mut on_chain: HashMap<String, Pose> = HashMap::new();
+    let mut t = chain.base_pose().inverse();
+    on_chain.insert(chain.root().to_string(), t);
+    for j in &chain.joints {
+        t *= j.origin();
+        on_chain.insert(j.child.clone(), t);
+    }
+    let links: Vec<String> = home.keys().cloned().collect();
+    let mut moved = HashMap::new();
+    for link in links {
+        let mut at = link.as_str();
+        let anchor = loop {
+            if on_chain.contains_key(at) {
+                break Some(at);
+            }
+            match model.parent_of(at) {
+                Some(j) => at = &j.parent,
+                None => break None,
+            }
+        };
+        if let Some(a) = anchor
+            && let (Some(chain_pose), Some(model_pose), Some(pose)) =
+                (on_chain.get(a), home.get(a), home.get(&link))
+        {
+            moved.insert(link.clone(), chain_pose * model_pose.inverse() * pose);
+        }
+    }
+    home.extend(moved);
+    home
+}
+
 /// The chain's mass properties in DH links, given `frames`, the pose of each DH link's
 /// frame at the home position in the chain's base-link frame (`DhTable::link_frames` at
 /// q = 0, one per movable joint). `None` when no link moved by the chain has an
@@ -72,9 +108,16 @@ pub(crate) fn held_body_of(model: &UrdfModel, chain: &Chain) -> HashMap<String, 
 /// [`UrdfNote::InertialUnreadable`] is among the model's reading notes): dynamics missing a
 /// link's mass would be wrong, not approximate.
 ///
+/// # Errors
+/// [`UrdfNote::MassesNotFinite`] when the welded masses or inertias overflow f64.
+///
 /// # Panics
 /// If `frames` does not have one pose per movable joint of `chain`.
-pub fn chain_dynamics(model: &UrdfModel, chain: &Chain, frames: &[Pose]) -> Option<ChainDynamics> {
+pub fn chain_dynamics(
+    model: &UrdfModel,
+    chain: &Chain,
+    frames: &[Pose],
+) -> Result<Option<ChainDynamics>, UrdfNote> {
     let n = chain.movable().count();
     assert_eq!(frames.len(), n, "one DH link frame per movable joint");
     let body_of = held_body_of(model, chain);
@@ -84,9 +127,9 @@ pub fn chain_dynamics(model: &UrdfModel, chain: &Chain, frames: &[Pose]) -> Opti
         .iter()
         .any(|note| matches!(note, UrdfNote::InertialUnreadable { link, .. } if moved(link)));
     if unreadable || !model.inertials().iter().any(|i| moved(&i.link)) {
-        return None;
+        return Ok(None);
     }
-    let home = model.home_poses(&chain.base);
+    let home = held_home_poses(model, chain);
     let inverse: Vec<Pose> = frames.iter().map(Pose::inverse).collect();
     let mut links = vec![RigidInertia::zero(); n];
     let mut sources = vec![Vec::new(); n];
@@ -108,11 +151,21 @@ pub fn chain_dynamics(model: &UrdfModel, chain: &Chain, frames: &[Pose]) -> Opti
         links[b - 1] = links[b - 1] + body.transformed(&(inverse[b - 1] * pose));
         sources[b - 1].push(inertial.link.clone());
     }
-    Some(ChainDynamics {
+    let finite = |b: &RigidInertia| {
+        b.mass.is_finite()
+            && b.com.iter().all(|v| v.is_finite())
+            && b.inertia.iter().all(|v| v.is_finite())
+    };
+    if let Some(k) = links.iter().position(|b| !finite(b)) {
+        return Err(UrdfNote::MassesNotFinite {
+            links: sources[k].clone(),
+        });
+    }
+    Ok(Some(ChainDynamics {
         links,
         sources,
         notes,
-    })
+    }))
 }
 
 #[cfg(test)]
@@ -151,7 +204,7 @@ mod tests {
             nalgebra::Translation3::new(0.0, 0.0, 0.2),
             nalgebra::Rotation3::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2),
         );
-        let d = chain_dynamics(&model, &chain, &[frame]).unwrap();
+        let d = chain_dynamics(&model, &chain, &[frame]).unwrap().unwrap();
         assert_eq!(d.sources, vec![vec!["l1", "flange", "finger"]]);
         let body = d.links[0];
         // by hand, in l1's frame: masses at x = 0.1, 0.3, 0.35 (y = 0.02, 0, 0)
@@ -181,7 +234,11 @@ mod tests {
     fn an_unreadable_inertial_means_no_dynamics_and_says_so() {
         let model = read_urdf(&arm("-2"), "a.urdf").unwrap();
         let chain = select_chain(&model, Some("base"), Some("flange")).unwrap();
-        assert!(chain_dynamics(&model, &chain, &[Pose::identity()]).is_none());
+        assert!(
+            chain_dynamics(&model, &chain, &[Pose::identity()])
+                .unwrap()
+                .is_none()
+        );
         let note = model
             .reading_notes()
             .iter()
@@ -200,6 +257,10 @@ mod tests {
             .replace("</inertial>", "-->");
         let model = read_urdf(&text, "a.urdf").unwrap();
         let chain = select_chain(&model, Some("base"), Some("flange")).unwrap();
-        assert!(chain_dynamics(&model, &chain, &[Pose::identity()]).is_none());
+        assert!(
+            chain_dynamics(&model, &chain, &[Pose::identity()])
+                .unwrap()
+                .is_none()
+        );
     }
 }

@@ -39,7 +39,8 @@ pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
 pub use dynamics::{ChainDynamics, chain_dynamics};
 pub use error::UrdfError;
 pub use model::{
-    Drive, Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual, VisualGeometry,
+    Drive, JointFriction, Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual,
+    VisualGeometry,
 };
 pub use note::UrdfNote;
 pub use read::read_urdf;

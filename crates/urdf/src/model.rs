@@ -49,6 +49,15 @@ impl UrdfJointKind {
     }
 }
 
+/// A joint's `<dynamics>`: what resists its motion besides the links' inertia.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointFriction {
+    /// `damping` (default 0): torque (force) per unit speed.
+    pub damping: f64,
+    /// `friction` (default 0): Coulomb friction, against the direction of motion.
+    pub friction: f64,
+}
+
 /// A `<mimic>` element: `q = multiplier · q(joint) + offset`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mimic {
@@ -92,6 +101,9 @@ pub struct UrdfJoint {
     /// MJCF's quarter turns about Y are). `None` for a URDF joint, whose numbers are its
     /// origin.
     pub exact_origin: Option<Pose>,
+    /// `<dynamics damping friction>`: viscous damping (N m s/rad, N s/m) and Coulomb
+    /// friction (N m, N), when the joint has the element.
+    pub friction: Option<JointFriction>,
 }
 
 /// A joint's `<limit effort velocity>`.
@@ -395,14 +407,7 @@ impl UrdfModel {
     /// for the links of `base`'s tree.
     pub fn home_poses(&self, base: &str) -> HashMap<String, Pose> {
         // a link's pose in its tree's root frame, and that root
-        let up = |link: &str| {
-            let (mut pose, mut at) = (Pose::identity(), link);
-            while let Some(j) = self.parent_of(at) {
-                pose = j.origin() * pose;
-                at = &j.parent;
-            }
-            (pose, at.to_string())
-        };
+        let up = |link: &str| (self.pose_in_root(link), self.root_of(link).to_string());
         let (base_pose, base_root) = up(base);
         let inv = base_pose.inverse();
         self.links
@@ -412,6 +417,26 @@ impl UrdfModel {
                 (root == base_root).then(|| (l.clone(), inv * p))
             })
             .collect()
+    }
+
+    /// The root of `link`'s tree (the link itself if it has no parent).
+    pub fn root_of<'a>(&'a self, link: &'a str) -> &'a str {
+        let mut at = link;
+        while let Some(j) = self.parent_of(at) {
+            at = &j.parent;
+        }
+        at
+    }
+
+    /// `link`'s pose at the home position in its tree root's frame.
+    pub fn pose_in_root(&self, link: &str) -> Pose {
+        let mut pose = Pose::identity();
+        let mut at = link;
+        while let Some(j) = self.parent_of(at) {
+            pose = j.origin() * pose;
+            at = &j.parent;
+        }
+        pose
     }
 
     /// The robot's `name`.

@@ -20,6 +20,18 @@ pub enum UrdfNote {
         /// `upper` as written.
         upper: String,
     },
+    /// A `<limit>` whose `effort` and `velocity` are not both numbers at least 0 (URDF
+    /// requires both): neither is carried into the outputs.
+    DriveIgnored {
+        /// The joint.
+        joint: String,
+        /// The joint's line.
+        line: usize,
+        /// `effort` as written.
+        effort: String,
+        /// `velocity` as written.
+        velocity: String,
+    },
     /// A namespace prefix used without a declaration was declared to read the file.
     UndeclaredPrefix {
         /// The prefix.
@@ -45,7 +57,7 @@ pub enum UrdfNote {
         /// The note.
         note: Box<UrdfNote>,
     },
-    /// A `<visual>` that could not be read was left out.
+    /// A `<visual>` or `<collision>` that could not be read was left out.
     VisualUnreadable {
         /// The link.
         link: String,
@@ -70,6 +82,12 @@ pub enum UrdfNote {
         link: String,
         /// The `<inertial>`'s line.
         line: usize,
+    },
+    /// Masses or inertias whose sum overflows f64, welded into one DH link: no output
+    /// carries masses.
+    MassesNotFinite {
+        /// The links welded.
+        links: Vec<String>,
     },
     /// An attribute the format does not have (a typo: MuJoCo refuses it), not read.
     UnknownAttribute {
@@ -112,6 +130,15 @@ impl fmt::Display for UrdfNote {
                 f,
                 "line {line}: joint {joint:?}: <limit lower=\"{lower}\" upper=\"{upper}\"> is no range (lower must be below upper, both finite); the joint is taken as unlimited"
             ),
+            UrdfNote::DriveIgnored {
+                joint,
+                line,
+                effort,
+                velocity,
+            } => write!(
+                f,
+                "line {line}: joint {joint:?}: <limit effort=\"{effort}\" velocity=\"{velocity}\"> are not both numbers at least 0 (URDF requires both): neither is carried into the outputs"
+            ),
             UrdfNote::UndeclaredPrefix { prefix, line } => write!(
                 f,
                 "line {line}: the XML namespace prefix \"{prefix}:\" is used without being declared; it was declared to read the file (URDF gives it no meaning)"
@@ -136,15 +163,19 @@ impl fmt::Display for UrdfNote {
                 "{file}: line {line}: <{element}> has attribute `{attribute}`, which it does not have in MJCF: not read (a typo? MuJoCo refuses it)"
             ),
             UrdfNote::VisualUnreadable { link, line, why } => {
-                write!(f, "line {line}: link {link:?}: a visual left out: {why}")
+                write!(f, "line {line}: link {link:?}: geometry left out: {why}")
             }
             UrdfNote::InertialUnreadable { link, line, why } => write!(
                 f,
-                "line {line}: link {link:?}: its inertial cannot be read ({why}): the outputs carry no masses or inertias"
+                "line {line}: link {link:?}: its inertial cannot be read ({why}): an output whose chain moves this link carries no masses"
             ),
             UrdfNote::InertiaNotPhysical { link, line } => write!(
                 f,
                 "line {line}: link {link:?}: its inertia tensor is not one a rigid body can have (a principal moment is negative or exceeds the other two together); carried as written"
+            ),
+            UrdfNote::MassesNotFinite { links } => write!(
+                f,
+                "the masses or inertias of links {links:?}, welded into one DH link, overflow (their sum is not a finite number): the outputs carry no masses"
             ),
             UrdfNote::MeshSkipped {
                 link,

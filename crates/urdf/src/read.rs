@@ -338,13 +338,22 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         };
         // effort and velocity, which URDF requires of revolute and prismatic joints (and a
         // continuous one may give): carried when both are numbers a controller can use
-        if let (Some(effort), Some(velocity)) = (bound("effort")?, bound("velocity")?)
-            && effort.is_finite()
-            && velocity.is_finite()
-            && effort >= 0.0
-            && velocity >= 0.0
-        {
-            drive = Some(crate::model::Drive { effort, velocity });
+        match (bound("effort")?, bound("velocity")?) {
+            (Some(effort), Some(velocity))
+                if effort.is_finite()
+                    && velocity.is_finite()
+                    && effort >= 0.0
+                    && velocity >= 0.0 =>
+            {
+                drive = Some(crate::model::Drive { effort, velocity });
+            }
+            (None, None) if kind == UrdfJointKind::Continuous => {}
+            _ => notes.push(UrdfNote::DriveIgnored {
+                joint: name.to_string(),
+                line,
+                effort: l.attribute("effort").unwrap_or("(none)").to_string(),
+                velocity: l.attribute("velocity").unwrap_or("(none)").to_string(),
+            }),
         }
         // a continuous joint has no range (urdfdom ignores one written)
         let range = if kind == UrdfJointKind::Continuous {
@@ -369,6 +378,16 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
             }
         }
     }
+    // damping and friction, read as urdfdom reads them (each defaults to 0); a number that
+    // is not one is the element's fault
+    let friction = match r.child(j, "dynamics").filter(|_| kind.is_movable()) {
+        None => None,
+        Some(d) => {
+            let [damping] = r.numbers(&d, "damping", [0.0], &owner)?;
+            let [friction] = r.numbers(&d, "friction", [0.0], &owner)?;
+            Some(crate::model::JointFriction { damping, friction })
+        }
+    };
     let mimic = match r.child(j, "mimic") {
         None => None,
         Some(m) => Some(Mimic {
@@ -390,6 +409,7 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         mimic,
         line: Some(line),
         exact_origin: None,
+        friction,
     })
 }
 

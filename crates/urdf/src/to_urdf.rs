@@ -2,7 +2,7 @@
 //! load the DH model and its kinematics equal the source's.
 
 use crate::Chain;
-use crate::dynamics::{chain_dynamics, held_body_of};
+use crate::dynamics::{chain_dynamics, held_body_of, held_home_poses};
 use crate::model::{UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual};
 use crate::rpy::xyz_rpy;
 use crate::{UrdfError, write_urdf};
@@ -35,8 +35,11 @@ pub struct UrdfSource<'a> {
 /// joint. With a `source`, each joint (by name) gets its effort and velocity limits, and
 /// each DH link the mass properties (one `<inertial>` of the links welded into it, as
 /// [`chain_dynamics`] finds them) and the visuals and collisions of the source links it
-/// carries, placed where they were at the home pose (mesh file names as written). Without
-/// one, the limits are URDF's defaults, 0, and the links bare.
+/// carries, placed where they were at the home pose (mesh file names as written); a base
+/// link below the source's root keeps the root above it (a fixed joint at the base's home
+/// pose), so gravity, the root's −Z, acts as in the source. Without one, the limits are
+/// URDF's defaults, 0, and the links bare. A written link whose name the source's base, tip
+/// or root already has gets `_dh` appended.
 ///
 /// # Errors
 /// [`UrdfError::Write`] if the writer fails.
@@ -47,8 +50,29 @@ pub fn dh_to_urdf(
     tip_link: &str,
     source: Option<UrdfSource>,
 ) -> Result<String, UrdfError> {
+    // the source's tree root, kept above the base so gravity (the root's -Z) stays where it
+    // was for a base link turned against it
+    let root = source
+        .map(|s| s.model.root_of(&s.chain.base).to_string())
+        .filter(|r| r != base_link && r != tip_link);
+    let mut taken: Vec<String> = [base_link, tip_link]
+        .into_iter()
+        .map(str::to_string)
+        .chain(root.clone())
+        .collect();
     let mut links = vec![base_link.to_string()];
     let mut joints = Vec::new();
+    if let (Some(root), Some(s)) = (&root, source) {
+        let (xyz, rpy) = xyz_rpy(&s.model.pose_in_root(&s.chain.base));
+        links.insert(0, root.clone());
+        joints.push(fixed(
+            format!("{root}_to_{base_link}"),
+            root,
+            base_link,
+            xyz,
+            rpy,
+        ));
+    }
     let mut carry = table.base;
     let mut parent = base_link.to_string();
     // each written link's frame at the home pose, in the base link's frame
@@ -58,7 +82,13 @@ pub fn dh_to_urdf(
         let origin = carry * pre;
         frames.push(frames[i] * origin);
         let (xyz, rpy) = xyz_rpy(&origin);
-        let child = format!("{}_link", row.name);
+        let source_joint = source.and_then(|s| s.chain.joints.iter().find(|j| j.name == row.name));
+        // a name of its own: `<joint>_link`, unless the source's base, tip or root has it
+        let mut child = format!("{}_link", row.name);
+        while taken.contains(&child) {
+            child.push_str("_dh");
+        }
+        taken.push(child.clone());
         links.push(child.clone());
         joints.push(UrdfJoint {
             name: row.name.clone(),
@@ -73,9 +103,8 @@ pub fn dh_to_urdf(
             rpy,
             axis: [0.0, 0.0, row.sign],
             limits: row.limits,
-            drive: source
-                .and_then(|s| s.chain.joints.iter().find(|j| j.name == row.name))
-                .and_then(|j| j.drive),
+            drive: source_joint.and_then(|j| j.drive),
+            friction: source_joint.and_then(|j| j.friction),
             mimic: None,
             line: None,
             exact_origin: None,
@@ -85,11 +114,26 @@ pub fn dh_to_urdf(
     }
     let (xyz, rpy) = xyz_rpy(&(carry * table.tool));
     links.push(tip_link.to_string());
-    joints.push(UrdfJoint {
-        name: format!("{tip_link}_fixed"),
+    joints.push(fixed(
+        format!("{tip_link}_fixed"),
+        &parent,
+        tip_link,
+        xyz,
+        rpy,
+    ));
+    let mut model = UrdfModel::new(robot.to_string(), links, joints, &HashMap::new())?;
+    if let Some(source) = source {
+        model = carried_over(model, source, &frames, root.is_some());
+    }
+    write_urdf(&model)
+}
+
+fn fixed(name: String, parent: &str, child: &str, xyz: [f64; 3], rpy: [f64; 3]) -> UrdfJoint {
+    UrdfJoint {
+        name,
         kind: UrdfJointKind::Fixed,
-        parent,
-        child: tip_link.to_string(),
+        parent: parent.to_string(),
+        child: child.to_string(),
         xyz,
         rpy,
         axis: [1.0, 0.0, 0.0],
@@ -98,19 +142,18 @@ pub fn dh_to_urdf(
         mimic: None,
         line: None,
         exact_origin: None,
-    });
-    let mut model = UrdfModel::new(robot.to_string(), links, joints, &HashMap::new())?;
-    if let Some(source) = source {
-        model = carried_over(model, source, &frames);
+        friction: None,
     }
-    write_urdf(&model)
 }
 
 /// `model` (the DH robot, link k's home frame `frames[k]`) with the source's inertials,
 /// visuals and collisions moved into its links.
-fn carried_over(model: UrdfModel, source: UrdfSource, frames: &[Pose]) -> UrdfModel {
-    let written: Vec<String> = model.links().to_vec();
+fn carried_over(model: UrdfModel, source: UrdfSource, frames: &[Pose], rooted: bool) -> UrdfModel {
+    // the written links base to tip (after the source's root, when it is kept)
+    let written: Vec<String> = model.links()[usize::from(rooted)..].to_vec();
     let inertials = chain_dynamics(source.model, source.chain, &frames[1..])
+        .ok()
+        .flatten()
         .map(|d| {
             d.links
                 .iter()
@@ -136,7 +179,7 @@ fn carried_over(model: UrdfModel, source: UrdfSource, frames: &[Pose]) -> UrdfMo
         })
         .unwrap_or_default();
     let body_of = held_body_of(source.model, source.chain);
-    let home = source.model.home_poses(&source.chain.base);
+    let home = held_home_poses(source.model, source.chain);
     let moved = |geometry: &[UrdfVisual]| -> Vec<UrdfVisual> {
         geometry
             .iter()

@@ -130,7 +130,10 @@ pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
                 ..urdf_rs::JointLimit::default()
             },
             calibration: None,
-            dynamics: None,
+            dynamics: j.friction.map(|f| urdf_rs::Dynamics {
+                damping: f.damping,
+                friction: f.friction,
+            }),
             mimic: None,
             safety_controller: None,
         })
@@ -142,7 +145,13 @@ pub fn write_urdf(model: &UrdfModel) -> Result<String, UrdfError> {
         joints,
         materials: Vec::new(),
     };
-    urdf_rs::write_to_string(&robot).map_err(|e| UrdfError::Write {
+    let text = urdf_rs::write_to_string(&robot).map_err(|e| UrdfError::Write {
         message: e.to_string(),
-    })
+    })?;
+    // urdf-rs writes an <inertial> for every link; a link without one gets none, as URDF
+    // means (massless) and as KDL wants of a root link, not a mass of 0 written out
+    Ok(text.replace(NO_INERTIAL, ""))
 }
+
+/// What urdf-rs writes for a link whose inertial is the default (every number 0).
+const NO_INERTIAL: &str = "    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"0\"/>\n      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>\n    </inertial>\n";

@@ -225,8 +225,8 @@ class Extraction:
                     I=np.array(inertial["inertia"], dtype=float),
                     Jm=0.0,
                     G=1.0,
-                    B=0.0,
-                    Tc=[0.0, 0.0],
+                    B=entry.get("damping", 0.0),
+                    Tc=[entry.get("friction", 0.0), -entry.get("friction", 0.0)],
                 )
                 massive_prismatic |= j.type == "prismatic"
             if j.type == "prismatic":
@@ -241,6 +241,10 @@ class Extraction:
             base=SE3(np.array(self._base, dtype=float), check=False),
             tool=SE3(np.array(self._tool, dtype=float), check=False),
         )
+        gravity = (self._doc.get("chain") or {}).get("gravity")
+        if gravity is not None and any("inertial" in e for e in self._doc["joints"]):
+            # the source root's -Z, in the base link's frame
+            robot.gravity = np.array(gravity, dtype=float)
         if modified and massive_prismatic:
             # the toolbox's compiled rne is wrong for a modified-DH prismatic link with
             # mass (roboticstoolbox-python 1.5.0); its Python Newton-Euler is right
