@@ -113,8 +113,9 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
         FormatArg::Yaml => dhx_formats::render(dh, OutputFormat::Yaml, unit),
         FormatArg::Python => {
             if !dh.joints.iter().any(|j| j.inertial.is_some()) {
-                crate::warn!(
-                    "no masses in the source (or none read): the toolbox model written has no dynamics (robot.rne needs them)"
+                no_dynamics(
+                    dh,
+                    "the toolbox model written has no dynamics (robot.rne needs them)",
                 );
             }
             dhx_formats::render_python(dh)
@@ -127,8 +128,20 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
                 }
             }
             if !dh.joints.iter().any(|j| j.inertial.is_some()) {
+                no_dynamics(
+                    dh,
+                    "the URDF written has no dynamics (its links no <inertial>)",
+                );
+            }
+            let armatures: Vec<&str> = dh
+                .joints
+                .iter()
+                .filter(|j| j.armature.is_some())
+                .map(|j| j.name.as_str())
+                .collect();
+            if !armatures.is_empty() {
                 crate::warn!(
-                    "no masses in the source (or none read): the URDF written has no dynamics (its links no <inertial>)"
+                    "joints {armatures:?} have an armature (rotor inertia), which URDF cannot hold: the URDF written leaves it out (the JSON and Python outputs keep it)"
                 );
             }
             let (base, tip) = match outcome.loaded.chain() {
@@ -178,5 +191,14 @@ pub fn run(a: &ExtractArgs) -> Result<(), Failure> {
     match failure {
         Some(f) => Err(f),
         None => Ok(()),
+    }
+}
+
+/// The warning of an output that would carry masses and has none: why, where the document
+/// knows (an MJCF body's mass from its geoms), else that the source has none.
+fn no_dynamics(dh: &dhx_formats::DhDocument, what: &str) {
+    match &dh.no_dynamics {
+        Some(why) => crate::warn!("{why}; {what}"),
+        None => crate::warn!("no masses in the source (or none read): {what}"),
     }
 }

@@ -474,3 +474,68 @@ fn mjcf_chains_list_bodies_and_joints() {
         r.stdout
     );
 }
+
+/// MJCF masses: `fullinertia` in MuJoCo's order (`ixx iyy izz ixy ixz iyz`) and
+/// `diaginertia` turned by the inertial's `quat`, joint damping and armature from a default
+/// class, all in the JSON; a body whose mass MuJoCo would take from its geoms leaves the
+/// document without masses, and `--format python` says which body.
+#[test]
+fn mjcf_masses_are_read_or_refused_by_name() {
+    let model = |second: &str| {
+        format!(
+            r#"<mujoco model="m"><default><joint damping="0.25" armature="0.01"/></default>
+  <worldbody><body name="a"><joint name="j1" axis="0 0 1"/>
+    <inertial pos="0.1 0 0" mass="2" fullinertia="0.4 0.5 0.6 0.01 0.02 0.03"/>
+    <body name="b" pos="0.3 0 0"><joint name="j2" axis="0 1 0"/>{second}
+    </body></body></worldbody></mujoco>"#
+        )
+    };
+    let (_d, path) = temp_file(
+        "m.xml",
+        &model(
+            r#"<inertial pos="0 0 0.1" quat="0.7071067811865476 0.7071067811865476 0 0" mass="1" diaginertia="0.1 0.2 0.3"/>"#,
+        ),
+    );
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = dhx_formats::read_dh(&r.stdout).unwrap();
+    let first = &doc.joints[0];
+    let i = first.inertial.as_ref().unwrap();
+    assert_eq!((first.damping, first.armature), (Some(0.25), Some(0.01)));
+    assert_eq!(i.mass, 2.0);
+    // the link frame of joint 1 (standard DH) is where its tensor is given: the
+    // off-diagonals ixy 0.01, ixz 0.02, iyz 0.03 keep their places up to the frame's turn
+    let t = nalgebra::Matrix3::from_fn(|r, c| i.inertia[r][c]);
+    assert!((t.trace() - 1.5).abs() < 1e-12, "{t}");
+    let e = t.symmetric_eigenvalues();
+    let want = nalgebra::Matrix3::new(0.4, 0.01, 0.02, 0.01, 0.5, 0.03, 0.02, 0.03, 0.6)
+        .symmetric_eigenvalues();
+    let (mut e, mut want) = (e.as_slice().to_vec(), want.as_slice().to_vec());
+    e.sort_by(f64::total_cmp);
+    want.sort_by(f64::total_cmp);
+    for (a, b) in e.iter().zip(&want) {
+        assert!((a - b).abs() < 1e-12, "{e:?} against {want:?}");
+    }
+    // the second body's tensor: diag(0.1, 0.2, 0.3) a quarter turn about X: its Y and Z swap
+    let i2 = doc.joints[1].inertial.as_ref().unwrap();
+    let diag: Vec<f64> = (0..3).map(|k| i2.inertia[k][k]).collect();
+    let mut sorted = diag.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert!(
+        (sorted[0] - 0.1).abs() < 1e-12 && (sorted[2] - 0.3).abs() < 1e-12,
+        "{diag:?}"
+    );
+    // masses from geoms: none carried, and the body named
+    let (_d, path) = temp_file("g.xml", &model(r#"<geom type="sphere" size="0.05"/>"#));
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = dhx_formats::read_dh(&r.stdout).unwrap();
+    assert!(doc.joints.iter().all(|j| j.inertial.is_none()));
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "python"]);
+    assert!(
+        r.stderr
+            .contains("body \"b\" (line 4) takes its mass from its geoms"),
+        "{}",
+        r.stderr
+    );
+}

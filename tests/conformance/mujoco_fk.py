@@ -126,7 +126,64 @@ def check(dhx, root, rel, tip, convention):
         dp, dr = errors(dh_fk(doc, q), mujoco_fk(model, data, names, chain["tip"], q))
         worst_p, worst_r = max(worst_p, dp), max(worst_r, dr)
     ok = worst_p < TOL and worst_r < TOL
-    return ok, f"{len(names)} joints to {chain['tip']}: {worst_p:.1e} m {worst_r:.1e} rad"
+    text = f"{len(names)} joints to {chain['tip']}: {worst_p:.1e} m {worst_r:.1e} rad"
+    if any("inertial" in j for j in doc["joints"]):
+        dyn_ok, dyn = dynamics(dhx, path, tip, convention, doc, model, data, names)
+        ok, text = ok and dyn_ok, f"{text}; {dyn}"
+    return ok, text
+
+
+def mujoco_state(model, data, names, q, v):
+    """MuJoCo's state with the chain's joints at q, v and every other hinge or slide held at
+    0, as dhx holds them (free and ball joints at their qpos0)."""
+    data.qpos[:] = model.qpos0
+    data.qvel[:] = 0.0
+    for j in range(model.njnt):
+        if model.jnt_type[j] in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+            data.qpos[model.jnt_qposadr[j]] = 0.0
+    dofs = []
+    for name, qi, vi in zip(names, q, v):
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        data.qpos[model.jnt_qposadr[j]] = qi
+        data.qvel[model.jnt_dofadr[j]] = vi
+        dofs.append(model.jnt_dofadr[j])
+    mujoco.mj_forward(model, data)
+    return dofs
+
+
+def dynamics(dhx, path, tip, convention, doc, model, data, names):
+    """The `--format python` model's `rne` and `inertia` against MuJoCo's `mj_rne` (plus the
+    joints' armature, damping and friction loss, which the toolbox's rne includes) and its
+    mass matrix (armature included), relative to the largest magnitude over the samples."""
+    cmd = [dhx, "extract", str(path), "--format", "python", "--convention", convention]
+    if tip:
+        cmd += ["--tip", tip]
+    r = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    scope = {}
+    exec(compile(r.stdout, f"{path.name}.py", "exec"), scope)
+    robot = scope["robot"]
+    rng = np.random.default_rng(7)
+    taus, masses = [], []
+    for q in samples(doc, rng)[:21]:
+        v, a = rng.uniform(-1, 1, len(q)), rng.uniform(-5, 5, len(q))
+        dofs = mujoco_state(model, data, names, q, v)
+        data.qacc[:] = 0.0
+        data.qacc[dofs] = a
+        tau = np.zeros(model.nv)
+        mujoco.mj_rne(model, data, 1, tau)
+        full = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, full)
+        # the toolbox adds the joints' armature (its Jm) and damping and friction (B, Tc),
+        # which mj_rne leaves out: the same terms from MuJoCo's own model
+        extra = (model.dof_armature[dofs] * a + model.dof_damping[dofs] * v
+                 + model.dof_frictionloss[dofs] * np.sign(v))
+        taus.append((tau[dofs] + extra, np.asarray(robot.rne(q, v, a), dtype=float)))
+        masses.append((full[np.ix_(dofs, dofs)], np.asarray(robot.inertia(q), dtype=float)))
+    worst = lambda pairs: max(np.abs(g - w).max() for w, g in pairs) / max(
+        max(np.abs(w).max() for w, _ in pairs), 1e-300)
+    t, m = worst(taus), worst(masses)
+    return bool(t <= TOL and m <= TOL), f"rne {t:.1e}, inertia {m:.1e} of mj_rne, qM"
+
 
 
 def main():

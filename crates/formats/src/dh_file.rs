@@ -53,9 +53,14 @@ pub struct JointEntry {
     /// `<dynamics damping>`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<f64>,
-    /// Coulomb friction (N m or N), when the source gives one (URDF `<dynamics friction>`).
+    /// Coulomb friction (N m or N), when the source gives one (URDF `<dynamics friction>`,
+    /// MJCF `frictionloss`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<f64>,
+    /// Rotor inertia (kg m²) or mass (kg) on the joint's own diagonal of the mass matrix
+    /// (MJCF `armature`; URDF has none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub armature: Option<f64>,
     /// The link this joint moves, as one rigid body, when the source has masses (a URDF's
     /// `<inertial>`s); absent for kinematic-only sources.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -208,6 +213,10 @@ pub struct DhDocument {
     /// ([`DhDocument::denoised`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<ToleranceEntry>,
+    /// Why the rows carry no masses although the source has some (an MJCF body's mass from
+    /// its geoms), for the outputs that would carry them to say; not part of the JSON.
+    #[serde(skip)]
+    pub no_dynamics: Option<String>,
 }
 
 /// `"tolerance"`: what the extraction took as zero.
@@ -320,6 +329,7 @@ impl DhDocument {
                 linear: x.tolerance.linear,
                 angular: x.tolerance.angular,
             }),
+            no_dynamics: None,
         }
     }
 
@@ -448,6 +458,7 @@ fn entry(r: &DhRow) -> JointEntry {
         effort: None,
         damping: None,
         friction: None,
+        armature: None,
         inertial: None,
     }
 }

@@ -31,9 +31,8 @@ fn matrix(m: &[[f64; 4]; 4]) -> String {
 /// `theta` (revolute) or `d` (prismatic) at the home pose becomes the toolbox's `offset`, so
 /// the toolbox's q is the source's q. Where the document has them, each link carries the
 /// speed and torque limits (`qdlim`, `tlim`), its mass properties (`m`, `r`, `I` in the
-/// link's frame) and the joint's damping and Coulomb friction (`B`, `Tc`; no motor inertia,
-/// gearing 1, as a URDF has no motor model), so `robot.rne` and `robot.inertia` work as
-/// written.
+/// link's frame) and the joint's damping, Coulomb friction and armature (`B`, `Tc`, `Jm`
+/// with gearing 1), so `robot.rne` and `robot.inertia` work as written.
 ///
 /// # Errors
 /// [`FormatError::Unsupported`] for Hayati rows, which the toolbox's links cannot express.
@@ -77,12 +76,13 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
                 .collect();
             let _ = write!(
                 extra,
-                ",\n        m={}, r=[{}, {}, {}], I=np.array([{}]), Jm=0.0, G=1.0, B={}, Tc=[{}, {}]",
+                ",\n        m={}, r=[{}, {}, {}], I=np.array([{}]), Jm={}, G=1.0, B={}, Tc=[{}, {}]",
                 num(m.mass),
                 num(x),
                 num(y),
                 num(z),
                 rows.join(", "),
+                num(j.armature.unwrap_or(0.0)),
                 num(j.damping.unwrap_or(0.0)),
                 num(j.friction.unwrap_or(0.0)),
                 num(-j.friction.unwrap_or(0.0)),

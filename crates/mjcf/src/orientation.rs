@@ -16,6 +16,12 @@ pub(crate) struct Compiler {
     pub meshdir: String,
     /// `autolimits` (default true): a joint with a `range` and no `limited` is limited.
     pub autolimits: bool,
+    /// `inertiafromgeom`: `"auto"` (MuJoCo's default: a body's `<inertial>` if it has one,
+    /// else its geoms), `"true"` (always the geoms) or `"false"` (the `<inertial>` only).
+    pub inertiafromgeom: String,
+    /// A compiler setting that changes the masses written (`settotalmass`, `boundmass`,
+    /// `boundinertia`, `balanceinertia`), named: dhx does not apply it.
+    pub mass_rewrite: Option<String>,
 }
 
 impl Default for Compiler {
@@ -25,6 +31,8 @@ impl Default for Compiler {
             eulerseq: *b"xyz",
             meshdir: String::new(),
             autolimits: true,
+            inertiafromgeom: "auto".into(),
+            mass_rewrite: None,
         }
     }
 }

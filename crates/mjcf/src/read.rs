@@ -43,6 +43,8 @@ pub(crate) struct Joint {
     pub range: Option<(f64, f64)>,
     /// `ref`: the joint position at which the model is written (radians or metres).
     pub reference: f64,
+    /// `damping`, `frictionloss`, `armature` (each 0 unless written or defaulted).
+    pub dynamics: [f64; 3],
 }
 
 /// A `<geom>`, in its body's frame.
@@ -54,6 +56,17 @@ pub(crate) struct Geom {
     pub shape: Result<VisualGeometry, String>,
 }
 
+/// A body's `<inertial>`, in its body's frame.
+#[derive(Debug, Clone)]
+pub(crate) struct Inertial {
+    pub line: usize,
+    /// The centre of mass and the inertia's axes.
+    pub pose: Pose,
+    pub mass: f64,
+    /// `[ixx, ixy, ixz, iyy, iyz, izz]` in the pose's axes.
+    pub inertia: [f64; 6],
+}
+
 /// A `<body>` (or the world body), posed in its parent's frame.
 #[derive(Debug, Clone)]
 pub(crate) struct Body {
@@ -63,6 +76,9 @@ pub(crate) struct Body {
     pub joints: Vec<Joint>,
     pub geoms: Vec<Geom>,
     pub children: Vec<Body>,
+    pub inertial: Option<Inertial>,
+    /// Every `<geom>` of the body, drawn or not: under `inertiafromgeom` they give its mass.
+    pub geom_count: usize,
 }
 
 /// A whole model: its name and the world body.
@@ -72,6 +88,10 @@ pub(crate) struct Tree {
     pub unknown: Vec<(String, usize, String, String)>,
     pub name: String,
     pub world: Body,
+    /// The compiler's `inertiafromgeom`.
+    pub inertiafromgeom: String,
+    /// A compiler setting that rewrites masses, if any.
+    pub mass_rewrite: Option<String>,
 }
 
 /// One file being read: its name in messages and its line index.
@@ -152,6 +172,8 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
         joints: Vec::new(),
         geoms: Vec::new(),
         children: Vec::new(),
+        inertial: None,
+        geom_count: 0,
     };
     r.each_child(root, &src, &mut |r, n, src| {
         if n.tag_name().name() == "worldbody" {
@@ -188,6 +210,8 @@ pub(crate) fn read_tree(text: &str, path: &Path) -> Result<Tree, MjcfError> {
         unknown: r.unknown,
         name: root.attribute("model").unwrap_or("").to_string(),
         world,
+        inertiafromgeom: r.compiler.inertiafromgeom.clone(),
+        mass_rewrite: r.compiler.mass_rewrite.clone(),
     })
 }
 
@@ -499,6 +523,21 @@ impl Reader {
                 if let Some(a) = node.attribute("autolimits") {
                     self.compiler.autolimits = a == "true";
                 }
+                if let Some(a) = node.attribute("inertiafromgeom") {
+                    self.compiler.inertiafromgeom = a.to_string();
+                }
+                for (name, inert) in [
+                    ("settotalmass", "-1"),
+                    ("boundmass", "0"),
+                    ("boundinertia", "0"),
+                    ("balanceinertia", "false"),
+                ] {
+                    if let Some(v) = node.attribute(name)
+                        && v.trim() != inert
+                    {
+                        self.compiler.mass_rewrite = Some(format!("{name}=\"{v}\""));
+                    }
+                }
             }
             "default" => {
                 let class = node.attribute("class").unwrap_or(MAIN);
@@ -724,6 +763,8 @@ impl Reader {
                         joints: Vec::new(),
                         geoms: Vec::new(),
                         children: Vec::new(),
+                        inertial: None,
+                        geom_count: 0,
                     };
                     r.read_children(n, src, &class, &Pose::identity(), &mut child, Level { depth: depth + 1, world: false })?;
                     body.children.push(child);
@@ -750,8 +791,17 @@ impl Reader {
                     axis: Vector3::z(),
                     range: None,
                     reference: 0.0,
+                    dynamics: [0.0; 3],
                 }),
+                "inertial" if is_world => {}
+                "inertial" => {
+                    if body.inertial.is_some() {
+                        return Err(malformed(src, &n, "is a second one: a body has at most one".into()));
+                    }
+                    body.inertial = Some(r.read_inertial(&n, src, frame)?);
+                }
                 "geom" => {
+                    body.geom_count += 1;
                     let class = r.class_of(&n, src, childclass)?;
                     if let Some(g) = r.read_geom(&n, src, &class, frame)? {
                         body.geoms.push(g);
@@ -777,6 +827,47 @@ impl Reader {
                 _ => {}
             }
             Ok(())
+        })
+    }
+
+    /// An `<inertial>`: `pos` and an orientation, `mass`, and `diaginertia` or
+    /// `fullinertia` (`ixx iyy izz ixy ixz iyz`), as MuJoCo requires them.
+    fn read_inertial(&self, node: &Node, src: &Src, frame: &Pose) -> Result<Inertial, MjcfError> {
+        let bad = |why: String| malformed(src, node, why);
+        if node.attribute("pos").is_none() {
+            return Err(bad(
+                "has no `pos`, which MJCF requires of an <inertial>".into()
+            ));
+        }
+        let pose = frame * self.pose(node, src, None)?;
+        let mass = match node.attribute("mass") {
+            None => return Err(bad("has no `mass`".into())),
+            Some(v) => numbers(v, 1, false).map_err(|w| bad(format!("`mass` {w}")))?[0],
+        };
+        if mass < 0.0 {
+            return Err(bad(format!("has mass {mass}: a mass is not negative")));
+        }
+        let inertia = match (node.attribute("diaginertia"), node.attribute("fullinertia")) {
+            (Some(d), None) => {
+                let d = numbers(d, 3, false).map_err(|w| bad(format!("`diaginertia` {w}")))?;
+                [d[0], 0.0, 0.0, d[1], 0.0, d[2]]
+            }
+            (None, Some(f)) => {
+                let f = numbers(f, 6, false).map_err(|w| bad(format!("`fullinertia` {w}")))?;
+                [f[0], f[3], f[4], f[1], f[5], f[2]]
+            }
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    "has both `diaginertia` and `fullinertia`: MJCF takes one".into(),
+                ));
+            }
+            (None, None) => return Err(bad("has neither `diaginertia` nor `fullinertia`".into())),
+        };
+        Ok(Inertial {
+            line: src.line(node),
+            pose,
+            mass,
+            inertia,
         })
     }
 
@@ -884,6 +975,14 @@ impl Reader {
             axis: frame.rotation * axis,
             range,
             reference,
+            dynamics: [
+                self.numbers(n, src, "joint", class, "damping", 1)?
+                    .map_or(0.0, |v| v[0]),
+                self.numbers(n, src, "joint", class, "frictionloss", 1)?
+                    .map_or(0.0, |v| v[0]),
+                self.numbers(n, src, "joint", class, "armature", 1)?
+                    .map_or(0.0, |v| v[0]),
+            ],
         })
     }
 

@@ -12,7 +12,7 @@
 
 use crate::read::{Body, Geom, JointType, Tree};
 use dhx_extract::Pose;
-use dhx_urdf::{UrdfJoint, UrdfJointKind, UrdfModel, UrdfNote, UrdfVisual};
+use dhx_urdf::{UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfNote, UrdfVisual};
 use nalgebra::{Rotation3, Translation3, Unit};
 use std::collections::HashMap;
 
@@ -54,6 +54,7 @@ pub(crate) fn to_model(tree: Tree) -> Result<UrdfModel, dhx_urdf::UrdfError> {
         b.children.iter().for_each(|c| names(c, out));
     }
     names(&tree.world, &mut parts.taken);
+    let (inertials, unknown) = masses(&tree);
     parts.notes.extend(
         tree.unknown
             .into_iter()
@@ -77,8 +78,53 @@ pub(crate) fn to_model(tree: Tree) -> Result<UrdfModel, dhx_urdf::UrdfError> {
     Ok(
         UrdfModel::new(tree.name, parts.links, parts.joints, &parts.link_lines)?
             .with_notes(parts.notes)
-            .with_visuals(parts.visuals, parts.visual_notes),
+            .with_visuals(parts.visuals, parts.visual_notes)
+            .with_bodies(Vec::new(), inertials)
+            .with_unknown_masses(unknown),
     )
+}
+
+/// Every body's `<inertial>` as its link's, and the bodies whose mass MuJoCo would take from
+/// what dhx does not compute (their geoms, or a compiler setting that rewrites masses), each
+/// with why.
+fn masses(tree: &Tree) -> (Vec<UrdfInertial>, Vec<(String, String)>) {
+    fn walk(b: &Body, tree: &Tree, out: &mut (Vec<UrdfInertial>, Vec<(String, String)>)) {
+        let from_geoms = match tree.inertiafromgeom.as_str() {
+            "true" => b.geom_count > 0,
+            "false" => false,
+            _ => b.inertial.is_none() && b.geom_count > 0,
+        };
+        if let Some(setting) = &tree.mass_rewrite {
+            out.1.push((
+                b.name.clone(),
+                format!("the compiler's {setting} rewrites the masses, which dhx does not"),
+            ));
+        } else if from_geoms {
+            out.1.push((
+                b.name.clone(),
+                format!(
+                    "body {:?} (line {}) takes its mass from its geoms, whose masses dhx does not compute (give it an <inertial>)",
+                    b.name, b.line
+                ),
+            ));
+        } else if let Some(i) = &b.inertial {
+            out.0.push(UrdfInertial {
+                link: b.name.clone(),
+                origin: i.pose,
+                mass: i.mass,
+                inertia: i.inertia,
+                line: i.line,
+            });
+        }
+        for c in &b.children {
+            walk(c, tree, out);
+        }
+    }
+    let mut out = (Vec::new(), Vec::new());
+    for c in &tree.world.children {
+        walk(c, tree, &mut out);
+    }
+    out
 }
 
 /// Roll, pitch and yaw of `r` (`R = Rz(yaw) Ry(pitch) Rx(roll)`), exact to rounding
@@ -160,6 +206,12 @@ fn add_body(body: &Body, parent: &str, parts: &mut Parts) {
             _ => None,
         };
         joint.line = Some(j.line);
+        let [damping, friction, armature] = j.dynamics;
+        joint.friction = (j.dynamics != [0.0; 3]).then_some(dhx_urdf::JointDynamics {
+            damping,
+            friction,
+            armature,
+        });
         parts.joints.push(joint);
         if child != body.name {
             parts.links.push(child.clone());

@@ -125,6 +125,9 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
                         .extend(dynamics.notes.iter().map(ToString::to_string));
                 }
                 Ok(None) => {}
+                Err(note @ dhx_urdf::UrdfNote::MassUnknown { .. }) => {
+                    document.no_dynamics = Some(note.to_string());
+                }
                 Err(note) => document.warnings.push(note.to_string()),
             }
             for (j, source) in document.joints.iter_mut().zip(chain.movable()) {
@@ -135,6 +138,7 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
                 if let Some(f) = source.friction {
                     j.damping = Some(f.damping);
                     j.friction = Some(f.friction);
+                    j.armature = (f.armature != 0.0).then_some(f.armature);
                 }
             }
             if let Some(rule) = &chain.tip_rule {

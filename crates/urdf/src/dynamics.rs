@@ -109,7 +109,9 @@ pub(crate) fn held_home_poses(model: &UrdfModel, chain: &Chain) -> HashMap<Strin
 /// link's mass would be wrong, not approximate.
 ///
 /// # Errors
-/// [`UrdfNote::MassesNotFinite`] when the welded masses or inertias overflow f64.
+/// [`UrdfNote::MassesNotFinite`] when the welded masses or inertias overflow f64;
+/// [`UrdfNote::MassUnknown`] when the chain moves a link whose mass dhx cannot know
+/// ([`UrdfModel::unknown_masses`]).
 ///
 /// # Panics
 /// If `frames` does not have one pose per movable joint of `chain`.
@@ -126,6 +128,9 @@ pub fn chain_dynamics(
         .reading_notes()
         .iter()
         .any(|note| matches!(note, UrdfNote::InertialUnreadable { link, .. } if moved(link)));
+    if let Some((_, why)) = model.unknown_masses().iter().find(|(l, _)| moved(l)) {
+        return Err(UrdfNote::MassUnknown { why: why.clone() });
+    }
     if unreadable || !model.inertials().iter().any(|i| moved(&i.link)) {
         return Ok(None);
     }

@@ -39,7 +39,7 @@ pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
 pub use dynamics::{ChainDynamics, chain_dynamics};
 pub use error::UrdfError;
 pub use model::{
-    Drive, JointFriction, Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual,
+    Drive, JointDynamics, Mimic, UrdfInertial, UrdfJoint, UrdfJointKind, UrdfModel, UrdfVisual,
     VisualGeometry,
 };
 pub use note::UrdfNote;

@@ -49,13 +49,17 @@ impl UrdfJointKind {
     }
 }
 
-/// A joint's `<dynamics>`: what resists its motion besides the links' inertia.
+/// A joint's own dynamics besides the links' inertia: URDF's `<dynamics>`, MJCF's joint
+/// `damping`, `frictionloss` and `armature`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointFriction {
+pub struct JointDynamics {
     /// `damping` (default 0): torque (force) per unit speed.
     pub damping: f64,
     /// `friction` (default 0): Coulomb friction, against the direction of motion.
     pub friction: f64,
+    /// MJCF `armature` (default 0; URDF has none): the rotor inertia (or mass) the joint
+    /// adds to its own diagonal of the mass matrix.
+    pub armature: f64,
 }
 
 /// A `<mimic>` element: `q = multiplier · q(joint) + offset`.
@@ -101,9 +105,9 @@ pub struct UrdfJoint {
     /// MJCF's quarter turns about Y are). `None` for a URDF joint, whose numbers are its
     /// origin.
     pub exact_origin: Option<Pose>,
-    /// `<dynamics damping friction>`: viscous damping (N m s/rad, N s/m) and Coulomb
-    /// friction (N m, N), when the joint has the element.
-    pub friction: Option<JointFriction>,
+    /// `<dynamics damping friction>` (MJCF: `damping`, `frictionloss`, `armature`), when
+    /// the joint has them.
+    pub friction: Option<JointDynamics>,
 }
 
 /// A joint's `<limit effort velocity>`.
@@ -240,6 +244,8 @@ pub struct UrdfModel {
     visuals: Vec<UrdfVisual>,
     collisions: Vec<UrdfVisual>,
     inertials: Vec<UrdfInertial>,
+    /// Links whose mass the source gives only in a way dhx does not compute, with why.
+    unknown_masses: Vec<(String, String)>,
     /// Visuals that could not be read, each named.
     visual_notes: Vec<UrdfNote>,
     reading_notes: Vec<UrdfNote>,
@@ -331,6 +337,7 @@ impl UrdfModel {
             visuals: Vec::new(),
             collisions: Vec::new(),
             inertials: Vec::new(),
+            unknown_masses: Vec::new(),
             visual_notes: Vec::new(),
             reading_notes: Vec::new(),
         };
@@ -367,6 +374,18 @@ impl UrdfModel {
         self.collisions = collisions;
         self.inertials = inertials;
         self
+    }
+
+    /// The model with links whose mass is not known to dhx (an MJCF body whose mass MuJoCo
+    /// takes from its geoms), each with why: a chain that moves one has no dynamics.
+    pub fn with_unknown_masses(mut self, unknown: Vec<(String, String)>) -> Self {
+        self.unknown_masses = unknown;
+        self
+    }
+
+    /// The links whose mass is not known, each with why.
+    pub fn unknown_masses(&self) -> &[(String, String)] {
+        &self.unknown_masses
     }
 
     /// Every `<collision>`, in file order (the geometry types are a visual's).

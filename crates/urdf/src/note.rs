@@ -89,6 +89,12 @@ pub enum UrdfNote {
         /// The links welded.
         links: Vec<String>,
     },
+    /// The chain moves a link whose mass the source gives in a way dhx does not compute
+    /// (an MJCF body's geoms): no output carries masses.
+    MassUnknown {
+        /// Which link, and why.
+        why: String,
+    },
     /// An attribute the format does not have (a typo: MuJoCo refuses it), not read.
     UnknownAttribute {
         /// The file it is in.
@@ -173,6 +179,9 @@ impl fmt::Display for UrdfNote {
                 f,
                 "line {line}: link {link:?}: its inertia tensor is not one a rigid body can have (a principal moment is negative or exceeds the other two together); carried as written"
             ),
+            UrdfNote::MassUnknown { why } => {
+                write!(f, "{why}: the outputs carry no masses")
+            }
             UrdfNote::MassesNotFinite { links } => write!(
                 f,
                 "the masses or inertias of links {links:?}, welded into one DH link, overflow (their sum is not a finite number): the outputs carry no masses"

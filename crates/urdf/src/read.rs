@@ -385,7 +385,11 @@ fn read_joint(r: &Reader, j: Node, notes: &mut Vec<UrdfNote>) -> Result<UrdfJoin
         Some(d) => {
             let [damping] = r.numbers(&d, "damping", [0.0], &owner)?;
             let [friction] = r.numbers(&d, "friction", [0.0], &owner)?;
-            Some(crate::model::JointFriction { damping, friction })
+            Some(crate::model::JointDynamics {
+                damping,
+                friction,
+                armature: 0.0,
+            })
         }
     };
     let mimic = match r.child(j, "mimic") {

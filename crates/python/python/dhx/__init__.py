@@ -223,7 +223,7 @@ class Extraction:
                     m=inertial["mass"],
                     r=list(inertial["com"]),
                     I=np.array(inertial["inertia"], dtype=float),
-                    Jm=0.0,
+                    Jm=entry.get("armature", 0.0),
                     G=1.0,
                     B=entry.get("damping", 0.0),
                     Tc=[entry.get("friction", 0.0), -entry.get("friction", 0.0)],
