@@ -4,7 +4,7 @@
 //! construct. `tests/conformance/xacro_fk.py` checks the expansion against the reference
 //! `xacro` on the registries' descriptions.
 
-use crate::harness::{joint_samples, root, run};
+use crate::harness::{joint_samples, root, run, temp_file};
 use dhx_formats::read_dh;
 
 const UR5_XACRO: &str = "assets/robots/ur5_description/urdf/ur5.urdf.xacro";
@@ -288,4 +288,44 @@ fn packages_are_found_by_folder_name_or_given_outright() {
     ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let _ = root();
+}
+
+/// A warning about an expanded URDF names the xacro file and the line its element came
+/// from, not a line of the expansion.
+#[test]
+fn warnings_name_xacro_lines() {
+    let (_d, path) = temp_file(
+        "w.urdf.xacro",
+        r#"<?xml version="1.0"?>
+<robot name="w" xmlns:xacro="http://ros.org/wiki/xacro">
+  <!-- a comment
+       over lines
+       the expansion drops -->
+  <xacro:property name="m" value="-1"/>
+  <link name="base"/>
+  <link name="l1">
+    <inertial>
+      <mass value="${m}"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#,
+    );
+    let r = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let file = path.display().to_string();
+    assert!(
+        r.stderr
+            .contains(&format!("{file}: line 10: link \"l1\": its inertial")),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr
+            .contains(&format!("{file}: line 14: joint \"j1\": <limit")),
+        "{}",
+        r.stderr
+    );
 }

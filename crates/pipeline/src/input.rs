@@ -94,17 +94,26 @@ pub fn read_description(
             .map_err(|source| PipelineError::Mjcf { file, source });
     }
     match expand_xacro(text, path, o)? {
-        Some(expanded) => dhx_urdf::read_urdf(&expanded.text, &file).map_err(|source| {
-            let origin = source
-                .line()
-                .and_then(|l| expanded.source_of(l))
-                .map(|(f, l)| format!("{}:{l}", f.display()).into_boxed_str());
-            PipelineError::Expanded {
-                file,
-                source: Box::new(source),
-                origin,
-            }
-        }),
+        Some(expanded) => dhx_urdf::read_urdf(&expanded.text, &file)
+            .map(|model| {
+                // warnings name the xacro file and line their element came from
+                model.relined(|l| {
+                    expanded
+                        .source_of(l)
+                        .map(|(f, line)| (f.display().to_string(), line))
+                })
+            })
+            .map_err(|source| {
+                let origin = source
+                    .line()
+                    .and_then(|l| expanded.source_of(l))
+                    .map(|(f, l)| format!("{}:{l}", f.display()).into_boxed_str());
+                PipelineError::Expanded {
+                    file,
+                    source: Box::new(source),
+                    origin,
+                }
+            }),
         None => {
             dhx_urdf::read_urdf(text, &file).map_err(|source| PipelineError::Urdf { file, source })
         }

@@ -398,6 +398,31 @@ impl UrdfModel {
         &self.inertials
     }
 
+    /// The model with the line of every note, inertial and joint moved by `to` (the file
+    /// and line an expanded text's line came from, `None` to leave it): a URDF expanded from
+    /// xacro names the xacro lines.
+    #[must_use]
+    pub fn relined(mut self, to: impl Fn(usize) -> Option<(String, usize)>) -> Self {
+        let note = |n: UrdfNote| match n.line().and_then(&to) {
+            Some((file, line)) => n.moved_to(&file, line),
+            None => n,
+        };
+        self.reading_notes = std::mem::take(&mut self.reading_notes)
+            .into_iter()
+            .map(note)
+            .collect();
+        self.visual_notes = std::mem::take(&mut self.visual_notes)
+            .into_iter()
+            .map(note)
+            .collect();
+        for i in &mut self.inertials {
+            if let Some((_, line)) = to(i.line) {
+                i.line = line;
+            }
+        }
+        self
+    }
+
     /// The model with what reading it took (a namespace declared, limits ignored).
     pub fn with_notes(mut self, notes: Vec<UrdfNote>) -> Self {
         self.reading_notes = notes;

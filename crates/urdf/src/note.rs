@@ -124,6 +124,43 @@ pub enum UrdfNote {
     },
 }
 
+impl UrdfNote {
+    /// The line the note names, if it names one.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            UrdfNote::LimitsIgnored { line, .. }
+            | UrdfNote::DriveIgnored { line, .. }
+            | UrdfNote::VisualUnreadable { line, .. }
+            | UrdfNote::InertialUnreadable { line, .. }
+            | UrdfNote::InertiaNotPhysical { line, .. } => Some(*line),
+            UrdfNote::UndeclaredPrefix { line, .. } => Some(*line as usize),
+            UrdfNote::InFile { note, .. } => note.line(),
+            _ => None,
+        }
+    }
+
+    /// The note with the line it names changed to `to` (a line of the file an expanded
+    /// text came from), and named as in `file`.
+    #[must_use]
+    pub fn moved_to(mut self, file: &str, to: usize) -> UrdfNote {
+        match &mut self {
+            UrdfNote::LimitsIgnored { line, .. }
+            | UrdfNote::DriveIgnored { line, .. }
+            | UrdfNote::VisualUnreadable { line, .. }
+            | UrdfNote::InertialUnreadable { line, .. }
+            | UrdfNote::InertiaNotPhysical { line, .. } => *line = to,
+            UrdfNote::UndeclaredPrefix { line, .. } => {
+                *line = u32::try_from(to).unwrap_or(u32::MAX)
+            }
+            _ => return self,
+        }
+        UrdfNote::InFile {
+            file: file.to_string(),
+            note: Box::new(self),
+        }
+    }
+}
+
 impl fmt::Display for UrdfNote {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
