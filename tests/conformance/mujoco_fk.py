@@ -4,7 +4,11 @@ For every chain below, in the MJCF models the PyPI packages `robosuite` (its rob
 `dm-control` (its control suite) ship, run `dhx extract MODEL --format json` in both
 conventions and compare the DH table's forward kinematics with MuJoCo's (`mj_kinematics`,
 the tip body's `xpos` and `xmat`) at seeded random joint positions within the joints'
-ranges. Everything must agree within 1e-9 m and 1e-9 rad.
+ranges. Everything must agree within 1e-9 m and 1e-9 rad. For models whose masses dhx reads
+(every body with an `<inertial>`: robosuite's arms), the `--format python` model's `rne` and
+`inertia` are compared with MuJoCo's `mj_rne` and mass matrix, and the `--format urdf` file
+in Pinocchio (RNEA, CRBA, tip pose, position limits) with MuJoCo too: within 1e-9 relative
+to the largest torque or inertia over the samples.
 
     pip install mujoco numpy
     pip install --no-deps -r tests/conformance/mjcf-models.txt
@@ -182,7 +186,73 @@ def dynamics(dhx, path, tip, convention, doc, model, data, names):
     worst = lambda pairs: max(np.abs(g - w).max() for w, g in pairs) / max(
         max(np.abs(w).max() for w, _ in pairs), 1e-300)
     t, m = worst(taus), worst(masses)
-    return bool(t <= TOL and m <= TOL), f"rne {t:.1e}, inertia {m:.1e} of mj_rne, qM"
+    u, c, fk, lim = written_urdf(dhx, path, tip, convention, doc, model, data, names)
+    ok = max(t, m, u, c, fk, lim) <= TOL
+    return bool(ok), (
+        f"toolbox rne {t:.1e}, inertia {m:.1e}; written URDF in Pinocchio: rnea {u:.1e}, "
+        f"crba {c:.1e}, fk {fk:.1e}, limits {lim:.1e}"
+    )
+
+
+def written_urdf(dhx, path, tip, convention, doc, model, data, names):
+    """`--format urdf` in Pinocchio against MuJoCo: RNEA against `mj_rne`, CRBA against the
+    mass matrix less the armature (URDF has none), the tip's pose, the position limits."""
+    import os
+    import tempfile
+
+    import pinocchio as pin
+
+    cmd = [dhx, "extract", str(path), "--format", "urdf", "--convention", convention, "-q"]
+    if tip:
+        cmd += ["--tip", tip]
+    text = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
+        f.write(text)
+    try:
+        pm = pin.buildModelFromUrdf(f.name)
+    finally:
+        os.unlink(f.name)
+    pd = pm.createData()
+    tip_frame = pm.getFrameId(doc["chain"]["tip"], pin.BODY)
+    joints = [pm.joints[pm.getJointId(n)] for n in names]
+    rng = np.random.default_rng(11)
+    taus, masses, fk = [], [], 0.0
+    for q in samples(doc, rng)[:21]:
+        v, a = rng.uniform(-1, 1, len(q)), rng.uniform(-5, 5, len(q))
+        dofs = mujoco_state(model, data, names, q, v)
+        data.qacc[:] = 0.0
+        data.qacc[dofs] = a
+        tau = np.zeros(model.nv)
+        mujoco.mj_rne(model, data, 1, tau)
+        full = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, full)
+        full -= np.diag(model.dof_armature)
+        cfg = pin.neutral(pm)
+        for j, qi in zip(joints, q):
+            if j.nq == 2:
+                cfg[j.idx_q], cfg[j.idx_q + 1] = math.cos(qi), math.sin(qi)
+            else:
+                cfg[j.idx_q] = qi
+        iv = [j.idx_v for j in joints]
+        vv, aa = np.zeros(pm.nv), np.zeros(pm.nv)
+        vv[iv], aa[iv] = v, a
+        taus.append((tau[dofs], pin.rnea(pm, pd, cfg, vv, aa)[iv]))
+        mm = pin.crba(pm, pd, cfg)
+        mm = np.triu(mm) + np.triu(mm, 1).T
+        masses.append((full[np.ix_(dofs, dofs)], mm[np.ix_(iv, iv)]))
+        pin.framesForwardKinematics(pm, pd, cfg)
+        got = pd.oMf[tip_frame].homogeneous
+        dp, dr = errors(got, mujoco_fk(model, data, names, doc["chain"]["tip"], q))
+        fk = max(fk, dp, dr)
+    lim = 0.0
+    for n, j in zip(names, joints):
+        mj = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)
+        if model.jnt_limited[mj] and j.nq == 1:
+            lo, hi = model.jnt_range[mj]
+            lim = max(lim, abs(pm.lowerPositionLimit[j.idx_q] - lo), abs(pm.upperPositionLimit[j.idx_q] - hi))
+    worst = lambda pairs: max(np.abs(g - w).max() for w, g in pairs) / max(
+        max(np.abs(w).max() for w, _ in pairs), 1e-300)
+    return worst(taus), worst(masses), fk, lim
 
 
 
