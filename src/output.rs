@@ -46,11 +46,25 @@ pub fn write_atomic_bytes(path: &Path, text: &[u8]) -> anyhow::Result<()> {
         name.to_string_lossy(),
         std::process::id()
     ));
-    let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    let _held = crate::interrupt::hold(&tmp);
+    let result = std::fs::write(&tmp, text).and_then(|()| {
+        pause_for_the_interruption_test();
+        std::fs::rename(&tmp, path)
+    });
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     result.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
+}
+
+/// The one way to interrupt a write between the temporary and the rename from outside, for
+/// the interruption test: `DHX_TEST_PAUSE_BEFORE_RENAME=MS` sleeps that long there.
+fn pause_for_the_interruption_test() {
+    if let Some(ms) = std::env::var_os("DHX_TEST_PAUSE_BEFORE_RENAME")
+        .and_then(|v| v.to_str().and_then(|s| s.parse::<u64>().ok()))
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
 }
 
 /// How many names the file has (1 where the platform does not say).

@@ -21,6 +21,8 @@ static STAGED: OnceLock<String> = OnceLock::new();
 
 /// Standard input, staged: the temporary folder lives as long as this.
 pub struct Staged {
+    // dropped first: the folder is let go of, then removed
+    _held: crate::interrupt::Held,
     _dir: tempfile::TempDir,
     pub path: PathBuf,
 }
@@ -51,11 +53,16 @@ pub fn stage(input: &Path, kind: Option<InputKindArg>) -> Result<Option<Staged>,
     };
     let dir = tempfile::tempdir()
         .map_err(|e| Failure::from(anyhow!("no temporary folder for standard input: {e}")))?;
+    let held = crate::interrupt::hold(dir.path());
     let path = dir.path().join(format!("stdin.{}", kind.extension()));
     std::fs::write(&path, &bytes)
         .map_err(|e| Failure::from(anyhow!("cannot keep standard input: {e}")))?;
     let _ = STAGED.set(path.display().to_string());
-    Ok(Some(Staged { _dir: dir, path }))
+    Ok(Some(Staged {
+        _held: held,
+        _dir: dir,
+        path,
+    }))
 }
 
 /// The kind of input from its first bytes.

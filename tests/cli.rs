@@ -601,3 +601,56 @@ fn colour_is_used_only_where_it_is_wanted() {
     assert!(!String::from_utf8_lossy(&no_color.stderr).contains('\u{1b}'));
     assert_eq!(run(&["--color", "sometimes", "chains", "x"]).code, 2);
 }
+
+/// Ctrl-C between writing an output's temporary and renaming it into place: dhx removes the
+/// temporary and exits 130, and the file it was replacing keeps its old text.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_write_leaves_the_old_file_and_no_temporary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("table.json");
+    std::fs::write(&out, "old\n").unwrap();
+    let bin = assert_cmd::cargo::cargo_bin("dhx");
+    let mut child = std::process::Command::new(bin)
+        .current_dir(crate::harness::root())
+        .args([
+            "extract",
+            "assets/robots/puma560.urdf",
+            "-f",
+            "json",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .env("DHX_TEST_PAUSE_BEFORE_RENAME", "20000")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait for the temporary to be written, then interrupt
+    let temporary = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(Result::ok)
+            .any(|e| e.file_name().to_string_lossy().contains("dhx-tmp"))
+    };
+    let start = std::time::Instant::now();
+    while !temporary() {
+        assert!(start.elapsed().as_secs() < 60, "no temporary appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted (1 temporary files removed)"),
+        "{err}"
+    );
+    assert!(!temporary(), "the temporary was left behind");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+}

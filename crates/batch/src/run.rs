@@ -106,9 +106,12 @@ fn write_expected(path: &Path, doc: &DhDocument) -> Result<(), String> {
     let mut text = serde_json::to_string_pretty(doc).map_err(|e| e.to_string())?;
     text.push('\n');
     let tmp = path.with_extension("json.dhx-tmp");
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let _held = dhx_pipeline::hold_temporary(&tmp);
+    let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 fn describe(c: &Comparison) -> String {

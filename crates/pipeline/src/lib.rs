@@ -13,6 +13,7 @@ mod error;
 mod input;
 mod note;
 mod outcome;
+mod temporaries;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
 pub use check::{
@@ -27,3 +28,4 @@ pub use input::{
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};
+pub use temporaries::{HeldTemporary, hold_temporary, pending_temporaries};

@@ -1,0 +1,26 @@
+//! Ctrl-C (and SIGTERM, SIGHUP) while dhx writes: the temporary files and folders it holds
+//! (an output not yet renamed into place, standard input's staged copy, `batch`'s
+//! expectations being updated, all held through `dhx_pipeline::hold_temporary`) are removed
+//! before it exits with 130, so an interrupted write leaves the old file or none, never a
+//! stray temporary.
+
+pub use dhx_pipeline::{HeldTemporary as Held, hold_temporary as hold};
+
+/// The exit code of an interrupted run (128 + SIGINT, the shells' habit).
+const INTERRUPTED: i32 = 130;
+
+/// Installs the handler; a platform that refuses one leaves the default (no cleanup).
+pub fn install() {
+    let _ = ctrlc::set_handler(|| {
+        let held = dhx_pipeline::pending_temporaries();
+        for p in &held {
+            if p.is_dir() {
+                let _ = std::fs::remove_dir_all(p);
+            } else {
+                let _ = std::fs::remove_file(p);
+            }
+        }
+        eprintln!("dhx: interrupted ({} temporary files removed)", held.len());
+        std::process::exit(INTERRUPTED);
+    });
+}
