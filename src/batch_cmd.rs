@@ -148,6 +148,10 @@ pub fn run(a: &BatchArgs) -> Result<(), Failure> {
             );
         }
     }
+    if a.update_expect {
+        // the expectations are written through temporaries, which an interrupt removes
+        crate::interrupt::install();
+    }
     let opts = BatchOptions {
         base: a.base.clone(),
         tip: a.tip.clone(),

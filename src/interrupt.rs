@@ -4,23 +4,36 @@
 //! before it exits with 130, so an interrupted write leaves the old file or none, never a
 //! stray temporary.
 
-pub use dhx_pipeline::{HeldTemporary as Held, hold_temporary as hold};
+pub use dhx_pipeline::HeldTemporary as Held;
+
+/// `path` held until the guard drops, the handler installed first (once: a run that writes
+/// no temporary spends no thread on it).
+pub fn hold(path: &std::path::Path) -> Held {
+    install();
+    dhx_pipeline::hold_temporary(path)
+}
 
 /// The exit code of an interrupted run (128 + SIGINT, the shells' habit).
 const INTERRUPTED: i32 = 130;
 
-/// Installs the handler; a platform that refuses one leaves the default (no cleanup).
+/// Installs the handler, once; a platform that refuses one leaves the default (no cleanup).
 pub fn install() {
-    let _ = ctrlc::set_handler(|| {
-        let held = dhx_pipeline::pending_temporaries();
-        for p in &held {
-            if p.is_dir() {
-                let _ = std::fs::remove_dir_all(p);
-            } else {
-                let _ = std::fs::remove_file(p);
-            }
-        }
-        eprintln!("dhx: interrupted ({} temporary files removed)", held.len());
-        std::process::exit(INTERRUPTED);
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(on_signal);
     });
+}
+
+/// Removes what is held and exits.
+fn on_signal() {
+    let held = dhx_pipeline::pending_temporaries();
+    for p in &held {
+        if p.is_dir() {
+            let _ = std::fs::remove_dir_all(p);
+        } else {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    eprintln!("dhx: interrupted ({} temporary files removed)", held.len());
+    std::process::exit(INTERRUPTED);
 }

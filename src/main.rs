@@ -65,7 +65,6 @@ const INTERNAL_ERROR: u8 = 70;
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
     output::set_color(cli.color);
-    interrupt::install();
     // the boundary: a panic anywhere below (worker threads included, which rayon hands back
     // here) is reported as an internal error with its place, and dhx exits with its own code
     // instead of aborting; temporary output files are removed as the stack unwinds
