@@ -8,7 +8,8 @@ use dhx_formats::{read_axes, read_dh};
 fn bundled_assemblies_give_their_published_geometry() {
     let text = std::fs::read_to_string(root().join("assets/published-dh.json")).unwrap();
     let published: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for name in ["puma560", "kuka_kr5_arc"] {
+    // the flange face beyond the last published frame, as make_assemblies builds them
+    for (name, flange) in [("puma560", 0.05625), ("kuka_kr5_arc", 0.0)] {
         let r = run(&[
             "extract",
             &format!("assets/assemblies/{name}"),
@@ -38,18 +39,21 @@ fn bundled_assemblies_give_their_published_geometry() {
                 "{name} row {} alpha",
                 i + 1
             );
-            if i + 1 < rows.len() {
-                assert!(
-                    (f("d").abs() - g.d.abs()).abs() < 1e-6,
-                    "{name} row {} d",
-                    i + 1
-                );
-            }
+            // the last row's d too: the tool point is the flange centre, on the last axis,
+            // the flange's distance beyond the last frame
+            let last = if i + 1 == rows.len() { flange } else { 0.0 };
+            assert!(
+                ((f("d") + last).abs() - g.d.abs()).abs() < 1e-6,
+                "{name} row {} d: {} + {last} against {}",
+                i + 1,
+                f("d"),
+                g.d
+            );
         }
         assert!(
             doc.warnings
                 .iter()
-                .any(|w| w.contains("outermost free circle"))
+                .any(|w| w.contains("the flange centre is taken as the tool point"))
         );
     }
 }

@@ -377,24 +377,10 @@ pub fn found_axes_from_assembly(
         None if last_missing => Tool::None,
         None => {
             let last = circles.len() - 1;
-            // outermost: farthest along the last axis, into the last part
             let ev = &evidence[evidence.len() - 1];
-            let along = |c: &CircleEdge| (c.center - ev.point).dot(&ev.direction);
-            let free = circles[last]
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| !ev.circles.1.contains(k))
-                .max_by(|a, b| along(a.1).total_cmp(&along(b.1)));
-            match free {
-                Some((_, c)) => {
-                    warnings.push(CadNote::FlangeToolPoint {
-                        radius: c.radius,
-                        center: c.center,
-                    });
-                    Tool::Point(c.center)
-                }
-                None => Tool::None,
-            }
+            let (tool, note) = flange_centre(&circles[last], &asm.parts[last], ev, tol, cfg.angle);
+            warnings.extend(note);
+            tool
         }
     };
     let mut joints: Vec<Result<(JointAxis, JointAxisFit), CadError>> =
@@ -408,4 +394,154 @@ pub fn found_axes_from_assembly(
         circles,
         warnings,
     })
+}
+
+/// The tool point of an assembly without one: the flange centre, the centre of the largest
+/// circle coaxial with the last axis (normal within `angle`, centre within `tol` of the axis)
+/// on the last part's outermost face along it, not a mating circle of the last joint; a
+/// recess or spigot on the axis beats any bolt hole off it. Without a coaxial circle, the
+/// point of the last axis level with the part's farthest vertex along it, said so.
+fn flange_centre(
+    circles: &[CircleEdge],
+    part: &Part,
+    ev: &JointAxisFit,
+    tol: f64,
+    angle: f64,
+) -> (Tool, Option<CadNote>) {
+    let along = |p: &Point3<f64>| (p - ev.point).dot(&ev.direction);
+    let on_axis = |c: &CircleEdge| {
+        let off = (c.center - ev.point) - ev.direction * along(&c.center);
+        c.normal.cross(&ev.direction).norm() <= angle && off.norm() <= tol
+    };
+    let coaxial: Vec<(usize, &CircleEdge)> = circles
+        .iter()
+        .enumerate()
+        .filter(|(k, c)| !ev.circles.1.contains(k) && on_axis(c))
+        .collect();
+    if let Some(far) = coaxial
+        .iter()
+        .map(|(_, c)| along(&c.center))
+        .max_by(f64::total_cmp)
+    {
+        // on the outermost face (level with the farthest within the tolerance), the largest
+        let (_, c) = coaxial
+            .iter()
+            .filter(|(_, c)| along(&c.center) >= far - tol)
+            .max_by(|a, b| a.1.radius.total_cmp(&b.1.radius))
+            .expect("the farthest circle is among them");
+        // its centre on the axis: the fit's own centre is off it by the fit's noise
+        let centre = ev.point + ev.direction * along(&c.center);
+        let note = CadNote::FlangeToolPoint {
+            radius: c.radius,
+            center: centre,
+        };
+        return (Tool::Point(centre), Some(note));
+    }
+    let far = part
+        .meshes
+        .iter()
+        .flat_map(|m| m.positions.iter())
+        .map(along)
+        .max_by(f64::total_cmp);
+    match far {
+        Some(far) => {
+            let centre = ev.point + ev.direction * far;
+            (
+                Tool::Point(centre),
+                Some(CadNote::FlangeOnAxis { center: centre }),
+            )
+        }
+        None => (Tool::None, None),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::circle_edges::FeatureKind;
+    use dhx_mesh::Mesh;
+    use nalgebra::Vector3;
+
+    fn circle(center: [f64; 3], radius: f64) -> CircleEdge {
+        CircleEdge {
+            center: Point3::from(center),
+            normal: Vector3::z(),
+            radius,
+            rms: 1e-9,
+            points: 32,
+            coverage: std::f64::consts::TAU,
+            edge_points: Vec::new(),
+            kind: FeatureKind::Edge,
+        }
+    }
+
+    fn last_axis() -> JointAxisFit {
+        JointAxisFit {
+            point: Point3::new(0.1, 0.2, 0.0),
+            direction: Vector3::z(),
+            pairs: 1,
+            flush: 1,
+            radius: 0.03,
+            rms: 1e-9,
+            runner_up: 0.0,
+            runner_up_axis: None,
+            // circle 0 is the joint's own mating circle
+            circles: (vec![0], vec![0]),
+        }
+    }
+
+    fn part(top: f64) -> Part {
+        Part {
+            name: "06_link6".into(),
+            meshes: vec![Mesh {
+                positions: vec![
+                    Point3::new(0.1, 0.2, 0.0),
+                    Point3::new(0.16, 0.2, top),
+                    Point3::new(0.1, 0.26, 0.3),
+                ],
+                triangles: vec![[0, 1, 2]],
+            }],
+        }
+    }
+
+    /// On the flange face a bolt circle of small holes (one a hair farther out than the
+    /// rim, as a CAD kernel's tessellation leaves them), the rim, and a smaller spigot; a
+    /// larger bore further in; the joint's own mating circle lowest. The rim is the tool
+    /// point, its centre put on the axis.
+    #[test]
+    fn the_flange_centre_beats_bolt_holes_and_inner_bores() {
+        let mut circles = vec![circle([0.1, 0.2, 0.0], 0.03)];
+        for k in 0..6 {
+            let a = f64::from(k) * std::f64::consts::FRAC_PI_3;
+            circles.push(circle(
+                [0.1 + 0.045 * a.cos(), 0.2 + 0.045 * a.sin(), 0.50002],
+                0.004,
+            ));
+        }
+        circles.push(circle([0.1, 0.2 + 2e-7, 0.5], 0.06));
+        circles.push(circle([0.1, 0.2, 0.49999], 0.02));
+        circles.push(circle([0.1, 0.2, 0.4], 0.08));
+        let (tool, note) = flange_centre(&circles, &part(0.5), &last_axis(), 1e-4, 1e-3);
+        let Tool::Point(p) = tool else {
+            panic!("{tool:?}")
+        };
+        assert!((p - Point3::new(0.1, 0.2, 0.5)).norm() < 1e-15, "{p}");
+        assert!(matches!(note, Some(CadNote::FlangeToolPoint { radius, .. }) if radius == 0.06));
+    }
+
+    /// No circle on the last axis (only bolt holes): the axis point level with the part's
+    /// farthest vertex, said so.
+    #[test]
+    fn without_a_coaxial_circle_the_tool_is_on_the_axis_at_the_part_end() {
+        let circles = vec![
+            circle([0.1, 0.2, 0.0], 0.03),
+            circle([0.145, 0.2, 0.5], 0.004),
+        ];
+        let (tool, note) = flange_centre(&circles, &part(0.52), &last_axis(), 1e-4, 1e-3);
+        let Tool::Point(p) = tool else {
+            panic!("{tool:?}")
+        };
+        assert!((p - Point3::new(0.1, 0.2, 0.52)).norm() < 1e-15, "{p}");
+        assert!(matches!(note, Some(CadNote::FlangeOnAxis { .. })));
+    }
 }

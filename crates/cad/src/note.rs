@@ -76,6 +76,12 @@ pub enum CadNote {
         /// Its centre, the tool point.
         center: Point3<f64>,
     },
+    /// No tool point given and no circle of the last part on the last axis: the point of
+    /// that axis level with the part's farthest vertex along it is the tool point.
+    FlangeOnAxis {
+        /// The tool point.
+        center: Point3<f64>,
+    },
 }
 
 impl fmt::Display for CadNote {
@@ -146,7 +152,12 @@ impl fmt::Display for CadNote {
             }
             CadNote::FlangeToolPoint { radius, center: c } => write!(
                 f,
-                "no tool point given: the centre of the last part's outermost free circle along the last axis (radius {radius:.4} m at {:.4}, {:.4}, {:.4}) is taken as the tool point",
+                "no tool point given: the flange centre is taken as the tool point, the centre of the largest circle on the last axis at the last part's outermost face (radius {radius:.4} m, at {:.4}, {:.4}, {:.4})",
+                c.x, c.y, c.z
+            ),
+            CadNote::FlangeOnAxis { center: c } => write!(
+                f,
+                "no tool point given and no circle of the last part on the last axis: the point of the axis level with the part's farthest extent along it ({:.4}, {:.4}, {:.4}) is taken as the tool point",
                 c.x, c.y, c.z
             ),
         }
