@@ -5,6 +5,7 @@
 //! stray temporary.
 
 pub use dhx_pipeline::HeldTemporary as Held;
+use std::io::Write as _;
 
 /// `path` held until the guard drops, the handler installed first (once: a run that writes
 /// no temporary spends no thread on it).
@@ -24,16 +25,28 @@ pub fn install() {
     });
 }
 
-/// Removes what is held and exits.
+/// Removes what is held and exits. No new temporary is held from here on (the registry
+/// stays locked until the exit), and a write already under way may create its file after the
+/// first sweep: a second sweep after it catches that. The report is written without a panic
+/// if standard error is gone (a closed terminal is why SIGHUP came).
 fn on_signal() {
-    let held = dhx_pipeline::pending_temporaries();
-    for p in &held {
-        if p.is_dir() {
-            let _ = std::fs::remove_dir_all(p);
-        } else {
-            let _ = std::fs::remove_file(p);
+    let held = dhx_pipeline::close_temporaries();
+    let sweep = || {
+        for p in &held {
+            if p.is_dir() {
+                let _ = std::fs::remove_dir_all(p);
+            } else {
+                let _ = std::fs::remove_file(p);
+            }
         }
-    }
-    eprintln!("dhx: interrupted ({} temporary files removed)", held.len());
+    };
+    sweep();
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    sweep();
+    let _ = writeln!(
+        std::io::stderr(),
+        "dhx: interrupted ({} temporary files removed)",
+        held.len()
+    );
     std::process::exit(INTERRUPTED);
 }

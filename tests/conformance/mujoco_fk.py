@@ -143,7 +143,8 @@ def mujoco_state(model, data, names, q, v):
     data.qpos[:] = model.qpos0
     data.qvel[:] = 0.0
     for j in range(model.njnt):
-        if model.jnt_type[j] in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+        # numpy's int against the enum: compared as ints (`in` would never match)
+        if int(model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
             data.qpos[model.jnt_qposadr[j]] = 0.0
     dofs = []
     for name, qi, vi in zip(names, q, v):

@@ -105,7 +105,8 @@ fn write_expected(path: &Path, doc: &DhDocument) -> Result<(), String> {
     }
     let mut text = serde_json::to_string_pretty(doc).map_err(|e| e.to_string())?;
     text.push('\n');
-    let tmp = path.with_extension("json.dhx-tmp");
+    // the process's own temporary: two runs updating one folder do not share one
+    let tmp = path.with_extension(format!("json.dhx-tmp-{}", std::process::id()));
     let _held = dhx_pipeline::hold_temporary(&tmp);
     let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
     if result.is_err() {

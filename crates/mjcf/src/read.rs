@@ -302,6 +302,17 @@ fn known_attributes(tag: &str) -> &'static [&'static str] {
             "gravcomp",
             "user",
         ],
+        "inertial" => &[
+            "pos",
+            "quat",
+            "axisangle",
+            "xyaxes",
+            "zaxis",
+            "euler",
+            "mass",
+            "diaginertia",
+            "fullinertia",
+        ],
         "frame" => &[
             "name",
             "childclass",
@@ -524,19 +535,33 @@ impl Reader {
                     self.compiler.autolimits = a == "true";
                 }
                 if let Some(a) = node.attribute("inertiafromgeom") {
+                    if !matches!(a, "auto" | "true" | "false") {
+                        return Err(malformed(
+                            src,
+                            &node,
+                            format!(
+                                "has inertiafromgeom={a:?}: MJCF has \"auto\", \"true\" or \"false\""
+                            ),
+                        ));
+                    }
                     self.compiler.inertiafromgeom = a.to_string();
                 }
+                // settings that rewrite the masses written, unless at what leaves them alone
                 for (name, inert) in [
-                    ("settotalmass", "-1"),
-                    ("boundmass", "0"),
-                    ("boundinertia", "0"),
-                    ("balanceinertia", "false"),
+                    ("settotalmass", -1.0),
+                    ("boundmass", 0.0),
+                    ("boundinertia", 0.0),
                 ] {
                     if let Some(v) = node.attribute(name)
-                        && v.trim() != inert
+                        && v.trim().parse::<f64>().ok() != Some(inert)
+                        && !(name == "settotalmass"
+                            && v.trim().parse::<f64>().is_ok_and(|m| m <= 0.0))
                     {
                         self.compiler.mass_rewrite = Some(format!("{name}=\"{v}\""));
                     }
+                }
+                if node.attribute("balanceinertia") == Some("true") {
+                    self.compiler.mass_rewrite = Some("balanceinertia=\"true\"".into());
                 }
             }
             "default" => {
@@ -793,7 +818,9 @@ impl Reader {
                     reference: 0.0,
                     dynamics: [0.0; 3],
                 }),
-                "inertial" if is_world => {}
+                "inertial" if is_world => {
+                    return Err(malformed(src, &n, "is in <worldbody>: the world has no mass (MuJoCo refuses it)".into()));
+                }
                 "inertial" => {
                     if body.inertial.is_some() {
                         return Err(malformed(src, &n, "is a second one: a body has at most one".into()));
@@ -853,6 +880,12 @@ impl Reader {
                 [d[0], 0.0, 0.0, d[1], 0.0, d[2]]
             }
             (None, Some(f)) => {
+                if ["quat", "axisangle", "xyaxes", "zaxis", "euler"]
+                    .iter()
+                    .any(|o| node.attribute(*o).is_some())
+                {
+                    return Err(bad("has `fullinertia` and an orientation: MJCF takes no orientation with a full tensor (MuJoCo refuses it)".into()));
+                }
                 let f = numbers(f, 6, false).map_err(|w| bad(format!("`fullinertia` {w}")))?;
                 [f[0], f[3], f[4], f[1], f[5], f[2]]
             }

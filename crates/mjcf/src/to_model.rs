@@ -114,6 +114,7 @@ fn masses(tree: &Tree) -> (Vec<UrdfInertial>, Vec<(String, String)>) {
                 mass: i.mass,
                 inertia: i.inertia,
                 line: i.line,
+                file: None,
             });
         }
         for c in &b.children {

@@ -28,4 +28,4 @@ pub use input::{
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};
-pub use temporaries::{HeldTemporary, hold_temporary, pending_temporaries};
+pub use temporaries::{HeldTemporary, close_temporaries, hold_temporary, pending_temporaries};

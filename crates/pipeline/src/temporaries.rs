@@ -29,6 +29,20 @@ pub fn pending_temporaries() -> Vec<PathBuf> {
     PENDING.lock().map(|p| p.clone()).unwrap_or_default()
 }
 
+/// The temporaries held now, after which no other can be held: a thread that tries waits
+/// until the process ends (for an interrupt handler that removes these, then exits).
+pub fn close_temporaries() -> Vec<PathBuf> {
+    match PENDING.lock() {
+        Ok(guard) => {
+            let held = guard.clone();
+            // never unlocked: hold_temporary blocks from here on
+            std::mem::forget(guard);
+            held
+        }
+        Err(_) => Vec::new(),
+    }
+}
+
 /// A temporary held: dropping it lets go.
 #[derive(Debug)]
 pub struct HeldTemporary(PathBuf);

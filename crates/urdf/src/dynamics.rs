@@ -148,9 +148,16 @@ pub fn chain_dynamics(
         }
         let body = inertial.in_link();
         if !body.is_physical(PHYSICAL_SLACK) {
-            notes.push(UrdfNote::InertiaNotPhysical {
+            let note = UrdfNote::InertiaNotPhysical {
                 link: inertial.link.clone(),
                 line: inertial.line,
+            };
+            notes.push(match &inertial.file {
+                Some(file) => UrdfNote::InFile {
+                    file: file.clone(),
+                    note: Box::new(note),
+                },
+                None => note,
             });
         }
         links[b - 1] = links[b - 1] + body.transformed(&(inverse[b - 1] * pose));

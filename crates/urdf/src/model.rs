@@ -218,6 +218,9 @@ pub struct UrdfInertial {
     pub inertia: [f64; 6],
     /// The element's line.
     pub line: usize,
+    /// The file that line is in, when it is not the model's own (an expanded xacro's
+    /// include or macro file).
+    pub file: Option<String>,
 }
 
 impl UrdfInertial {
@@ -398,9 +401,10 @@ impl UrdfModel {
         &self.inertials
     }
 
-    /// The model with the line of every note, inertial and joint moved by `to` (the file
-    /// and line an expanded text's line came from, `None` to leave it): a URDF expanded from
-    /// xacro names the xacro lines.
+    /// The model with the line of every note and inertial moved by `to` (the file and line
+    /// an expanded text's line came from, `None` to leave it): a URDF expanded from xacro
+    /// names the xacro lines in its warnings. Joints keep their lines (an error about one is
+    /// traced by the pipeline).
     #[must_use]
     pub fn relined(mut self, to: impl Fn(usize) -> Option<(String, usize)>) -> Self {
         let note = |n: UrdfNote| match n.line().and_then(&to) {
@@ -416,8 +420,9 @@ impl UrdfModel {
             .map(note)
             .collect();
         for i in &mut self.inertials {
-            if let Some((_, line)) = to(i.line) {
+            if let Some((file, line)) = to(i.line) {
                 i.line = line;
+                i.file = Some(file);
             }
         }
         self

@@ -458,6 +458,7 @@ fn read_inertial(r: &Reader, i: Node, link: &str) -> Result<UrdfInertial, UrdfEr
         mass,
         inertia,
         line: r.lines.of(&i),
+        file: None,
     })
 }
 

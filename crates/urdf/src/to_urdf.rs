@@ -173,6 +173,7 @@ fn carried_over(model: UrdfModel, source: UrdfSource, frames: &[Pose], rooted: b
                             i[(2, 2)],
                         ],
                         line: 0,
+                        file: None,
                     }
                 })
                 .collect()

@@ -56,9 +56,13 @@ pub fn visual_parts_of(
     poses.retain(|link, _| wanted(link));
     let mut out = VisualScene::default();
     for n in model.reading_notes().iter().chain(model.visual_notes()) {
-        out.notes.push(UrdfNote::InFile {
-            file: urdf.display().to_string(),
-            note: Box::new(n.clone()),
+        // a note already naming its file (an expanded xacro's) is not named twice
+        out.notes.push(match n {
+            UrdfNote::InFile { .. } => n.clone(),
+            _ => UrdfNote::InFile {
+                file: urdf.display().to_string(),
+                note: Box::new(n.clone()),
+            },
         });
     }
     // a mesh file is often used by several links: read each once
