@@ -201,7 +201,8 @@ pub enum CheckFormatArg {
 
 #[derive(Args)]
 pub struct AxesArgs {
-    /// The input: a URDF, a traces CSV or an axes JSON file.
+    /// The input: a URDF, xacro or MJCF file, a traces CSV, an axes JSON file, a CAD part
+    /// folder or glTF/GLB assembly, or `-` for standard input.
     pub input: PathBuf,
     #[command(flatten)]
     pub source: SourceArgs,
@@ -220,7 +221,7 @@ pub struct AxesArgs {
 
 #[derive(Args)]
 pub struct ChainsArgs {
-    /// The URDF file.
+    /// The URDF, xacro file or MJCF model.
     pub input: PathBuf,
     #[command(flatten)]
     pub xacro: XacroArgs,
@@ -314,7 +315,8 @@ pub enum XRuleArg {
 
 #[derive(Args)]
 pub struct ExtractArgs {
-    /// The input: a URDF (.urdf), measured traces (.csv) or an axes JSON file (.json).
+    /// The input: a URDF, xacro or MJCF file, measured traces (.csv), an axes JSON file, a CAD
+    /// part folder or glTF/GLB assembly, or `-` for standard input (see `dhx --help`).
     pub input: PathBuf,
     /// Compare the table with this nominal DH table (JSON): every parameter's deviation and
     /// the target position error between the two robots.

@@ -654,3 +654,47 @@ fn an_interrupted_write_leaves_the_old_file_and_no_temporary() {
     assert!(!temporary(), "the temporary was left behind");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
 }
+
+/// Every command's help names the input kinds it takes (a CAD assembly for extract and
+/// axes; xacro and MJCF for the description commands).
+#[test]
+fn each_commands_help_names_its_input_kinds() {
+    for (cmd, kinds) in [
+        (
+            "extract",
+            &[
+                "URDF",
+                "xacro",
+                "MJCF",
+                "traces",
+                "axes JSON",
+                "CAD",
+                "glTF",
+            ][..],
+        ),
+        (
+            "axes",
+            &[
+                "URDF",
+                "xacro",
+                "MJCF",
+                "traces",
+                "axes JSON",
+                "CAD",
+                "glTF",
+            ][..],
+        ),
+        ("chains", &["URDF", "xacro", "MJCF"][..]),
+        ("check", &["URDF", "xacro", "MJCF"][..]),
+    ] {
+        let r = run(&[cmd, "--help"]);
+        assert_eq!(r.code, 0, "{cmd}: {}", r.stderr);
+        for k in kinds {
+            assert!(
+                r.stdout.contains(k),
+                "dhx {cmd} --help does not name {k}:\n{}",
+                r.stdout
+            );
+        }
+    }
+}
