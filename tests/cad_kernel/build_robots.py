@@ -17,9 +17,10 @@ This is a measurement, not yet a pass/fail test (issue 13: every axis within 1e-
 1e-6 of the size is the goal); it prints one line per export and the worst figures. First
 figures (2026-12-17, cadquery 2.8.0): the STL folders within 1.3e-8 rad and 3.7e-9 of the
 reach; the PUMA's GLB 7.5e-5 rad and 3.3e-5 (the kernel's one primitive per face, a mating
-circle cut into arcs). Known fault of this first version: mating points moved apart along
-their axes (where consecutive axes meet) can leave the last hub beyond the flange, so the
-tool-point figure does not yet measure dhx's flange rule.
+circle cut into arcs). The flange face is put on the last axis beyond the last hub (the
+truth of the tool point is its centre), not at the published tool frame: dhx's flange rule
+finds it within 1.4e-8 of the reach (STL) and 2.8e-6 (the PUMA's GLB), where the earlier
+rule (the outermost free circle) took a bolt hole 5.3e-2 of the reach off the axis.
 """
 
 import json
@@ -95,8 +96,9 @@ def robot_parts(rows, tool):
     p1, z1 = axes[0]
     add(0, cylinder((mates[0] - z1 * h * 1.5) * MM, (mates[0] - z1 * h) * MM, 2.0 * r_hub * MM))
     end = fs[n]
-    zt = end[:3, 2]
-    centre = end[:3, 3] + zt * tool
+    zt = axes[n - 1][1]
+    # the flange face beyond the last hub, on the last axis (the truth of the tool point)
+    centre = mates[n - 1] + zt * (h + 0.05 * reach)
     back = centre - zt * 0.02 * reach
     flange = cylinder(back * MM, centre * MM, 1.4 * r_hub * MM)
     x = end[:3, 0]
