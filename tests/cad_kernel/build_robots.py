@@ -13,8 +13,10 @@ axis (as a fraction of the robot's reach), and the tool point against the flange
     pip install cadquery
     python tests/cad_kernel/build_robots.py target/release/dhx OUT_DIR
 
-This is a measurement, not yet a pass/fail test (issue 13: every axis within 1e-6 rad and
-1e-6 of the size is the goal); it prints one line per export and the worst figures. First
+It prints one line per export and the worst figures, and fails (exit 1) where dhx errs or
+what already holds breaks: every axis of the STL exports within 1e-6 rad and 1e-6 of the
+reach, and their tool points at the flange centre within 1e-6 of the reach. The GLB exports
+are reported only: the PUMA's is not within those limits yet (issue 13). First
 figures (2026-12-17, cadquery 2.8.0): the STL folders within 1.3e-8 rad and 3.7e-9 of the
 reach; the PUMA's GLB 7.5e-5 rad and 3.3e-5 (the kernel's one primitive per face, a mating
 circle cut into arcs). The flange face is put on the last axis beyond the last hub (the
@@ -34,6 +36,8 @@ import numpy as np
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 MM = 1000.0
+# issue 13's limits: 1e-6 rad, 1e-6 of the robot's size
+LIMIT = 1e-6
 
 
 def dh(theta, d, a, alpha):
@@ -160,6 +164,7 @@ def main():
     doc = json.loads((REPO / "assets/published-dh.json").read_text())
     tools = {"puma560": 0.05625, "kuka_kr5_arc": 0.0, "ur5": 0.0}
     worst = [0.0, 0.0, 0.0]
+    failures = []
     for robot in doc["robots"]:
         name = robot["name"]
         parts, axes, centre, reach = robot_parts(robot["joints"], tools.get(name, 0.0))
@@ -177,12 +182,23 @@ def main():
             turn = Y_UP if make is None else np.eye(3)
             err, fig = compare(dhx, path, axes, centre, reach, extra, turn)
             if err:
-                print(f"FAIL {name} {label}: {err}")
+                failures.append(f"{name} {label}: {err}")
                 continue
             a, o, t = fig
             worst = [max(worst[0], a), max(worst[1], o), max(worst[2], t if t == t else 0.0)]
             print(f"{name:14s} {label:10s} axis angle {a:.1e} rad, offset {o:.1e} x reach, tool {t:.1e} x reach")
+            # what holds now is pinned (issue 13's limits: 1e-6 rad and 1e-6 of the size);
+            # the GLB exports, not yet within them everywhere, are reported
+            pinned = []
+            if make is not None:
+                pinned = [("axis angle", a, LIMIT), ("axis offset", o, LIMIT), ("tool point", t, LIMIT)]
+            for what, value, limit in pinned:
+                if not value <= limit:
+                    failures.append(f"{name} {label}: {what} {value:.1e} over {limit:.0e}")
     print(f"worst: axis angle {worst[0]:.1e} rad, offset {worst[1]:.1e} x reach, tool point {worst[2]:.1e} x reach")
+    for f in failures:
+        print(f"FAIL {f}")
+    sys.exit(1 if failures else 0)
 
 
 if __name__ == "__main__":
