@@ -14,14 +14,14 @@ axis (as a fraction of the robot's reach), and the tool point against the flange
     python tests/cad_kernel/build_robots.py target/release/dhx OUT_DIR
 
 It prints one line per export and the worst figures, and fails (exit 1) where dhx errs or
-what already holds breaks: every axis of the STL exports within 1e-6 rad and 1e-6 of the
-reach, and their tool points at the flange centre within 1e-6 of the reach. The GLB exports
-are reported only: the PUMA's is not within those limits yet (issue 13). First
-figures (2026-12-17, cadquery 2.8.0): the STL folders within 1.3e-8 rad and 3.7e-9 of the
-reach; the PUMA's GLB 7.5e-5 rad and 3.3e-5 (the kernel's one primitive per face, a mating
-circle cut into arcs). The flange face is put on the last axis beyond the last hub (the
+any export misses issue 13's limits: every axis within 1e-6 rad and 1e-6 of the reach, the
+tool point at the flange centre within 1e-6 of the reach. First
+figures (2026-12-17, cadquery 2.8.0): every export within 1.3e-8 rad and 3.7e-9 of the
+reach. Before the axis fit left out circles that disagree at the data's precision, the
+PUMA's GLB was at 7.5e-5 rad and 3.3e-5 (its J2 and J3 rims, cut by the beam crossing the
+mating face, fitted with residuals of 2e-4 m, 1e5 times the clean rims'). The flange face is put on the last axis beyond the last hub (the
 truth of the tool point is its centre), not at the published tool frame: dhx's flange rule
-finds it within 1.4e-8 of the reach (STL) and 2.8e-6 (the PUMA's GLB), where the earlier
+finds it within 1.4e-8 of the reach, where the earlier
 rule (the outermost free circle) took a bolt hole 5.3e-2 of the reach off the axis.
 """
 
@@ -187,11 +187,8 @@ def main():
             a, o, t = fig
             worst = [max(worst[0], a), max(worst[1], o), max(worst[2], t if t == t else 0.0)]
             print(f"{name:14s} {label:10s} axis angle {a:.1e} rad, offset {o:.1e} x reach, tool {t:.1e} x reach")
-            # what holds now is pinned (issue 13's limits: 1e-6 rad and 1e-6 of the size);
-            # the GLB exports, not yet within them everywhere, are reported
-            pinned = []
-            if make is not None:
-                pinned = [("axis angle", a, LIMIT), ("axis offset", o, LIMIT), ("tool point", t, LIMIT)]
+            # issue 13's limits: 1e-6 rad and 1e-6 of the size, for every export
+            pinned = [("axis angle", a, LIMIT), ("axis offset", o, LIMIT), ("tool point", t, LIMIT)]
             for what, value, limit in pinned:
                 if not value <= limit:
                     failures.append(f"{name} {label}: {what} {value:.1e} over {limit:.0e}")

@@ -68,10 +68,18 @@ struct Cluster {
     support: f64,
 }
 
+/// A circle agrees with its cluster when its relative residual is within this factor of the
+/// cleanest circle's, or below [`CLEAN_FLOOR`].
+const CLEAN_FACTOR: f64 = 10.0;
+
+/// Relative residuals below this always agree: ten times an f32 export's own precision.
+const CLEAN_FLOOR: f64 = 1e-6;
+
 /// Finds the joint axis between a parent's and a child's circles: every coaxial pair of equal
 /// radius, one circle on each part, grouped by axis; the axis with the most support wins
 /// (pairs weighted by radius, flush pairs double, so a bearing beats the bolts around it).
-/// Returns `None` when no pair is coaxial.
+/// The axis is fitted to the circles that agree at the data's precision (see
+/// [`CLEAN_FACTOR`]). Returns `None` when no pair is coaxial.
 pub fn joint_axis(
     parent: &[CircleEdge],
     child: &[CircleEdge],
@@ -129,6 +137,27 @@ pub fn joint_axis(
     used_parent.dedup();
     used_child.sort_unstable();
     used_child.dedup();
+    // the circles that agree at the data's own precision: a rim cut into arcs by material
+    // crossing the mating face, fitted as one circle, has a residual far above the clean
+    // rims' and would pull the axis by it; it is left out of the fit (kept in the count)
+    let all: Vec<(bool, usize, &CircleEdge)> = used_parent
+        .iter()
+        .map(|&i| (true, i, &parent[i]))
+        .chain(used_child.iter().map(|&j| (false, j, &child[j])))
+        .collect();
+    let cleanest = all
+        .iter()
+        .map(|(_, _, c)| c.rms / c.radius)
+        .fold(f64::INFINITY, f64::min);
+    let agrees = |c: &CircleEdge| c.rms / c.radius <= (CLEAN_FACTOR * cleanest).max(CLEAN_FLOOR);
+    let (used_parent, used_child): (Vec<usize>, Vec<usize>) = {
+        let kept: Vec<&(bool, usize, &CircleEdge)> =
+            all.iter().filter(|(_, _, c)| agrees(c)).collect();
+        (
+            kept.iter().filter(|k| k.0).map(|k| k.1).collect(),
+            kept.iter().filter(|k| !k.0).map(|k| k.1).collect(),
+        )
+    };
     let circles: Vec<&CircleEdge> = used_parent
         .iter()
         .map(|&i| &parent[i])
@@ -166,4 +195,67 @@ pub fn joint_axis(
         runner_up_axis,
         circles: (used_parent, used_child),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::circle_edges::FeatureKind;
+
+    /// A circle of `radius` about the Z axis at height `z`, its edge points displaced
+    /// radially by `bump(angle)` (a clean rim for zero).
+    fn rim(radius: f64, z: f64, bump: impl Fn(f64) -> f64) -> CircleEdge {
+        let points: Vec<Point3<f64>> = (0..64)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::TAU / 64.0;
+                let r = radius + bump(a);
+                Point3::new(r * a.cos(), r * a.sin(), z)
+            })
+            .collect();
+        // the circle as a fit of those points would see it: centre pulled by the bump
+        let shift = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / 64.0;
+        let rms = (points
+            .iter()
+            .map(|p| ((p.coords - shift).xy().norm() - radius).powi(2))
+            .sum::<f64>()
+            / 64.0)
+            .sqrt();
+        CircleEdge {
+            center: Point3::from(shift),
+            normal: Vector3::z(),
+            radius,
+            rms,
+            points: 64,
+            coverage: std::f64::consts::TAU,
+            edge_points: points,
+            kind: FeatureKind::Edge,
+        }
+    }
+
+    /// The rims of an Insert, clean on the child, on the parent one clean and one cut by a
+    /// beam (its points pushed out over a quarter turn): the axis is the clean rims', not
+    /// pulled towards the cut one.
+    #[test]
+    fn a_rim_cut_by_other_material_is_left_out_of_the_fit() {
+        let cut = |a: f64| {
+            if a < std::f64::consts::FRAC_PI_2 {
+                2e-3
+            } else {
+                0.0
+            }
+        };
+        let parent = vec![rim(0.05, 0.0, |_| 0.0), rim(0.05, -0.01, cut)];
+        let child = vec![rim(0.05, 0.0, |_| 0.0)];
+        let cfg = CoaxialConfig {
+            angle: 1e-3,
+            distance: 1e-3,
+            radius: 0.02,
+        };
+        let fit = joint_axis(&parent, &child, &cfg, None).unwrap();
+        let off = (fit.point.coords - Vector3::z() * fit.point.z).norm();
+        assert!(off < 1e-12, "the axis is {off:e} off");
+        assert!(fit.direction.cross(&Vector3::z()).norm() < 1e-12);
+        assert_eq!(fit.circles.0, vec![0], "the cut rim is not in the fit");
+        assert!(fit.rms < 1e-12, "{}", fit.rms);
+    }
 }
