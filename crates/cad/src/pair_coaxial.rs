@@ -79,7 +79,7 @@ const CLEAN_FLOOR: f64 = 1e-6;
 /// radius, one circle on each part, grouped by axis; the axis with the most support wins
 /// (pairs weighted by radius, flush pairs double, so a bearing beats the bolts around it).
 /// The axis is fitted to the circles that agree at the data's precision (see
-/// [`CLEAN_FACTOR`]). Returns `None` when no pair is coaxial.
+/// `CLEAN_FACTOR`). Returns `None` when no pair is coaxial.
 pub fn joint_axis(
     parent: &[CircleEdge],
     child: &[CircleEdge],
