@@ -659,33 +659,21 @@ fn an_interrupted_write_leaves_the_old_file_and_no_temporary() {
 /// axes; xacro and MJCF for the description commands).
 #[test]
 fn each_commands_help_names_its_input_kinds() {
+    let every = &[
+        "URDF",
+        "xacro",
+        "MJCF",
+        "traces",
+        "axes JSON",
+        "CAD",
+        "glTF",
+    ][..];
+    let descriptions = &["URDF", "xacro", "MJCF"][..];
     for (cmd, kinds) in [
-        (
-            "extract",
-            &[
-                "URDF",
-                "xacro",
-                "MJCF",
-                "traces",
-                "axes JSON",
-                "CAD",
-                "glTF",
-            ][..],
-        ),
-        (
-            "axes",
-            &[
-                "URDF",
-                "xacro",
-                "MJCF",
-                "traces",
-                "axes JSON",
-                "CAD",
-                "glTF",
-            ][..],
-        ),
-        ("chains", &["URDF", "xacro", "MJCF"][..]),
-        ("check", &["URDF", "xacro", "MJCF"][..]),
+        ("extract", every),
+        ("axes", every),
+        ("chains", descriptions),
+        ("check", descriptions),
     ] {
         let r = run(&[cmd, "--help"]);
         assert_eq!(r.code, 0, "{cmd}: {}", r.stderr);

@@ -156,6 +156,24 @@ def mujoco_state(model, data, names, q, v):
     return dofs
 
 
+def mujoco_dynamics(model, data, names, q, v, a):
+    """The chain's dofs, `mj_rne`'s torques (M qacc + bias, gravity included) and the full mass
+    matrix (armature included) at positions q, speeds v and accelerations a."""
+    dofs = mujoco_state(model, data, names, q, v)
+    data.qacc[:] = 0.0
+    data.qacc[dofs] = a
+    tau = np.zeros(model.nv)
+    mujoco.mj_rne(model, data, 1, tau)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    return dofs, tau, full
+
+
+def worst_relative(pairs):
+    """The largest difference over the samples, relative to the largest reference value."""
+    return max(np.abs(g - w).max() for w, g in pairs) / max(max(np.abs(w).max() for w, _ in pairs), 1e-300)
+
+
 def dynamics(dhx, path, tip, convention, doc, model, data, names):
     """The `--format python` model's `rne` and `inertia` against MuJoCo's `mj_rne` (plus the
     joints' armature, damping and friction loss, which the toolbox's rne includes) and its
@@ -171,22 +189,14 @@ def dynamics(dhx, path, tip, convention, doc, model, data, names):
     taus, masses = [], []
     for q in samples(doc, rng)[:21]:
         v, a = rng.uniform(-1, 1, len(q)), rng.uniform(-5, 5, len(q))
-        dofs = mujoco_state(model, data, names, q, v)
-        data.qacc[:] = 0.0
-        data.qacc[dofs] = a
-        tau = np.zeros(model.nv)
-        mujoco.mj_rne(model, data, 1, tau)
-        full = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, full)
+        dofs, tau, full = mujoco_dynamics(model, data, names, q, v, a)
         # the toolbox adds the joints' armature (its Jm) and damping and friction (B, Tc),
         # which mj_rne leaves out: the same terms from MuJoCo's own model
         extra = (model.dof_armature[dofs] * a + model.dof_damping[dofs] * v
                  + model.dof_frictionloss[dofs] * np.sign(v))
         taus.append((tau[dofs] + extra, np.asarray(robot.rne(q, v, a), dtype=float)))
         masses.append((full[np.ix_(dofs, dofs)], np.asarray(robot.inertia(q), dtype=float)))
-    worst = lambda pairs: max(np.abs(g - w).max() for w, g in pairs) / max(
-        max(np.abs(w).max() for w, _ in pairs), 1e-300)
-    t, m = worst(taus), worst(masses)
+    t, m = worst_relative(taus), worst_relative(masses)
     u, c, fk, lim = written_urdf(dhx, path, tip, convention, doc, model, data, names)
     ok = max(t, m, u, c, fk, lim) <= TOL
     return bool(ok), (
@@ -220,13 +230,7 @@ def written_urdf(dhx, path, tip, convention, doc, model, data, names):
     taus, masses, fk = [], [], 0.0
     for q in samples(doc, rng)[:21]:
         v, a = rng.uniform(-1, 1, len(q)), rng.uniform(-5, 5, len(q))
-        dofs = mujoco_state(model, data, names, q, v)
-        data.qacc[:] = 0.0
-        data.qacc[dofs] = a
-        tau = np.zeros(model.nv)
-        mujoco.mj_rne(model, data, 1, tau)
-        full = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, full)
+        dofs, tau, full = mujoco_dynamics(model, data, names, q, v, a)
         full -= np.diag(model.dof_armature)
         cfg = pin.neutral(pm)
         for j, qi in zip(joints, q):
@@ -251,9 +255,7 @@ def written_urdf(dhx, path, tip, convention, doc, model, data, names):
         if model.jnt_limited[mj] and j.nq == 1:
             lo, hi = model.jnt_range[mj]
             lim = max(lim, abs(pm.lowerPositionLimit[j.idx_q] - lo), abs(pm.upperPositionLimit[j.idx_q] - hi))
-    worst = lambda pairs: max(np.abs(g - w).max() for w, g in pairs) / max(
-        max(np.abs(w).max() for w, _ in pairs), 1e-300)
-    return worst(taus), worst(masses), fk, lim
+    return worst_relative(taus), worst_relative(masses), fk, lim
 
 
 

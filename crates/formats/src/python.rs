@@ -60,7 +60,8 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
             .limits
             .map(|[lo, hi]| format!(", qlim=[{}, {}]", num(lo), num(hi)))
             .unwrap_or_default();
-        let mut extra = String::new();
+        // after offset: the limits, the sense, then speed, torque and mass properties
+        let mut extra = format!("{qlim}{flip}");
         if let Some(v) = j.velocity {
             let _ = write!(extra, ", qdlim={}", num(v));
         }
@@ -88,11 +89,9 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
                 num(-j.friction.unwrap_or(0.0)),
             );
         }
-        let qlim = format!("{qlim}{flip}{extra}");
-        let flip = "";
         let link = if j.kind == "prismatic" {
             format!(
-                "Prismatic{suffix}(theta={}, a={}, alpha={}, offset={}{qlim}{flip}, name={:?})",
+                "Prismatic{suffix}(theta={}, a={}, alpha={}, offset={}{extra}, name={:?})",
                 num(j.theta),
                 num(j.a),
                 num(j.alpha),
@@ -101,7 +100,7 @@ pub fn render_python(doc: &DhDocument) -> Result<String, FormatError> {
             )
         } else {
             format!(
-                "Revolute{suffix}(d={}, a={}, alpha={}, offset={}{qlim}{flip}, name={:?})",
+                "Revolute{suffix}(d={}, a={}, alpha={}, offset={}{extra}, name={:?})",
                 num(j.d),
                 num(j.a),
                 num(j.alpha),

@@ -122,6 +122,10 @@ pub fn chain_dynamics(
 ) -> Result<Option<ChainDynamics>, UrdfNote> {
     let n = chain.movable().count();
     assert_eq!(frames.len(), n, "one DH link frame per movable joint");
+    // a kinematic-only model (most of a batch) costs no walk of its tree
+    if model.inertials().is_empty() && model.unknown_masses().is_empty() {
+        return Ok(None);
+    }
     let body_of = held_body_of(model, chain);
     let moved = |link: &str| body_of.get(link).is_some_and(|&b| b > 0);
     let unreadable = model
