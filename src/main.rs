@@ -62,7 +62,23 @@ impl From<anyhow::Error> for Failure {
 /// (sysexits' EX_SOFTWARE), told apart from every kind of bad input.
 const INTERNAL_ERROR: u8 = 70;
 
+/// glibc's malloc gives a worker thread's heap back to the system whenever its top is
+/// free and takes it again on the next robot: a 1,000-URDF batch made 1,820 `mprotect`
+/// calls, 7% of its system time. A 16 MB pad and a 64 MB trim threshold keep the heap
+/// (16 calls). mimalloc did the same, but its arena reservation cost 1 ms at every start
+/// (docs/PERFORMANCE.md).
+fn tune_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets glibc's malloc parameters; it is called before any thread
+    // is started
+    unsafe {
+        libc::mallopt(libc::M_TOP_PAD, 16 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
+    }
+}
+
 fn main() -> ExitCode {
+    tune_allocator();
     let cli = args::Cli::parse();
     output::set_color(cli.color);
     // the boundary: a panic anywhere below (worker threads included, which rayon hands back

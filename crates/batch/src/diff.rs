@@ -192,7 +192,7 @@ pub fn compare(expected: &DhDocument, actual: &DhDocument, tol: &Tolerances) -> 
     let ranges: Vec<JointRange> = ta.rows.iter().map(|r| (r.kind, r.limits)).collect();
     let scale = 1.0;
     let (ke, ka) = (te.kinematics(), ta.kinematics());
-    let fk = compare_fk(&ranges, &|q| ke.fk(q), &|q| ka.fk(q), FK_SAMPLES, scale);
+    let fk = compare_fk(&ranges, &ke, &ka, FK_SAMPLES, scale);
     let only_limits = diffs.iter().all(|d| d.parameter == "limits");
     let verdict = if only_limits || (fk.position <= tol.length && fk.rotation <= tol.angle) {
         Verdict::Representation

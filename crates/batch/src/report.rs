@@ -68,11 +68,49 @@ impl BatchReport {
         self.robots.iter().any(|r| r.status.fails())
     }
 
-    /// The JSON report.
+    /// The JSON report: the text `serde_json::to_string_pretty` gives, with the robots
+    /// (each several kilobytes, carrying its whole table) written on every core and joined.
     pub fn to_json(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).expect("plain data serialises");
+        use rayon::prelude::*;
+        let robots: Vec<String> = self
+            .robots
+            .par_iter()
+            .map(|r| serde_json::to_string_pretty(r).expect("plain data serialises"))
+            .collect();
+        // the report without its robots, whose `"robots": []` closes it
+        let head = self.clone_without_robots();
+        let mut s = serde_json::to_string_pretty(&head).expect("plain data serialises");
+        if !robots.is_empty() {
+            let cut = s
+                .rfind("[]")
+                .expect("the empty robots list ends the report");
+            s.truncate(cut);
+            s.reserve(robots.iter().map(|r| r.len() + r.len() / 8 + 8).sum());
+            s.push('[');
+            for (i, r) in robots.iter().enumerate() {
+                s.push_str(if i == 0 { "\n    " } else { ",\n    " });
+                // raw line breaks are the pretty printer's own (those in strings are escaped):
+                // each moves two levels in, as the robots list's items are
+                for (k, line) in r.split('\n').enumerate() {
+                    if k > 0 {
+                        s.push_str("\n    ");
+                    }
+                    s.push_str(line);
+                }
+            }
+            s.push_str("\n  ]\n}");
+        }
         s.push('\n');
         s
+    }
+
+    fn clone_without_robots(&self) -> BatchReport {
+        BatchReport {
+            dhx: self.dhx.clone(),
+            summary: self.summary.clone(),
+            seconds: self.seconds,
+            robots: Vec::new(),
+        }
     }
 
     /// The JUnit XML report: one test case per robot; differences are failures, bad input
@@ -150,5 +188,50 @@ impl BatchReport {
         let mut s = String::from_utf8(w.into_inner()).expect("the writer writes UTF-8");
         s.push('\n');
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BatchOptions, Tolerances, discover, run_batch};
+    use std::path::PathBuf;
+
+    /// The report written robot by robot on every core is the pretty printer's text of the
+    /// whole report, byte for byte: with real tables, an error whose message has a line
+    /// break and quotes, one robot, and none.
+    #[test]
+    fn the_parallel_report_is_the_pretty_printers_text() {
+        let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots");
+        let robots = discover(&[assets]);
+        assert!(robots.len() >= 8, "{}", robots.len());
+        let opts = BatchOptions {
+            config: dhx_extract::Config::default(),
+            expect: None,
+            update_expect: false,
+            tolerances: Tolerances {
+                length: 1e-9,
+                angle: 1e-9,
+            },
+            jobs: 2,
+            written_angles: false,
+            base: None,
+            tip: None,
+            configs: Vec::new(),
+            xacro_args: Vec::new(),
+            package_path: Vec::new(),
+        };
+        let mut results = run_batch(&robots, &opts, &|_| {}).expect("threads");
+        assert!(results.iter().any(|r| r.table.is_some()));
+        let mut odd = results[0].clone();
+        odd.status = Status::Error;
+        odd.message = "line one\nline \"two\"\t→ ünïcode".into();
+        odd.table = None;
+        results.push(odd);
+        for list in [results.clone(), results[..1].to_vec(), Vec::new()] {
+            let report = BatchReport::new(list, 0.25);
+            let plain = serde_json::to_string_pretty(&report).unwrap() + "\n";
+            assert_eq!(report.to_json(), plain);
+        }
     }
 }

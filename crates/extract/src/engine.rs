@@ -20,7 +20,8 @@ const LARGE_MODEL: f64 = 50.0;
 
 impl Extraction {
     /// Checks the table against the source's own forward kinematics `source_fk` (tip pose in
-    /// the source's world frame, for joint positions ordered as the rows) at the home pose
+    /// the source's world frame, for joint positions ordered as the rows: a prepared
+    /// [`crate::ZChain`] or any `Fn(&[f64]) -> Pose`) at the home pose
     /// and `samples` seeded random joint positions within the joints' limits, and records
     /// the result in [`Extraction::verification`].
     ///
@@ -28,14 +29,14 @@ impl Extraction {
     /// [`ExtractError::VerificationFailed`] when the errors exceed the verification limits.
     pub fn check_source(
         mut self,
-        source_fk: &dyn Fn(&[f64]) -> Pose,
+        source_fk: &dyn crate::Kinematics,
         samples: usize,
     ) -> Result<Self, ExtractError> {
         let table = &self.table;
         let kinematics = table.kinematics();
         let check = crate::verify::compare_fk(
             &crate::verify::ranges(table),
-            &|q| kinematics.fk(q),
+            &kinematics,
             source_fk,
             samples,
             self.scale,

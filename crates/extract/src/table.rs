@@ -1,6 +1,6 @@
 //! DH tables and their forward kinematics.
 
-use crate::{Convention, JointAxis, JointKind, Pose, RobotAxes, Tool};
+use crate::{Convention, JointAxis, JointKind, Pose, RobotAxes, Tool, ZChain};
 use dhx_geom::Relation;
 use nalgebra::{Matrix3, Point3, Rotation3, Translation3, Vector3};
 
@@ -141,68 +141,6 @@ impl RowFk {
     }
 }
 
-/// A table's forward kinematics with each row's fixed part (the twist) worked out once:
-/// what the verification's hundreds of poses call, at one sine and cosine a row instead of
-/// two. Its poses are those of [`DhTable::fk`] to rounding.
-///
-/// ```
-/// use dhx_extract::{DhTable, JointKind::Revolute};
-/// let t = DhTable::standard(&[(Revolute, 0.1, 0.2, 0.5, 1.0), (Revolute, 0.0, 0.0, 0.3, -0.4)]);
-/// let (a, b) = (t.kinematics().fk(&[0.3, -1.2]), t.fk(&[0.3, -1.2]));
-/// assert!((a.translation.vector - b.translation.vector).norm() < 1e-15);
-/// assert!((a.rotation.matrix() - b.rotation.matrix()).norm() < 1e-15);
-/// ```
-#[derive(Debug, Clone)]
-pub struct DhKinematics {
-    base: Pose,
-    tool: Pose,
-    rows: Vec<RowFk>,
-}
-
-impl DhKinematics {
-    /// The tip pose at joint positions `q` (one per row).
-    ///
-    /// Each row is composed into the pose so far column by column, without forming its
-    /// matrix: `R·Rz(θ)` is two columns mixed by cos θ and sin θ, so a row costs one sine and
-    /// cosine and one 3×3 product.
-    ///
-    /// # Panics
-    /// If `q.len()` differs from the number of rows (a programming error).
-    pub fn fk(&self, q: &[f64]) -> Pose {
-        assert_eq!(q.len(), self.rows.len(), "one joint position per DH row");
-        let mut r = *self.base.rotation.matrix();
-        let mut p = self.base.translation.vector;
-        for (row, &qi) in self.rows.iter().zip(q) {
-            let (theta, d) = match row.kind {
-                JointKind::Revolute => (row.theta + row.sign * qi, row.d),
-                JointKind::Prismatic => (row.theta, row.d + row.sign * qi),
-            };
-            let (s, c) = theta.sin_cos();
-            let twist = row.twist.matrix();
-            match row.convention {
-                Convention::Standard => {
-                    // Rz(θ) Tz(d) Tx(a) Rx(α)[Ry(β)]
-                    let x = r.column(0) * c + r.column(1) * s;
-                    let y = r.column(1) * c - r.column(0) * s;
-                    p += x * row.a + r.column(2) * d;
-                    let rz = Matrix3::from_columns(&[x, y, r.column(2).into_owned()]);
-                    r = rz * twist;
-                }
-                Convention::Modified => {
-                    // Rx(α)[Ry(β)] Tx(a) Rz(θ) Tz(d)
-                    p += r.column(0) * row.a;
-                    let rt = r * twist;
-                    p += rt.column(2) * d;
-                    let x = rt.column(0) * c + rt.column(1) * s;
-                    let y = rt.column(1) * c - rt.column(0) * s;
-                    r = Matrix3::from_columns(&[x, y, rt.column(2).into_owned()]);
-                }
-            }
-        }
-        Pose::from_parts(p.into(), Rotation3::from_matrix_unchecked(r)) * self.tool
-    }
-}
-
 fn rot_z(t: f64) -> Rotation3<f64> {
     let (s, c) = t.sin_cos();
     Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
@@ -272,17 +210,30 @@ impl DhTable {
         t * self.tool
     }
 
-    /// The forward kinematics prepared for many poses (see [`DhKinematics`]).
-    pub fn kinematics(&self) -> DhKinematics {
-        DhKinematics {
-            base: self.base,
-            tool: self.tool,
-            rows: self
-                .rows
-                .iter()
-                .map(|r| RowFk::new(r, self.convention))
-                .collect(),
+    /// The forward kinematics prepared for many poses: each row's fixed part worked out
+    /// once, a revolute row then costs one sine and cosine (shared with the other side of a
+    /// check) and one product. A standard row is `Z(±q)·A(0)` and a modified one `A(0)·Z(±q)`
+    /// (a turn about z commutes with a slide along it). Its poses are those of
+    /// [`DhTable::fk`] to rounding.
+    ///
+    /// ```
+    /// use dhx_extract::{DhTable, JointKind::Revolute};
+    /// let t = DhTable::standard(&[(Revolute, 0.1, 0.2, 0.5, 1.0), (Revolute, 0.0, 0.0, 0.3, -0.4)]);
+    /// let (a, b) = (t.kinematics().fk(&[0.3, -1.2]), t.fk(&[0.3, -1.2]));
+    /// assert!((a.translation.vector - b.translation.vector).norm() < 1e-15);
+    /// assert!((a.rotation.matrix() - b.rotation.matrix()).norm() < 1e-15);
+    /// ```
+    pub fn kinematics(&self) -> ZChain {
+        let mut chain = ZChain::new(self.base);
+        for row in &self.rows {
+            let fixed = row.transform(self.convention, 0.0);
+            match self.convention {
+                Convention::Standard => chain.joint(row.kind, row.sign).fixed(&fixed),
+                Convention::Modified => chain.fixed(&fixed).joint(row.kind, row.sign),
+            };
         }
+        chain.fixed(&self.tool);
+        chain
     }
 
     /// The world pose, at `q`, of the DH frame whose Z is joint i's axis, for each joint:

@@ -14,7 +14,7 @@
 use crate::config::Config;
 use crate::pose::rotation_angle;
 use crate::sample::SplitMix64;
-use crate::{DhTable, JointKind, Pose, RobotAxes, Tool, poe_fk};
+use crate::{DhTable, JointKind, Kinematics, Pose, RobotAxes, Tool, poe_fk};
 use dhx_geom::{Line, Tolerance};
 use nalgebra::{Point3, Vector3};
 
@@ -144,9 +144,10 @@ pub(crate) fn sample_joints(
     }
 }
 
-/// The largest difference between two forward-kinematics functions of the same joints, at
-/// the home pose and `samples` seeded random joint positions (within limits where known;
-/// prismatic joints without limits move ±`scale`/2).
+/// The largest difference between two forward kinematics of the same joints (prepared
+/// [`crate::ZChain`]s, or any `Fn(&[f64]) -> Pose`), at the home pose and `samples` seeded
+/// random joint positions (within limits where known; prismatic joints without limits move
+/// ±`scale`/2). Each pose's sines and cosines are worked out once, for both sides.
 ///
 /// ```
 /// use dhx_extract::{compare_fk, JointKind, Pose};
@@ -158,19 +159,26 @@ pub(crate) fn sample_joints(
 /// ```
 pub fn compare_fk(
     joints: &[JointRange],
-    a: &dyn Fn(&[f64]) -> Pose,
-    b: &dyn Fn(&[f64]) -> Pose,
+    a: &dyn Kinematics,
+    b: &dyn Kinematics,
     samples: usize,
     scale: f64,
 ) -> SourceCheck {
     let mut rng = SplitMix64::new(SEED ^ 0x5eed_50c3);
     let mut q = vec![0.0; joints.len()];
+    // the sines and cosines of a pose, worked out once for both sides
+    let mut sin_cos = vec![(0.0, 1.0); joints.len()];
     let (mut position, mut rotation): (f64, f64) = (0.0, 0.0);
     for k in 0..=samples {
         if k > 0 {
             sample_joints(&mut rng, joints, scale, &mut q);
+            for ((sc, qi), (kind, _)) in sin_cos.iter_mut().zip(&q).zip(joints) {
+                if *kind == JointKind::Revolute {
+                    *sc = qi.sin_cos();
+                }
+            }
         }
-        let (x, y) = (a(&q), b(&q));
+        let (x, y) = (a.fk_sin_cos(&q, &sin_cos), b.fk_sin_cos(&q, &sin_cos));
         position = worst(
             position,
             (x.translation.vector - y.translation.vector).norm(),

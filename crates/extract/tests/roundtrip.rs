@@ -365,7 +365,7 @@ fn a_wrong_source_fails_verification() {
             other.map(|_| ())
         ),
     }
-    assert!(x.check_source(&|q| orig.fk(q), 20).is_ok());
+    assert!(x.check_source(&|q: &[f64]| orig.fk(q), 20).is_ok());
 }
 
 /// A NaN anywhere in a residual fails verification instead of vanishing in a maximum.

@@ -79,7 +79,7 @@ pub fn urdf(data: &[u8]) -> bool {
     };
     let kinematics = chain.kinematics();
     match dhx_extract::extract(&chain.axes(), &dhx_extract::Config::default()) {
-        Ok(x) => x.check_source(&|q| kinematics.fk(q), 10).is_ok(),
+        Ok(x) => x.check_source(&kinematics, 10).is_ok(),
         Err(_) => false,
     }
 }

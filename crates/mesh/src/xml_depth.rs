@@ -15,16 +15,14 @@ pub const MAX_XML_DEPTH: usize = 256;
 pub fn xml_depth(text: &str) -> usize {
     let b = text.as_bytes();
     let find = |from: usize, what: &[u8]| {
-        b[from.min(b.len())..]
-            .windows(what.len())
-            .position(|w| w == what)
+        memchr::memmem::find(&b[from.min(b.len())..], what)
             .map_or(b.len(), |p| from + p + what.len())
     };
     let (mut i, mut depth, mut deepest) = (0usize, 0usize, 0usize);
     while i < b.len() {
-        if b[i] != b'<' {
-            i += 1;
-            continue;
+        match memchr::memchr(b'<', &b[i..]) {
+            Some(p) => i += p,
+            None => break,
         }
         let rest = &b[i..];
         if rest.starts_with(b"<!--") {
@@ -41,15 +39,20 @@ pub fn xml_depth(text: &str) -> usize {
         } else {
             // an opening tag: to its `>`, outside quoted attribute values
             let mut j = i + 1;
-            let mut quote = None;
             while j < b.len() {
-                match (quote, b[j]) {
-                    (None, b'"' | b'\'') => quote = Some(b[j]),
-                    (Some(q), c) if c == q => quote = None,
-                    (None, b'>') => break,
-                    _ => {}
+                match memchr::memchr3(b'>', b'"', b'\'', &b[j..]) {
+                    None => j = b.len(),
+                    Some(p) if b[j + p] == b'>' => {
+                        j += p;
+                        break;
+                    }
+                    // a quoted value: to its closing quote
+                    Some(p) => {
+                        let q = b[j + p];
+                        j = memchr::memchr(q, &b[j + p + 1..])
+                            .map_or(b.len(), |e| j + p + 1 + e + 1);
+                    }
                 }
-                j += 1;
             }
             if j == b.len() || b[j - 1] != b'/' {
                 depth += 1;
@@ -64,6 +67,70 @@ pub fn xml_depth(text: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// The scan byte by byte, as it was before the searches: the reference the fast one
+    /// must equal on any text.
+    fn depth_byte_by_byte(text: &str) -> usize {
+        let b = text.as_bytes();
+        let find = |from: usize, what: &[u8]| {
+            b[from.min(b.len())..]
+                .windows(what.len())
+                .position(|w| w == what)
+                .map_or(b.len(), |p| from + p + what.len())
+        };
+        let (mut i, mut depth, mut deepest) = (0usize, 0usize, 0usize);
+        while i < b.len() {
+            if b[i] != b'<' {
+                i += 1;
+                continue;
+            }
+            let rest = &b[i..];
+            if rest.starts_with(b"<!--") {
+                i = find(i + 4, b"-->");
+            } else if rest.starts_with(b"<![CDATA[") {
+                i = find(i + 9, b"]]>");
+            } else if rest.starts_with(b"<?") {
+                i = find(i + 2, b"?>");
+            } else if rest.starts_with(b"<!") {
+                i = find(i + 2, b">");
+            } else if rest.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+                i = find(i + 2, b">");
+            } else {
+                let mut j = i + 1;
+                let mut quote = None;
+                while j < b.len() {
+                    match (quote, b[j]) {
+                        (None, b'"' | b'\'') => quote = Some(b[j]),
+                        (Some(q), c) if c == q => quote = None,
+                        (None, b'>') => break,
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                if j == b.len() || b[j - 1] != b'/' {
+                    depth += 1;
+                    deepest = deepest.max(depth);
+                }
+                i = j + 1;
+            }
+        }
+        deepest
+    }
+
+    proptest! {
+        #[test]
+        fn searches_give_the_depth_of_the_byte_scan(
+            parts in prop::collection::vec(prop::sample::select(vec![
+                "<a>", "</a>", "<b/>", "<c x='>'>", "<d y=\"'\">", "<!--", "-->", "<![CDATA[",
+                "]]>", "<?", "?>", "<!DOCTYPE", ">", "'", "\"", "/", "<", "text", "\n",
+            ]), 0..40)
+        ) {
+            let text = parts.concat();
+            prop_assert_eq!(xml_depth(&text), depth_byte_by_byte(&text), "{:?}", text);
+        }
+    }
 
     #[test]
     fn depth_counts_elements_only() {

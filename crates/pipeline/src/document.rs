@@ -98,7 +98,7 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
     let (extraction, failed) = match (loaded.chain(), failed) {
         (Some(chain), false) => {
             let kinematics = chain.kinematics();
-            match extraction.check_source(&|q| kinematics.fk(q), SOURCE_SAMPLES) {
+            match extraction.check_source(&kinematics, SOURCE_SAMPLES) {
                 Ok(x) => (x, false),
                 Err(ExtractError::VerificationFailed(x)) => (*x, true),
                 Err(e) => return Err(engine(e)),

@@ -146,7 +146,9 @@ pub fn expand_xacro(
 /// # Errors
 /// [`PipelineError::Read`].
 pub fn read_text(path: &Path) -> Result<String, PipelineError> {
-    if path.is_dir() {
+    // one look at the file for both questions (a batch asks it a thousand times)
+    let meta = std::fs::metadata(path);
+    if meta.as_ref().is_ok_and(std::fs::Metadata::is_dir) {
         let urdfs = robot_files(path);
         return Err(PipelineError::Options {
             file: path.display().to_string(),
@@ -162,9 +164,8 @@ pub fn read_text(path: &Path) -> Result<String, PipelineError> {
     }
     // a device or FIFO can block or never end (an endless zero device read until memory
     // was gone): only regular files are read
-    if let Ok(meta) = std::fs::metadata(path)
+    if let Ok(meta) = meta
         && !meta.is_file()
-        && !meta.is_dir()
     {
         return Err(PipelineError::Read {
             file: path.display().to_string(),
@@ -435,13 +436,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                     let ranges: Vec<JointRange> =
                         axes.axes.iter().map(|x| (x.kind, x.limits)).collect();
                     let (before, after) = (chain.kinematics(), snapped.kinematics());
-                    let d = compare_fk(
-                        &ranges,
-                        &|q| before.fk(q),
-                        &|q| after.fk(q),
-                        SOURCE_SAMPLES,
-                        model_size(&axes),
-                    );
+                    let d = compare_fk(&ranges, &before, &after, SOURCE_SAMPLES, model_size(&axes));
                     notes.push(Note::Snapped {
                         changed,
                         position: d.position,

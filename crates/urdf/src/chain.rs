@@ -4,8 +4,8 @@
 use crate::UrdfError;
 use crate::model::{UrdfJoint, UrdfJointKind, UrdfModel};
 use crate::note::UrdfNote;
-use dhx_extract::{JointAxis, JointKind, Pose, RobotAxes, Tool};
-use nalgebra::{Matrix3, Point3, Rotation3, Translation3, Vector3};
+use dhx_extract::{JointAxis, JointKind, Pose, RobotAxes, Tool, ZChain};
+use nalgebra::Point3;
 use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
 
@@ -474,35 +474,26 @@ impl Chain {
         self.kinematics().fk(q)
     }
 
-    /// The chain's forward kinematics prepared for many poses (see [`ChainKinematics`]).
-    pub fn kinematics(&self) -> ChainKinematics {
-        ChainKinematics {
-            start: self.base_pose().inverse(),
-            steps: self
-                .joints
-                .iter()
-                .map(|j| {
-                    let origin = j.origin();
-                    let o = *origin.rotation.matrix();
-                    match j.kind {
-                        UrdfJointKind::Revolute | UrdfJointKind::Continuous => {
-                            let k = j.unit_axis().cross_matrix();
-                            Step::Turn {
-                                at: origin.translation,
-                                o,
-                                ok: o * k,
-                                okk: o * k * k,
-                            }
-                        }
-                        UrdfJointKind::Prismatic => Step::Slide {
-                            origin,
-                            along: origin.rotation * j.unit_axis(),
-                        },
-                        _ => Step::Fixed(origin),
-                    }
-                })
-                .collect(),
+    /// The chain's forward kinematics prepared for many poses: each joint's origin (three
+    /// sines and cosines) and axis worked out once and fixed joints folded into their
+    /// neighbours, so a turn costs one sine and cosine (shared with the other side of a
+    /// check) and one product ([`ZChain`]), where composing [`UrdfJoint::origin`] and
+    /// [`UrdfJoint::motion`] costs four and two. The verification's hundreds of poses call it.
+    pub fn kinematics(&self) -> ZChain {
+        let mut chain = ZChain::new(self.base_pose().inverse());
+        for j in &self.joints {
+            chain.fixed(&j.origin());
+            match j.kind {
+                UrdfJointKind::Revolute | UrdfJointKind::Continuous => {
+                    chain.joint_about(JointKind::Revolute, &j.unit_axis());
+                }
+                UrdfJointKind::Prismatic => {
+                    chain.joint_about(JointKind::Prismatic, &j.unit_axis());
+                }
+                _ => {}
+            }
         }
+        chain
     }
 
     /// Messages about joints the DH table can only express as independent rows.
@@ -535,10 +526,11 @@ impl Chain {
             for v in j.rpy {
                 let k = (v / FRAC_PI_2).round();
                 let off = (v - k * FRAC_PI_2).abs();
-                // within a few ulps of the multiple: exact as far as f64 goes
+                // within a few ulps of the multiple: exact as far as f64 goes (the digits,
+                // which cost a decimal formatting, only for an angle near a right one)
                 if off > 4.0 * f64::EPSILON * v.abs().max(1.0)
-                    && off <= 2.0 * written_unit(v)
                     && off <= MAX_ROUNDING
+                    && off <= 2.0 * written_unit(v)
                 {
                     sum += off;
                 }
@@ -722,63 +714,5 @@ mod tests {
             proptest::prop_assert!((fast.translation.vector - plain.translation.vector).norm() < 1e-13 * scale);
             proptest::prop_assert!((fast.rotation.matrix() - plain.rotation.matrix()).norm() < 1e-13);
         }
-    }
-}
-
-/// One joint of a chain, with what does not change with its position worked out once.
-#[derive(Debug, Clone, Copy)]
-enum Step {
-    Fixed(Pose),
-    /// Origin `[O | at]` then a turn about unit axis `k`: by Rodrigues' formula
-    /// `O·R(k, q) = O + sin q · O[k]× + (1 − cos q) · O[k]×²`.
-    Turn {
-        at: Translation3<f64>,
-        o: Matrix3<f64>,
-        ok: Matrix3<f64>,
-        okk: Matrix3<f64>,
-    },
-    /// Origin then a slide along `along` (the unit axis in the parent frame).
-    Slide {
-        origin: Pose,
-        along: Vector3<f64>,
-    },
-}
-
-/// A chain's forward kinematics prepared for many poses: each joint's origin (three sines
-/// and cosines) and axis are worked out once, and a turn costs one sine and cosine and one
-/// matrix product (Rodrigues' formula folded into the origin), where composing
-/// [`UrdfJoint::origin`] and [`UrdfJoint::motion`] costs four and two. The verification's
-/// hundreds of poses call it.
-#[derive(Debug, Clone)]
-pub struct ChainKinematics {
-    start: Pose,
-    steps: Vec<Step>,
-}
-
-impl ChainKinematics {
-    /// The tip link's pose in the base link frame at movable-joint positions `q`.
-    ///
-    /// # Panics
-    /// If `q` does not have one value per movable joint.
-    pub fn fk(&self, q: &[f64]) -> Pose {
-        let mut t = self.start;
-        let mut qs = q.iter();
-        let mut next = || *qs.next().expect("one joint position per movable joint");
-        for step in &self.steps {
-            match step {
-                Step::Fixed(origin) => t *= origin,
-                Step::Turn { at, o, ok, okk } => {
-                    let (s, c) = next().sin_cos();
-                    let m = o + ok * s + okk * (1.0 - c);
-                    t *= Pose::from_parts(*at, Rotation3::from_matrix_unchecked(m));
-                }
-                Step::Slide { origin, along } => {
-                    let v = origin.translation.vector + along * next();
-                    t *= Pose::from_parts(v.into(), origin.rotation);
-                }
-            }
-        }
-        assert!(qs.next().is_none(), "one joint position per movable joint");
-        t
     }
 }

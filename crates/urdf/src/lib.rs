@@ -35,7 +35,7 @@ mod to_urdf;
 mod visuals;
 mod write;
 
-pub use chain::{Chain, ChainKinematics, TipRule, select_chain, tree_text};
+pub use chain::{Chain, TipRule, select_chain, tree_text};
 pub use dynamics::{ChainDynamics, chain_dynamics};
 pub use error::UrdfError;
 pub use model::{
