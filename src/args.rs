@@ -25,6 +25,37 @@ pub struct Cli {
     /// With input `-` (standard input): its kind, where how it starts does not say
     #[arg(long, global = true, value_enum, value_name = "KIND")]
     pub input_kind: Option<InputKindArg>,
+    /// Raise (or lower) a bound on how far a scene may expand: `instances=N` (node
+    /// instances a glTF or COLLADA scene places, a node shared by several parents once per
+    /// path to it; default 1000000) or `vertices=N` (vertices of a glTF scene's placed
+    /// meshes, 24 bytes each; default 50000000). Repeatable
+    #[arg(long, global = true, value_name = "KIND=N", value_parser = limit)]
+    pub limit: Vec<(LimitKind, usize)>,
+}
+
+/// What `--limit` bounds.
+#[derive(Clone, Copy, Debug)]
+pub enum LimitKind {
+    /// Node instances of a scene.
+    Instances,
+    /// Vertices of a scene's placed meshes.
+    Vertices,
+}
+
+/// `--limit`: `instances=N` or `vertices=N`, N a whole number of at least 1.
+fn limit(text: &str) -> Result<(LimitKind, usize), String> {
+    let (kind, n) = text
+        .split_once('=')
+        .ok_or_else(|| format!("{text:?} is not KIND=N (instances=N or vertices=N)"))?;
+    let kind = match kind.trim() {
+        "instances" => LimitKind::Instances,
+        "vertices" => LimitKind::Vertices,
+        other => return Err(format!("{other:?} is no limit: instances or vertices")),
+    };
+    match n.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok((kind, n)),
+        _ => Err(format!("{n:?} is not a whole number of at least 1")),
+    }
 }
 
 /// When messages are coloured.

@@ -110,6 +110,14 @@ fn run(cli: args::Cli) -> Result<(), Failure> {
     }
     let kind = cli.input_kind;
     output::set_quiet(cli.quiet);
+    let mut limits = dhx_mesh::Limits::default();
+    for &(kind, n) in &cli.limit {
+        match kind {
+            args::LimitKind::Instances => limits.node_instances = n,
+            args::LimitKind::Vertices => limits.placed_vertices = n,
+        }
+    }
+    dhx_mesh::set_limits(limits);
     // input `-`: standard input, staged as a file of its kind (kept while the command runs)
     let stage = |input: &mut std::path::PathBuf| -> Result<Option<stdin::Staged>, Failure> {
         let staged = stdin::stage(input, kind)?;

@@ -167,7 +167,13 @@ fn cases() -> Vec<Case> {
             let mut nodes: Vec<serde_json::Value> = (0..40).map(|i| serde_json::json!({"children": [i + 1, i + 1]})).collect();
             nodes.push(serde_json::json!({"mesh": 0}));
             d["nodes"] = nodes.into();
-        }))], "axes {m}/a.gltf", 3, "a.gltf", &["node instances"]),
+        }))], "axes {m}/a.gltf", 3, "a.gltf", &["node instances", "--limit instances=N raises"]),
+        case("glTF nodes listing one child twice, 12 deep (4,096 paths), past --limit instances=1000", vec![("a.gltf", gltf(|d| {
+            let mut nodes: Vec<serde_json::Value> = (0..12).map(|i| serde_json::json!({"children": [i + 1, i + 1]})).collect();
+            nodes.push(serde_json::json!({"mesh": 0}));
+            d["nodes"] = nodes.into();
+        }))], "axes {m}/a.gltf --limit instances=1000", 3, "a.gltf", &["more than 1000 node instances"]),
+        case("glTF triangle past --limit vertices=2", vec![("a.gltf", gltf(|_| {}))], "axes {m}/a.gltf --limit vertices=2", 3, "a.gltf", &["more than 2 vertices", "--limit vertices=N raises"]),
         case("glTF node cycle", vec![("a.gltf", gltf(|d| d["nodes"] = serde_json::json!([{"children": [1]}, {"children": [0], "mesh": 0}])))], "axes {m}/a.gltf", 3, "a.gltf", &["own ancestor"]),
         case("glTF indices naming a vertex that does not exist", vec![("a.gltf", gltf(|d| {
             d["buffers"][0] = serde_json::json!({"uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAkAAAA=", "byteLength": 44});
@@ -208,7 +214,7 @@ fn cases() -> Vec<Case> {
         case("axes JSON point at 1e300 m", vec![("a.axes.json", t("{\"dhx\":\"1\",\"axes\":[{\"name\":\"j1\",\"type\":\"revolute\",\"point\":[0,0,1e300],\"direction\":[0,0,1]}]}"))], "extract {m}/a.axes.json", 3, "a.axes.json", &["check the units"]),
         // CAD part folders
         case("COLLADA part nested 100,000 deep", vec![("a.dae", t(&deep_dae)), ("b.stl", stl_part())], "axes {m}", 3, "part \"a\"", &["nest 100003 deep"]),
-        case("COLLADA instance_node fan-out 4^30", vec![("a.dae", t(&fan_dae)), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["node instances"]),
+        case("COLLADA instance_node fan-out 4^30", vec![("a.dae", t(&fan_dae)), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["node instances", "--limit instances=N raises"]),
         case("COLLADA accessor that makes the fallback reader panic", vec![("a.dae", collada_crash), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["malformed"]),
         case("binary STL cut short", vec![("a.stl", { let mut b = vec![0u8; 80]; b.extend(1000u32.to_le_bytes()); b }), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["1000 triangles", "cut short"]),
         case("ASCII STL with a vertex of two numbers", vec![("a.stl", t("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\nendloop\nendfacet\nendsolid\n")), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["ASCII STL", "vertex"]),
@@ -305,4 +311,44 @@ fn every_hostile_input_is_refused_by_name_and_nothing_outside_is_read() {
     for c in &all {
         run_case(c);
     }
+}
+
+/// The expansion limits are the options' values, exactly: a glTF whose nodes each list the
+/// next one twice, 8 deep, places 2^9 − 2 = 510 node instances (its root, which groups the
+/// parts, is not placed), which `--limit instances=510` allows and 509 refuses (the default, a
+/// million, allows it too).
+#[test]
+fn the_expansion_limits_are_the_options() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a.gltf");
+    std::fs::write(
+        &file,
+        gltf(|d| {
+            let mut nodes: Vec<serde_json::Value> = (0..8)
+                .map(|i| serde_json::json!({"children": [i + 1, i + 1]}))
+                .collect();
+            nodes.push(serde_json::json!({"mesh": 0}));
+            d["nodes"] = nodes.into();
+        }),
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let r = dhx()
+            .arg("axes")
+            .arg(&file)
+            .args(extra)
+            .output()
+            .expect("dhx runs");
+        String::from_utf8_lossy(&r.stderr).into_owned()
+    };
+    for allowed in [&[][..], &["--limit", "instances=510"]] {
+        let e = run(allowed);
+        assert!(!e.contains("node instances"), "{allowed:?}: {e}");
+    }
+    let e = run(&["--limit", "instances=509"]);
+    assert!(e.contains("more than 509 node instances"), "{e}");
+    let e = run(&["--limit", "instances=0"]);
+    assert!(e.contains("not a whole number of at least 1"), "{e}");
+    let e = run(&["--limit", "triangles=5"]);
+    assert!(e.contains("is no limit"), "{e}");
 }

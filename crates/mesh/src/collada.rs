@@ -403,11 +403,6 @@ fn transform_matrix(t: &Transform) -> Result<Matrix4<f64>, String> {
     })
 }
 
-/// Most node instances a scene may expand to: `<instance_node>` places a node once per
-/// path to it, and a 6 KB file of nodes each instancing the next four times is 4^30 paths
-/// (found by a hostile-input review; it ran until memory was gone).
-const MAX_NODE_INSTANCES: usize = 1_000_000;
-
 fn walk(
     node: &Node,
     parent: &Matrix4<f64>,
@@ -423,10 +418,14 @@ fn walk(
             name()
         ));
     }
+    // `<instance_node>` places a node once per path to it, and a 6 KB file of nodes each
+    // instancing the next four times is 4^30 paths (found by a hostile-input review; it ran
+    // until memory was gone)
     *instances += 1;
-    if *instances > MAX_NODE_INSTANCES {
+    let most = crate::limits().node_instances;
+    if *instances > most {
         return Err(format!(
-            "the scene places more than {MAX_NODE_INSTANCES} node instances (<instance_node> places a node once per path to it; node {} is reached again)",
+            "the scene places more than {most} node instances (<instance_node> places a node once per path to it; node {} is reached again); dhx's --limit instances=N raises the limit",
             name()
         ));
     }

@@ -142,14 +142,6 @@ fn local_exact(json: &serde_json::Value, index: usize) -> Option<Matrix4<f64>> {
 /// Deepest node nesting followed.
 const MAX_NODE_DEPTH: usize = 256;
 
-/// Most node instances a scene may expand to: a node listed as the child of several nodes is
-/// placed once per path to it, and 40 levels of a node listing one child twice are 2^40
-/// paths (found by fuzzing; it ran until memory was gone).
-const MAX_NODE_INSTANCES: usize = 1_000_000;
-
-/// Most vertices the placed meshes may hold (24 bytes each: 1.2 GB).
-const MAX_PLACED_VERTICES: usize = 50_000_000;
-
 /// What a scene's expansion has used of its limits.
 #[derive(Default)]
 struct Expansion {
@@ -179,10 +171,14 @@ fn collect(
             path.len() + 1
         ));
     }
+    // a node listed as the child of several nodes is placed once per path to it, and 40
+    // levels of a node listing one child twice are 2^40 paths (found by fuzzing; it ran
+    // until memory was gone)
     used.instances += 1;
-    if used.instances > MAX_NODE_INSTANCES {
+    let most = crate::limits().node_instances;
+    if used.instances > most {
         return Err(format!(
-            "the scene places more than {MAX_NODE_INSTANCES} node instances (nodes shared by several parents are placed once per path; node {} is reached again)",
+            "the scene places more than {most} node instances (nodes shared by several parents are placed once per path; node {} is reached again); dhx's --limit instances=N raises the limit",
             node.index()
         ));
     }
@@ -214,9 +210,10 @@ fn collect(
                 ));
             };
             used.vertices += position.count();
-            if used.vertices > MAX_PLACED_VERTICES {
+            let most = crate::limits().placed_vertices;
+            if used.vertices > most {
                 return Err(format!(
-                    "{}: the placed meshes reach more than {MAX_PLACED_VERTICES} vertices",
+                    "{}: the placed meshes reach more than {most} vertices; dhx's --limit vertices=N raises the limit",
                     what()
                 ));
             }
