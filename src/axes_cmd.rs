@@ -111,6 +111,8 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
             radius: m.features.iter().map(|f| f.radius).reduce(f64::max),
             fit_rms: m.rms.is_finite().then_some(m.rms),
             evidence: Some((parents * (m.features.len() - parents)) as u64),
+            sigma_direction: Some(m.direction_sigma),
+            sigma_position: Some(m.position_sigma),
         });
         found.push(FoundAxis {
             name: u.name.clone(),

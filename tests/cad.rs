@@ -74,6 +74,62 @@ fn dhx_axes_reports_the_evidence_of_each_joint() {
     assert!(r.stderr.contains("0 part(s)"), "{}", r.stderr);
 }
 
+/// A change of world frame.
+type Turn = dyn Fn(nalgebra::Vector3<f64>) -> nalgebra::Vector3<f64>;
+
+/// Each CAD axis states its precision, and it is honest: on the bundled PUMA 560 (an f32
+/// GLB whose nodes place the parts, and the STL part folder), every axis lies within 4 of its
+/// stated σ of the published axes (checked by the table those axes were made from), and
+/// the σ are those of f32 data (under 1e-6 rad and 1e-6 m), not a blanket.
+#[test]
+fn cad_axes_state_an_honest_sigma() {
+    let truth = read_axes(
+        &std::fs::read_to_string(root().join("assets/axes/puma560.axes.json")).unwrap(),
+        None,
+    )
+    .unwrap();
+    // the GLB is Y-up, as exporters write it: its (x, y, z) is the robot's (x, −z, y)
+    let y_up = |v: nalgebra::Vector3<f64>| nalgebra::Vector3::new(v.x, -v.z, v.y);
+    let same = |v: nalgebra::Vector3<f64>| v;
+    let cases: [(&str, &Turn); 2] = [
+        ("assets/assemblies/puma560.glb", &y_up),
+        ("assets/assemblies/puma560", &same),
+    ];
+    for (input, to_robot) in cases {
+        let r = run(&["axes", input]);
+        assert_eq!(r.code, 0, "{input}: {}", r.stderr);
+        let found = read_axes(&r.stdout, None).unwrap();
+        for ((a, d), t) in found
+            .axes
+            .axes
+            .iter()
+            .zip(&found.diagnostics)
+            .zip(&truth.axes.axes)
+        {
+            let (sd, sp) = (d.sigma_direction.unwrap(), d.sigma_position.unwrap());
+            assert!(
+                sd > 0.0 && sd < 1e-6 && sp > 0.0 && sp < 1e-6,
+                "{input} {}: {d:?}",
+                a.name
+            );
+            let (e, te) = (to_robot(a.direction).normalize(), t.direction.normalize());
+            let angle = e.cross(&te).norm().atan2(e.dot(&te).abs());
+            let off = to_robot(a.point.unwrap().coords) - t.point.unwrap().coords;
+            let across = (off - te * off.dot(&te)).norm();
+            assert!(
+                angle <= 4.0 * sd,
+                "{input} {}: {angle:e} rad against σ {sd:e}",
+                a.name
+            );
+            assert!(
+                across <= 4.0 * sp,
+                "{input} {}: {across:e} m against σ {sp:e}",
+                a.name
+            );
+        }
+    }
+}
+
 /// Regressions from a review that tried to break the CAD path.
 #[test]
 fn manifest_joints_cycles_and_typos() {

@@ -147,23 +147,30 @@ def compare(dhx, path, axes, centre, reach, extra, turn=np.eye(3)):
         return f"dhx exited {r.returncode}: {r.stderr.strip()[:300]}", None
     doc = json.loads(r.stdout)
     worst_angle = worst_offset = 0.0
+    # each error in units of the axis' own stated 1σ (`sigma_direction`, `sigma_position`)
+    sigmas = 0.0
     for (p, z), found in zip(axes, doc["axes"]):
         d = np.array(found["direction"], float)
         d /= np.linalg.norm(d)
         q = np.array(found["point"], float)
-        worst_angle = max(worst_angle, math.atan2(np.linalg.norm(np.cross(d, z)), abs(d @ z)))
+        angle = math.atan2(np.linalg.norm(np.cross(d, z)), abs(d @ z))
+        worst_angle = max(worst_angle, angle)
         off = (q - p) - z * ((q - p) @ z)
         worst_offset = max(worst_offset, np.linalg.norm(off) / reach)
+        sd, sp = found.get("sigma_direction"), found.get("sigma_position")
+        if not (sd and sp):
+            return f"axis {found.get('name')} states no sigma", None
+        sigmas = max(sigmas, angle / sd, np.linalg.norm(off) / sp)
     tp = doc.get("tool_point")
     tool_err = np.linalg.norm(np.array(tp, float) - centre) / reach if tp else float("nan")
-    return None, (worst_angle, worst_offset, tool_err)
+    return None, (worst_angle, worst_offset, tool_err, sigmas)
 
 
 def main():
     dhx, out = sys.argv[1], pathlib.Path(sys.argv[2])
     doc = json.loads((REPO / "assets/published-dh.json").read_text())
     tools = {"puma560": 0.05625, "kuka_kr5_arc": 0.0, "ur5": 0.0}
-    worst = [0.0, 0.0, 0.0]
+    worst = [0.0, 0.0, 0.0, 0.0]
     failures = []
     for robot in doc["robots"]:
         name = robot["name"]
@@ -184,15 +191,17 @@ def main():
             if err:
                 failures.append(f"{name} {label}: {err}")
                 continue
-            a, o, t = fig
-            worst = [max(worst[0], a), max(worst[1], o), max(worst[2], t if t == t else 0.0)]
-            print(f"{name:14s} {label:10s} axis angle {a:.1e} rad, offset {o:.1e} x reach, tool {t:.1e} x reach")
-            # issue 13's limits: 1e-6 rad and 1e-6 of the size, for every export
-            pinned = [("axis angle", a, LIMIT), ("axis offset", o, LIMIT), ("tool point", t, LIMIT)]
+            a, o, t, k = fig
+            worst = [max(worst[0], a), max(worst[1], o), max(worst[2], t if t == t else 0.0), max(worst[3], k)]
+            print(f"{name:14s} {label:10s} axis angle {a:.1e} rad, offset {o:.1e} x reach, tool {t:.1e} x reach, worst error {k:.2f} of its sigma")
+            # issue 13's limits: 1e-6 rad and 1e-6 of the size, for every export; and every
+            # axis within 4 of its stated sigma (an honest 1-sigma: a Rayleigh error passes
+            # 4 sigma once in 3,000 axes)
+            pinned = [("axis angle", a, LIMIT), ("axis offset", o, LIMIT), ("tool point", t, LIMIT), ("error over its sigma", k, 4.0)]
             for what, value, limit in pinned:
                 if not value <= limit:
                     failures.append(f"{name} {label}: {what} {value:.1e} over {limit:.0e}")
-    print(f"worst: axis angle {worst[0]:.1e} rad, offset {worst[1]:.1e} x reach, tool point {worst[2]:.1e} x reach")
+    print(f"worst: axis angle {worst[0]:.1e} rad, offset {worst[1]:.1e} x reach, tool point {worst[2]:.1e} x reach, an error of {worst[3]:.2f} sigma")
     for f in failures:
         print(f"FAIL {f}")
     sys.exit(1 if failures else 0)

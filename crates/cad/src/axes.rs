@@ -214,6 +214,8 @@ pub fn found_axes_from_assembly(
             flush: 0,
             radius: 0.0,
             rms: 0.0,
+            direction_sigma: f64::INFINITY,
+            position_sigma: f64::INFINITY,
             runner_up: 0.0,
             runner_up_axis: None,
             circles: (Vec::new(), Vec::new()),
@@ -310,6 +312,8 @@ pub fn found_axes_from_assembly(
                             .map(|f| f.radius)
                             .fold(0.0, f64::max),
                         rms: mesh[i].rms,
+                        direction_sigma: mesh[i].direction_sigma,
+                        position_sigma: mesh[i].position_sigma,
                         runner_up: 0.0,
                         runner_up_axis: None,
                         circles: (Vec::new(), Vec::new()),
@@ -483,6 +487,8 @@ mod tests {
             flush: 1,
             radius: 0.03,
             rms: 1e-9,
+            direction_sigma: 1e-10,
+            position_sigma: 1e-11,
             runner_up: 0.0,
             runner_up_axis: None,
             // circle 0 is the joint's own mating circle

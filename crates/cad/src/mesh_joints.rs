@@ -138,6 +138,11 @@ pub struct MeshJoint {
     pub gap: f64,
     /// RMS distance of every edge point of the family from the fitted axis's circles (m).
     pub rms: f64,
+    /// 1σ of the axis direction (rad): its fit's covariance with the vertices' own
+    /// precision added; infinite without a fit.
+    pub direction_sigma: f64,
+    /// 1σ of the axis position across it, at its point (m), likewise.
+    pub position_sigma: f64,
     /// Share of this joint's candidate support that the chosen family has (1: no rival;
     /// 0.5: a tie; 0: no evidence).
     pub confidence: f64,
@@ -426,6 +431,8 @@ pub fn joints_from_features(
                 contact: None,
                 gap: f64::NAN,
                 rms: f64::NAN,
+                direction_sigma: f64::INFINITY,
+                position_sigma: f64::INFINITY,
                 confidence: 0.0,
                 equal_pairs: 0,
                 features: Vec::new(),
@@ -454,7 +461,7 @@ fn joint_of(
         .collect();
     // the mating point: between the two sides' features nearest each other along the
     // family's axis
-    let (p0, d0, _) = fit_family(&all);
+    let (p0, d0, ..) = fit_family(&all);
     let along = |c: &CircleEdge| (c.center - p0).dot(&d0);
     let mut best = (f64::INFINITY, 0.0);
     for &i in &f.parent {
@@ -480,13 +487,15 @@ fn joint_of(
     } else {
         all
     };
-    let (point, direction, rms) = fit_family(&used);
+    let (point, direction, rms, (direction_sigma, position_sigma)) = fit_family(&used);
     let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
     MeshJoint {
         axis: Some((point, direction)),
         contact: Some(point + direction * best.1),
         gap: f.gap,
         rms,
+        direction_sigma,
+        position_sigma,
         confidence: f.score / (f.score + runner_up),
         equal_pairs: f.equal_pairs,
         features: used
@@ -687,7 +696,8 @@ fn split_mate(
 /// what it can tell (1/σ², σ its fit residual, at least 1e-6 of its radius; surface rings,
 /// which only support, at half weight), started from their radius-weighted mean normal and
 /// centroid.
-fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>, f64) {
+/// The family's axis (point, direction), its residual and its 1σ (direction, position).
+fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>, f64, (f64, f64)) {
     let feats: Vec<&CircleEdge> = used.iter().map(|u| u.0).collect();
     let n0 = feats[0].normal;
     let dir = feats
@@ -724,12 +734,17 @@ fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>,
             } else {
                 f.direction
             };
-            (f.point, d, f.rms)
+            let sigma = crate::pair_coaxial::with_vertex_precision(
+                (f.direction_sigma, f.position_sigma),
+                &f.point,
+                feats.iter().map(|c| c.radius).fold(0.0, f64::max),
+            );
+            (f.point, d, f.rms, sigma)
         }
         _ => {
             let rms =
                 (feats.iter().map(|c| c.rms * c.rms).sum::<f64>() / feats.len() as f64).sqrt();
-            (center, dir, rms)
+            (center, dir, rms, (f64::INFINITY, f64::INFINITY))
         }
     }
 }

@@ -31,6 +31,11 @@ pub struct JointAxisFit {
     pub radius: f64,
     /// RMS fit residual of its circles (m).
     pub rms: f64,
+    /// 1σ of the axis direction (rad): its fit's covariance with the vertices' own
+    /// precision added; infinite when nothing was fitted.
+    pub direction_sigma: f64,
+    /// 1σ of the axis position across it, at `point` (m), likewise.
+    pub position_sigma: f64,
     /// Support (pairs weighted by radius, flush pairs double) of the runner-up axis, as a
     /// fraction of this one's (0 when there is none).
     pub runner_up: f64,
@@ -38,6 +43,26 @@ pub struct JointAxisFit {
     pub runner_up_axis: Option<(Point3<f64>, Vector3<f64>)>,
     /// Indices of the parent's and the child's circles used.
     pub circles: (Vec<usize>, Vec<usize>),
+}
+
+/// The precision of a mesh vertex relative to its coordinates: file formats store f32
+/// (binary STL, glTF; text formats rarely write more digits), half an f32 ulp.
+const VERTEX_PRECISION: f64 = f32::EPSILON as f64 / 2.0;
+
+/// A fitted axis' 1σ (direction rad, position m at `point`) with the data's own precision
+/// added: a fit's covariance sees the vertices' scatter about their circles, not what all of
+/// a part's vertices share (its node transform rounded to f32 tilts and moves them
+/// together, by about [`VERTEX_PRECISION`] in angle and that times the size of the
+/// coordinates, here the axis point's distance from the origin plus the circles' radius).
+/// On the bundled PUMA 560 GLB the fit alone stated 1.7–2.6e-9 m against offsets of
+/// 5–9e-8 m (30–40 of its σ).
+pub(crate) fn with_vertex_precision(
+    (direction, position): (f64, f64),
+    point: &Point3<f64>,
+    radius: f64,
+) -> (f64, f64) {
+    let floor = VERTEX_PRECISION * (point.coords.norm() + radius.abs());
+    (direction.hypot(VERTEX_PRECISION), position.hypot(floor))
 }
 
 /// The tolerances for one pair: the configured ones, or what the two fits' own residuals
@@ -176,14 +201,30 @@ pub fn joint_axis(
         / circles.len() as f64;
     // then one geometric least-squares fit of the axis to every edge point of those circles
     let points: Vec<Vec<Point3<f64>>> = circles.iter().map(|c| c.edge_points.clone()).collect();
-    let (point, direction, rms) = match fit_coaxial_circles(&points, Point3::from(center), dir) {
-        Ok(f) if f.direction.dot(&dir) > 0.0 && f.rms.is_finite() => (f.point, f.direction, f.rms),
-        _ => {
-            let rms =
-                (circles.iter().map(|c| c.rms * c.rms).sum::<f64>() / circles.len() as f64).sqrt();
-            (Point3::from(center), dir, rms)
-        }
-    };
+    let (point, direction, rms, (direction_sigma, position_sigma)) =
+        match fit_coaxial_circles(&points, Point3::from(center), dir) {
+            Ok(f) if f.direction.dot(&dir) > 0.0 && f.rms.is_finite() => (
+                f.point,
+                f.direction,
+                f.rms,
+                with_vertex_precision(
+                    (f.direction_sigma, f.position_sigma),
+                    &f.point,
+                    circles.iter().map(|c| c.radius).fold(0.0, f64::max),
+                ),
+            ),
+            _ => {
+                let rms = (circles.iter().map(|c| c.rms * c.rms).sum::<f64>()
+                    / circles.len() as f64)
+                    .sqrt();
+                (
+                    Point3::from(center),
+                    dir,
+                    rms,
+                    (f64::INFINITY, f64::INFINITY),
+                )
+            }
+        };
     Some(JointAxisFit {
         point,
         direction,
@@ -191,6 +232,8 @@ pub fn joint_axis(
         flush: best.pairs.iter().filter(|p| p.2).count(),
         radius: circles.iter().map(|c| c.radius).fold(0.0, f64::max),
         rms,
+        direction_sigma,
+        position_sigma,
         runner_up,
         runner_up_axis,
         circles: (used_parent, used_child),

@@ -38,6 +38,10 @@ struct AxisEntry {
     fit_rms: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     evidence: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sigma_direction: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sigma_position: Option<f64>,
 }
 
 /// Optional per-axis diagnostics of an axes file (`radius`, `fit_rms`).
@@ -49,6 +53,10 @@ pub struct AxisDiagnostics {
     pub fit_rms: Option<f64>,
     /// How many coaxial circle pairs support it (CAD).
     pub evidence: Option<u64>,
+    /// 1σ of its direction from the fit's covariance (rad).
+    pub sigma_direction: Option<f64>,
+    /// 1σ of its position across the axis, at its point (m).
+    pub sigma_position: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -186,6 +194,8 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
             radius: e.radius.map(|r| r * scale),
             fit_rms: e.fit_rms.map(|r| r * scale),
             evidence: e.evidence,
+            sigma_direction: e.sigma_direction,
+            sigma_position: e.sigma_position.map(|r| r * scale),
         })
         .collect();
     Ok(AxesDocument {
@@ -249,6 +259,15 @@ pub fn write_found_axes(
                 name: Some(a.name.clone()),
                 radius: diagnostics.get(i).and_then(|d| d.radius),
                 fit_rms: diagnostics.get(i).and_then(|d| d.fit_rms),
+                // only a fit's finite σ: JSON has no infinity
+                sigma_direction: diagnostics
+                    .get(i)
+                    .and_then(|d| d.sigma_direction)
+                    .filter(|v| v.is_finite()),
+                sigma_position: diagnostics
+                    .get(i)
+                    .and_then(|d| d.sigma_position)
+                    .filter(|v| v.is_finite()),
                 kind: Some(a.kind.as_str().into()),
                 point: a
                     .line

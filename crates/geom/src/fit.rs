@@ -461,6 +461,12 @@ pub struct CoaxialFit {
     pub circles: Vec<(f64, f64)>,
     /// RMS 3D distance of all points from their circles.
     pub rms: f64,
+    /// 1σ uncertainty of the axis direction (rad): from the fit's covariance, its residual
+    /// variance times the inverse normal matrix, both tilts together. Infinite when the
+    /// points do not pin the axis (a single circle of 3 points).
+    pub direction_sigma: f64,
+    /// 1σ uncertainty of the axis' position across it at `point` (m), likewise.
+    pub position_sigma: f64,
 }
 
 /// The full geometric least-squares fit of one axis to the points of several circles that
@@ -540,11 +546,29 @@ pub fn fit_coaxial_circles_weighted(
         weight: &vec![1.0; k],
     }
     .cost(&(p, n, zr.clone()));
+    // covariance at the optimum: s² (JᵀWJ)⁻¹, s² the weighted residual variance over the
+    // residuals' degrees of freedom (two residuals a point, 4 + 2k parameters)
+    let state = (p, n, zr);
+    let normal = model.normal(&state);
+    let dof = (2 * count).saturating_sub(4 + 2 * k);
+    let (direction_sigma, position_sigma) = match normal.jtj.clone().try_inverse() {
+        Some(c) if dof > 0 => {
+            let s2 = normal.cost / dof as f64;
+            (
+                (s2 * (c[(2, 2)] + c[(3, 3)])).max(0.0).sqrt(),
+                (s2 * (c[(0, 0)] + c[(1, 1)])).max(0.0).sqrt(),
+            )
+        }
+        _ => (f64::INFINITY, f64::INFINITY),
+    };
+    let (p, n, zr) = state;
     Ok(CoaxialFit {
         point: p,
         direction: n,
         circles: zr,
         rms: (unweighted / count as f64).sqrt(),
+        direction_sigma,
+        position_sigma,
     })
 }
 
@@ -675,6 +699,79 @@ pub fn register_points(
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// Gaussian numbers from a seeded 64-bit LCG (Box–Muller): the test's own noise.
+    fn gaussians(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        move || (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos()
+    }
+
+    /// The stated σ of a coaxial fit is what its errors are: over 300 noisy trials (two
+    /// rims of a tilted shaft, 40 points each, σ = 10 µm a coordinate), the RMS direction
+    /// and position errors are within 15% of the RMS stated σ; noise-free points state a σ
+    /// at f64's rounding.
+    #[test]
+    fn coaxial_sigma_is_the_spread_of_the_errors() {
+        let axis = Vector3::new(0.2, -0.3, 1.0).normalize();
+        let (e1, e2) = orthonormal_basis(&axis);
+        let centre = Point3::new(0.1, 0.2, 0.3);
+        let circle = |z: f64, r: f64, noise: &mut dyn FnMut() -> f64, sigma: f64| {
+            (0..40)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * f64::from(i) / 40.0;
+                    let clean = centre + axis * z + (e1 * a.cos() + e2 * a.sin()) * r;
+                    clean + Vector3::new(noise(), noise(), noise()) * sigma
+                })
+                .collect::<Vec<_>>()
+        };
+        let mut noise = gaussians(17);
+        let (mut dir2, mut pos2, mut sdir2, mut spos2) = (0.0, 0.0, 0.0, 0.0);
+        let trials = 300;
+        for _ in 0..trials {
+            let rims = [
+                circle(0.0, 0.05, &mut noise, 1e-5),
+                circle(0.03, 0.04, &mut noise, 1e-5),
+            ];
+            let fit = fit_coaxial_circles(&rims, centre + e1 * 1e-3, axis).unwrap();
+            let n = if fit.direction.dot(&axis) < 0.0 {
+                -fit.direction
+            } else {
+                fit.direction
+            };
+            dir2 += n.cross(&axis).norm().powi(2);
+            let d = fit.point - centre;
+            pos2 += (d - axis * d.dot(&axis)).norm_squared();
+            sdir2 += fit.direction_sigma.powi(2);
+            spos2 += fit.position_sigma.powi(2);
+        }
+        let ratio = |e: f64, s: f64| (e / trials as f64).sqrt() / (s / trials as f64).sqrt();
+        let (rd, rp) = (ratio(dir2, sdir2), ratio(pos2, spos2));
+        eprintln!("errors / stated σ: direction {rd:.4}, position {rp:.4}");
+        assert!(
+            (0.85..1.15).contains(&rd),
+            "direction: errors / stated σ = {rd}"
+        );
+        assert!(
+            (0.85..1.15).contains(&rp),
+            "position: errors / stated σ = {rp}"
+        );
+        let mut none = || 0.0;
+        let exact = [
+            circle(0.0, 0.05, &mut none, 0.0),
+            circle(0.03, 0.04, &mut none, 0.0),
+        ];
+        let fit = fit_coaxial_circles(&exact, centre, axis).unwrap();
+        assert!(
+            fit.direction_sigma < 1e-13 && fit.position_sigma < 1e-14,
+            "{fit:?}"
+        );
+    }
 
     #[test]
     fn registration_recovers_a_rigid_motion() {

@@ -293,6 +293,8 @@ fn loaded_of_assembly(
             radius: Some(e.radius),
             fit_rms: Some(e.rms),
             evidence: Some(e.pairs as u64),
+            sigma_direction: Some(e.direction_sigma),
+            sigma_position: Some(e.position_sigma),
         })
         .collect();
     let (angular, linear) = mesh_precision(&found.axes, &evidence);
@@ -402,6 +404,8 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                     radius: f.radius,
                     fit_rms: Some(f.rms),
                     evidence: None,
+                    sigma_direction: Some(f.sigma_direction),
+                    sigma_position: Some(f.sigma_position),
                 })
                 .collect();
             Ok(Loaded {
@@ -545,6 +549,8 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
                     radius: Some(e.radius),
                     fit_rms: Some(e.rms),
                     evidence: Some(e.pairs as u64),
+                    sigma_direction: Some(e.direction_sigma),
+                    sigma_position: Some(e.position_sigma),
                 });
             }
             Err(e) => {
