@@ -219,6 +219,8 @@ pub fn found_axes_from_assembly(
             runner_up: 0.0,
             runner_up_axis: None,
             circles: (Vec::new(), Vec::new()),
+            rejected: Vec::new(),
+            cleanest: 0.0,
         };
         match kind.as_deref() {
             Some("prismatic") => {
@@ -317,6 +319,8 @@ pub fn found_axes_from_assembly(
                         runner_up: 0.0,
                         runner_up_axis: None,
                         circles: (Vec::new(), Vec::new()),
+                        rejected: Vec::new(),
+                        cleanest: 0.0,
                     });
                     continue;
                 }
@@ -367,6 +371,32 @@ pub fn found_axes_from_assembly(
                 taken: (fit.point, direction),
                 rival: fit.runner_up_axis,
                 support: fit.runner_up,
+            });
+        }
+        if !fit.rejected.is_empty() {
+            warnings.push(CadNote::RejectedCircles {
+                joint: name.clone(),
+                circles: fit
+                    .rejected
+                    .iter()
+                    .map(|&(on_parent, k)| {
+                        let (part, c) = if on_parent {
+                            (i, &pc[k])
+                        } else {
+                            (i + 1, &cc[k])
+                        };
+                        (asm.parts[part].name.clone(), c.radius, c.rms)
+                    })
+                    .collect(),
+                cleanest: fit.cleanest,
+            });
+        }
+        if fit.radius > 0.0 && fit.rms > crate::POOR_FIT * fit.radius {
+            warnings.push(CadNote::PoorFit {
+                joint: name.clone(),
+                rms: fit.rms,
+                radius: fit.radius,
+                rejected: fit.rejected.len(),
             });
         }
         axes.push(JointAxis::revolute(name.clone(), fit.point, direction));
@@ -493,6 +523,8 @@ mod tests {
             runner_up_axis: None,
             // circle 0 is the joint's own mating circle
             circles: (vec![0], vec![0]),
+            rejected: Vec::new(),
+            cleanest: 1e-9 / 0.03,
         }
     }
 

@@ -48,4 +48,4 @@ pub use mesh_joints::{
     joints_from_features, mesh_joints, mesh_joints_near,
 };
 pub use note::CadNote;
-pub use pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
+pub use pair_coaxial::{CoaxialConfig, JointAxisFit, POOR_FIT, joint_axis};

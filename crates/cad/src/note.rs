@@ -69,6 +69,29 @@ pub enum CadNote {
         /// The rival's share of the support of the one taken (0 to 1).
         support: f64,
     },
+    /// Circles of the joint's coaxial cluster that disagree with its cleanest ones (a rim
+    /// cut into arcs by material crossing the mating face, fitted as one circle) were left
+    /// out of its axis fit.
+    RejectedCircles {
+        /// The joint.
+        joint: String,
+        /// Each circle left out: its part, radius (m) and fit residual (m).
+        circles: Vec<(String, f64, f64)>,
+        /// The residual over radius of the cleanest circle kept.
+        cleanest: f64,
+    },
+    /// A joint's axis fit is far worse than the data's precision: its residual over its
+    /// largest radius exceeds [`crate::POOR_FIT`].
+    PoorFit {
+        /// The joint.
+        joint: String,
+        /// The fit's RMS residual (m).
+        rms: f64,
+        /// Its largest circle's radius (m).
+        radius: f64,
+        /// How many circles of its cluster were left out of the fit.
+        rejected: usize,
+    },
     /// No tool point given: a circle of the last part was taken.
     FlangeToolPoint {
         /// The circle's radius (m).
@@ -150,6 +173,33 @@ impl fmt::Display for CadNote {
                     100.0 * support
                 )
             }
+            CadNote::RejectedCircles {
+                joint,
+                circles,
+                cleanest,
+            } => {
+                let list: Vec<String> = circles
+                    .iter()
+                    .map(|(part, r, rms)| format!("{part:?} radius {r:.4} m, residual {rms:.1e} m"))
+                    .collect();
+                write!(
+                    f,
+                    "joint {joint}: {} circle(s) left out of the axis fit ({}): their residual over radius is over {:.0} times the cleanest circle's ({cleanest:.1e}); a rim cut into arcs by material crossing the mating face?",
+                    circles.len(),
+                    list.join("; "),
+                    crate::pair_coaxial::CLEAN_FACTOR
+                )
+            }
+            CadNote::PoorFit {
+                joint,
+                rms,
+                radius,
+                rejected,
+            } => write!(
+                f,
+                "joint {joint}: its axis fit is far worse than the data's precision (residual {rms:.1e} m on circles up to {radius:.4} m, {:.1e} of the radius, where f32 vertices give 6e-8; {rejected} circle(s) left out): its stated sigma says how far to trust it",
+                rms / radius
+            ),
             CadNote::FlangeToolPoint { radius, center: c } => write!(
                 f,
                 "no tool point given: the flange centre is taken as the tool point, the centre of the largest circle on the last axis at the last part's outermost face (radius {radius:.4} m, at {:.4}, {:.4}, {:.4})",

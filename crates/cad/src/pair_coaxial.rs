@@ -43,6 +43,11 @@ pub struct JointAxisFit {
     pub runner_up_axis: Option<(Point3<f64>, Vector3<f64>)>,
     /// Indices of the parent's and the child's circles used.
     pub circles: (Vec<usize>, Vec<usize>),
+    /// The cluster's circles left out of the fit (they disagree with its cleanest): on the
+    /// parent (`true`) or the child, and their index there.
+    pub rejected: Vec<(bool, usize)>,
+    /// The residual over radius of the cleanest circle kept.
+    pub cleanest: f64,
 }
 
 /// The precision of a mesh vertex relative to its coordinates: file formats store f32
@@ -95,10 +100,14 @@ struct Cluster {
 
 /// A circle agrees with its cluster when its relative residual is within this factor of the
 /// cleanest circle's, or below [`CLEAN_FLOOR`].
-const CLEAN_FACTOR: f64 = 10.0;
+pub(crate) const CLEAN_FACTOR: f64 = 10.0;
 
 /// Relative residuals below this always agree: ten times an f32 export's own precision.
 const CLEAN_FLOOR: f64 = 1e-6;
+
+/// A joint's fit whose residual over its largest radius exceeds this is far worse than its
+/// data's precision (f32 vertices: 6e-8), and is warned of.
+pub const POOR_FIT: f64 = 1e-5;
 
 /// Finds the joint axis between a parent's and a child's circles: every coaxial pair of equal
 /// radius, one circle on each part, grouped by axis; the axis with the most support wins
@@ -175,6 +184,11 @@ pub fn joint_axis(
         .map(|(_, _, c)| c.rms / c.radius)
         .fold(f64::INFINITY, f64::min);
     let agrees = |c: &CircleEdge| c.rms / c.radius <= (CLEAN_FACTOR * cleanest).max(CLEAN_FLOOR);
+    let rejected: Vec<(bool, usize)> = all
+        .iter()
+        .filter(|(_, _, c)| !agrees(c))
+        .map(|&(on_parent, k, _)| (on_parent, k))
+        .collect();
     let (used_parent, used_child): (Vec<usize>, Vec<usize>) = {
         let kept: Vec<&(bool, usize, &CircleEdge)> =
             all.iter().filter(|(_, _, c)| agrees(c)).collect();
@@ -237,6 +251,8 @@ pub fn joint_axis(
         runner_up,
         runner_up_axis,
         circles: (used_parent, used_child),
+        rejected,
+        cleanest,
     })
 }
 
@@ -299,6 +315,19 @@ mod tests {
         assert!(off < 1e-12, "the axis is {off:e} off");
         assert!(fit.direction.cross(&Vector3::z()).norm() < 1e-12);
         assert_eq!(fit.circles.0, vec![0], "the cut rim is not in the fit");
+        assert_eq!(fit.rejected, vec![(true, 1)], "and it is named as left out");
         assert!(fit.rms < 1e-12, "{}", fit.rms);
+        assert!(
+            fit.direction_sigma < 1e-6 && fit.position_sigma < 1e-6,
+            "{fit:?}"
+        );
+        // with every rim clean nothing is left out
+        let clean = vec![rim(0.05, 0.0, |_| 0.0), rim(0.05, -0.01, |_| 0.0)];
+        assert!(
+            joint_axis(&clean, &child, &cfg, None)
+                .unwrap()
+                .rejected
+                .is_empty()
+        );
     }
 }
