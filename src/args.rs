@@ -27,8 +27,8 @@ pub struct Cli {
     pub input_kind: Option<InputKindArg>,
     /// Raise (or lower) a bound on how far a scene may expand: `instances=N` (node
     /// instances a glTF or COLLADA scene places, a node shared by several parents once per
-    /// path to it; default 1000000) or `vertices=N` (vertices of a glTF scene's placed
-    /// meshes, 24 bytes each; default 50000000). Repeatable
+    /// path to it; default 1000000) or `vertices=N` (vertices of a glTF or COLLADA scene's
+    /// placed meshes, 24 bytes each; default 50000000). Repeatable
     #[arg(long, global = true, value_name = "KIND=N", value_parser = limit)]
     pub limit: Vec<(LimitKind, usize)>,
 }

@@ -215,6 +215,7 @@ fn cases() -> Vec<Case> {
         // CAD part folders
         case("COLLADA part nested 100,000 deep", vec![("a.dae", t(&deep_dae)), ("b.stl", stl_part())], "axes {m}", 3, "part \"a\"", &["nest 100003 deep"]),
         case("COLLADA instance_node fan-out 4^30", vec![("a.dae", t(&fan_dae)), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["node instances", "--limit instances=N raises"]),
+        case("COLLADA instance_node fan-out 4^30, past --limit vertices=1000", vec![("a.dae", t(&fan_dae)), ("b.stl", stl_part())], "axes {m} --limit vertices=1000", 3, "\"a\"", &["more than 1000 vertices", "--limit vertices=N raises"]),
         case("COLLADA accessor that makes the fallback reader panic", vec![("a.dae", collada_crash), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["malformed"]),
         case("binary STL cut short", vec![("a.stl", { let mut b = vec![0u8; 80]; b.extend(1000u32.to_le_bytes()); b }), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["1000 triangles", "cut short"]),
         case("ASCII STL with a vertex of two numbers", vec![("a.stl", t("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\nendloop\nendfacet\nendsolid\n")), ("b.stl", stl_part())], "axes {m}", 3, "\"a\"", &["ASCII STL", "vertex"]),

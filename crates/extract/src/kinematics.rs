@@ -126,12 +126,13 @@ impl ZChain {
         self
     }
 
-    /// Appends a joint moving `q` about (revolute) or along (prismatic) the unit axis `axis`
-    /// of the chain's end frame: `B·Z(q)·Bᵀ` with `B` a rotation taking z to `axis`.
+    /// Appends a joint moving `q` about (revolute) or along (prismatic) the axis `axis` (made
+    /// unit) of the chain's end frame: `B·Z(q)·Bᵀ` with `B` a rotation taking z to it.
     pub fn joint_about(&mut self, kind: JointKind, axis: &Vector3<f64>) -> &mut Self {
-        // u × v = axis: B is a rotation
-        let (u, v) = dhx_geom::orthonormal_basis(axis);
-        let b = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u, v, *axis]));
+        // u × v = axis: B is a rotation (of a unit axis: one a little off is made one)
+        let axis = axis.normalize();
+        let (u, v) = dhx_geom::orthonormal_basis(&axis);
+        let b = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[u, v, axis]));
         let b = Pose::from_parts(Translation3::identity(), b);
         self.fixed(&b);
         self.joint(kind, 1.0);

@@ -172,10 +172,10 @@ pub fn compare_fk(
     for k in 0..=samples {
         if k > 0 {
             sample_joints(&mut rng, joints, scale, &mut q);
-            for ((sc, qi), (kind, _)) in sin_cos.iter_mut().zip(&q).zip(joints) {
-                if *kind == JointKind::Revolute {
-                    *sc = qi.sin_cos();
-                }
+            // every joint's, whatever kind the ranges say: a side whose joint turns must not
+            // read a stale entry
+            for (sc, qi) in sin_cos.iter_mut().zip(&q) {
+                *sc = qi.sin_cos();
             }
         }
         let (x, y) = (a.fk_sin_cos(&q, &sin_cos), b.fk_sin_cos(&q, &sin_cos));

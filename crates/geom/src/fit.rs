@@ -376,9 +376,9 @@ pub fn refine_circle_until(
         .unwrap_or_else(|| Matrix6::from_element(f64::INFINITY));
     let p = Matrix3::identity() - n * n.transpose();
     let cc = cov.fixed_view::<3, 3>(0, 0).into_owned();
-    let sigma_position = (s2 * (p * cc * p).trace()).max(0.0).sqrt();
-    let sigma_direction = (s2 * (cov[(3, 3)] + cov[(4, 4)])).max(0.0).sqrt();
-    let sigma_radius = (s2 * cov[(5, 5)]).max(0.0).sqrt();
+    let sigma_position = sigma_of(s2 * (p * cc * p).trace());
+    let sigma_direction = sigma_of(s2 * (cov[(3, 3)] + cov[(4, 4)]));
+    let sigma_radius = sigma_of(s2 * cov[(5, 5)]);
     Ok(Circle {
         center: c,
         normal: n,
@@ -469,6 +469,16 @@ pub struct CoaxialFit {
     pub position_sigma: f64,
 }
 
+/// The 1σ of a variance from a covariance: infinite, not zero, when it is NaN or negative
+/// (a near-singular normal matrix), so that an ill-posed fit never claims certainty.
+fn sigma_of(variance: f64) -> f64 {
+    if variance.is_finite() && variance >= 0.0 {
+        variance.sqrt()
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// The full geometric least-squares fit of one axis to the points of several circles that
 /// share it (a shaft's rims, a bearing's edges): one direction and position for all, an axial
 /// position and radius per circle, minimising every point's 3D distance from its circle
@@ -555,8 +565,8 @@ pub fn fit_coaxial_circles_weighted(
         Some(c) if dof > 0 => {
             let s2 = normal.cost / dof as f64;
             (
-                (s2 * (c[(2, 2)] + c[(3, 3)])).max(0.0).sqrt(),
-                (s2 * (c[(0, 0)] + c[(1, 1)])).max(0.0).sqrt(),
+                sigma_of(s2 * (c[(2, 2)] + c[(3, 3)])),
+                sigma_of(s2 * (c[(0, 0)] + c[(1, 1)])),
             )
         }
         _ => (f64::INFINITY, f64::INFINITY),

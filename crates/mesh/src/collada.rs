@@ -83,7 +83,7 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     let mut meshes = Vec::new();
     let root = Matrix4::new_scaling(unit * scale);
     for node in &scene.nodes {
-        walk(node, &root, 0, &maps, &mut meshes, &mut 0)?;
+        walk(node, &root, 0, &maps, &mut meshes, &mut (0, 0))?;
     }
     Ok(meshes)
 }
@@ -409,7 +409,7 @@ fn walk(
     depth: usize,
     maps: &Maps<'_>,
     out: &mut Vec<Mesh>,
-    instances: &mut usize,
+    used: &mut (usize, usize),
 ) -> Result<(), String> {
     let name = || node.id.as_deref().or(node.name.as_deref()).unwrap_or("?");
     if depth > MAX_DEPTH {
@@ -421,9 +421,10 @@ fn walk(
     // `<instance_node>` places a node once per path to it, and a 6 KB file of nodes each
     // instancing the next four times is 4^30 paths (found by a hostile-input review; it ran
     // until memory was gone)
-    *instances += 1;
+    // node instances and vertices placed so far
+    used.0 += 1;
     let most = crate::limits().node_instances;
-    if *instances > most {
+    if used.0 > most {
         return Err(format!(
             "the scene places more than {most} node instances (<instance_node> places a node once per path to it; node {} is reached again); dhx's --limit instances=N raises the limit",
             name()
@@ -445,7 +446,16 @@ fn walk(
                 g.url
             )
         })?;
-        out.extend(geometry_meshes(geometry, &m, &maps.sources)?);
+        let placed = geometry_meshes(geometry, &m, &maps.sources)?;
+        used.1 += placed.iter().map(|p| p.positions.len()).sum::<usize>();
+        let most = crate::limits().placed_vertices;
+        if used.1 > most {
+            return Err(format!(
+                "node {}: the placed meshes reach more than {most} vertices (each <instance_geometry> places its mesh again); dhx's --limit vertices=N raises the limit",
+                name()
+            ));
+        }
+        out.extend(placed);
     }
     for n in &node.instance_node {
         let child = maps.nodes.get(&n.url).ok_or_else(|| {
@@ -455,10 +465,10 @@ fn walk(
                 n.url
             )
         })?;
-        walk(child, &m, depth + 1, maps, out, instances)?;
+        walk(child, &m, depth + 1, maps, out, used)?;
     }
     for child in &node.children {
-        walk(child, &m, depth + 1, maps, out, instances)?;
+        walk(child, &m, depth + 1, maps, out, used)?;
     }
     Ok(())
 }

@@ -24,7 +24,8 @@ pub struct Limits {
     /// Most node instances a glTF or COLLADA scene may place (a node shared by several
     /// parents is placed once per path to it).
     pub node_instances: usize,
-    /// Most vertices a glTF scene's placed meshes may hold (24 bytes each once placed).
+    /// Most vertices a glTF or COLLADA scene's placed meshes may hold (24 bytes each once
+    /// placed; a mesh instanced many times counts each time).
     pub placed_vertices: usize,
 }
 
