@@ -549,7 +549,8 @@ pub fn fit_coaxial_circles_weighted(
         circles: &circles,
         weight: &weight,
     };
-    let ((p, n, zr), _) = minimise(&model, (p, n, zr), 100);
+    // the normal equations come back at the optimum: its covariance needs no further pass
+    let ((p, n, zr), normal) = minimise(&model, (p, n, zr), 100);
     let count: usize = circles.iter().map(|c| c.len()).sum();
     let unweighted = CoaxialModel {
         circles: &circles,
@@ -558,12 +559,11 @@ pub fn fit_coaxial_circles_weighted(
     .cost(&(p, n, zr.clone()));
     // covariance at the optimum: s² (JᵀWJ)⁻¹, s² the weighted residual variance over the
     // residuals' degrees of freedom (two residuals a point, 4 + 2k parameters)
-    let state = (p, n, zr);
-    let normal = model.normal(&state);
     let dof = (2 * count).saturating_sub(4 + 2 * k);
-    let (direction_sigma, position_sigma) = match normal.jtj.clone().try_inverse() {
+    let cost = normal.cost;
+    let (direction_sigma, position_sigma) = match normal.jtj.try_inverse() {
         Some(c) if dof > 0 => {
-            let s2 = normal.cost / dof as f64;
+            let s2 = cost / dof as f64;
             (
                 sigma_of(s2 * (c[(2, 2)] + c[(3, 3)])),
                 sigma_of(s2 * (c[(0, 0)] + c[(1, 1)])),
@@ -571,7 +571,6 @@ pub fn fit_coaxial_circles_weighted(
         }
         _ => (f64::INFINITY, f64::INFINITY),
     };
-    let (p, n, zr) = state;
     Ok(CoaxialFit {
         point: p,
         direction: n,
