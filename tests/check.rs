@@ -88,6 +88,26 @@ fn axes_from_the_meshes_give_the_urdfs_dh_table() {
             x.name
         );
     }
+    // each written axis is within 4 of its stated σ of the URDF's, at the point written
+    // (the mating point, not the fit's own point)
+    let found = dhx_formats::read_axes(&std::fs::read_to_string(&axes).unwrap(), None).unwrap();
+    let urdf = run(&["axes", ARM]);
+    let urdf = dhx_formats::read_axes(&urdf.stdout, None).unwrap();
+    for ((m, d), u) in found
+        .axes
+        .axes
+        .iter()
+        .zip(&found.diagnostics)
+        .zip(&urdf.axes.axes)
+    {
+        let (e, ue) = (m.direction.normalize(), u.direction.normalize());
+        let angle = e.cross(&ue).norm().atan2(e.dot(&ue).abs());
+        let off = m.point.unwrap() - u.point.unwrap();
+        let across = (off - ue * off.dot(&ue)).norm();
+        let (sd, sp) = (d.sigma_direction.unwrap(), d.sigma_position.unwrap());
+        assert!(angle <= 4.0 * sd, "{}: {angle:e} rad, σ {sd:e}", m.name);
+        assert!(across <= 4.0 * sp, "{}: {across:e} m, σ {sp:e}", m.name);
+    }
 }
 
 #[test]

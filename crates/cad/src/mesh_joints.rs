@@ -141,7 +141,9 @@ pub struct MeshJoint {
     /// 1σ of the axis direction (rad): its fit's covariance with the vertices' own
     /// precision added; infinite without a fit.
     pub direction_sigma: f64,
-    /// 1σ of the axis position across it, at its point (m), likewise.
+    /// 1σ of the axis position across it at `contact`, where the axis is written (m):
+    /// the fit's at its own point, grown by the direction's σ over the distance to the
+    /// contact.
     pub position_sigma: f64,
     /// Share of this joint's candidate support that the chosen family has (1: no rival;
     /// 0.5: a tie; 0: no evidence).
@@ -489,6 +491,9 @@ fn joint_of(
     };
     let (point, direction, rms, (direction_sigma, position_sigma)) = fit_family(&used);
     let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
+    // the axis is written through the contact: its σ across the axis there is the fit
+    // point's grown by the direction's over the distance between them
+    let position_sigma = position_sigma.hypot(best.1 * direction_sigma);
     MeshJoint {
         axis: Some((point, direction)),
         contact: Some(point + direction * best.1),
