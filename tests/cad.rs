@@ -130,6 +130,80 @@ fn cad_axes_state_an_honest_sigma() {
     }
 }
 
+/// A joint whose fit is poor raises the tolerances of its own rows only, says so, and the
+/// verification limits follow it: the bundled PUMA's axes as `dhx axes` writes them, with
+/// J3's fit made a hundred times worse than the meshes' precision (a rim cut into arcs).
+#[test]
+fn a_poor_joint_loosens_its_own_rows_only() {
+    let r = run(&["axes", "assets/assemblies/puma560.glb"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let j3 = &mut doc["axes"][2];
+    let radius = j3["radius"].as_f64().unwrap();
+    let rms = 1e-4 * radius;
+    j3["fit_rms"] = rms.into();
+    let (_dir, path) = crate::harness::temp_file("poor.axes.json", &doc.to_string());
+    let clean = run(&[
+        "extract",
+        "assets/assemblies/puma560.glb",
+        "-f",
+        "json",
+        "-q",
+    ]);
+    let poor = run(&["extract", path.to_str().unwrap(), "-f", "json"]);
+    assert_eq!(
+        (clean.code, poor.code),
+        (0, 0),
+        "{}{}",
+        clean.stderr,
+        poor.stderr
+    );
+    let (clean, poor): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&clean.stdout).unwrap(),
+        serde_json::from_str(&poor.stdout).unwrap(),
+    );
+    let own = |d: &serde_json::Value, i: usize| {
+        let t = &d["joints"][i]["tolerance"];
+        let model = d["tolerance"]["angular"].as_f64().unwrap();
+        t["angular"].as_f64().unwrap_or(model)
+    };
+    // J3's bound is 3 times its residual over its radius; its two rows (J2-J3, J3-J4) hold
+    // it and their other axis' bound, the rest are as in the clean model
+    let bound = 3.0 * rms / radius;
+    for i in 0..6 {
+        let (c, p) = (own(&clean, i), own(&poor, i));
+        if i == 1 || i == 2 {
+            assert!(
+                p >= bound && p <= bound + c,
+                "row {i}: {p:e} against {bound:e}"
+            );
+        } else {
+            assert_eq!(p, c, "row {i}");
+        }
+    }
+    assert_eq!(
+        poor["tolerance"], clean["tolerance"],
+        "the model's own stays"
+    );
+    let limit = |d: &serde_json::Value| d["verification"]["rotation_tolerance"].as_f64().unwrap();
+    let grown = limit(&poor) - limit(&clean);
+    assert!(
+        (grown - 2.0 * bound).abs() < 0.5 * bound,
+        "the limit grows by the two rows' share: {grown:e} against {:e}",
+        2.0 * bound
+    );
+    assert!(
+        poor["warnings"].as_array().unwrap().iter().any(|w| w
+            .as_str()
+            .unwrap()
+            .starts_with("joint J3's axis is known to")),
+        "{}",
+        poor["warnings"]
+    );
+    // the stated 1σ comes through to the table's document
+    assert!(poor["joints"][2]["sigma_direction"].as_f64().unwrap() > 0.0);
+}
+
 /// Regressions from a review that tried to break the CAD path.
 #[test]
 fn manifest_joints_cycles_and_typos() {

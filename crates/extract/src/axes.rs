@@ -40,6 +40,34 @@ pub struct JointAxis {
     /// The joint's position range `(lower, upper)` (rad or m), if the source gives one;
     /// carried into the table and used to sample verification poses.
     pub limits: Option<(f64, f64)>,
+    /// How far the axis may be from the truth, where its source knows (a fit to mesh
+    /// circles or to measured points): see [`AxisTolerance`]. `None`: exact, as the model's
+    /// tolerance says.
+    pub tolerance: Option<AxisTolerance>,
+}
+
+/// How far one joint axis may be from the truth: its source's own precision (a fit to mesh
+/// circles, a measurement), as bounds rather than a standard deviation.
+///
+/// A model's tolerance is one number for every row; an axis known less well than the rest
+/// would raise it for the whole robot. With these bounds the engine takes two axes as
+/// parallel (intersecting, collinear) within the model's tolerance or the sum of their own
+/// bounds, whichever is larger, puts the tool on the last axis within its bound, and adds
+/// each row's tolerance to the verification limits: a poor axis loosens its own rows only.
+///
+/// ```
+/// use dhx_extract::{AxisTolerance, JointAxis};
+/// use nalgebra::{Point3, Vector3};
+/// let j = JointAxis::revolute("J1", Point3::origin(), Vector3::z())
+///     .with_tolerance(AxisTolerance { angular: 1e-4, linear: 2e-5 });
+/// assert_eq!(j.tolerance.unwrap().linear, 2e-5);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisTolerance {
+    /// The bound on the direction's error (rad).
+    pub angular: f64,
+    /// The bound on the position's error normal to the axis (m).
+    pub linear: f64,
 }
 
 impl JointAxis {
@@ -51,6 +79,7 @@ impl JointAxis {
             point: Some(point),
             direction,
             limits: None,
+            tolerance: None,
         }
     }
 
@@ -66,7 +95,15 @@ impl JointAxis {
             point,
             direction,
             limits: None,
+            tolerance: None,
         }
+    }
+
+    /// The axis with its own bounds (see [`AxisTolerance`]).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: AxisTolerance) -> Self {
+        self.tolerance = Some(tolerance);
+        self
     }
 }
 

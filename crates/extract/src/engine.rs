@@ -91,9 +91,20 @@ pub fn extract(robot: &RobotAxes, cfg: &Config) -> Result<Extraction, ExtractErr
         Convention::Standard => (standard(robot, &placement, &std_poses, tool_std), std_poses),
         Convention::Modified => modified(robot, &placement, &std_poses, tool_std),
     };
-    let verification = verify(&table, robot, &placement.lines, cfg, &tol, scale);
+    let verification = verify(
+        &table,
+        robot,
+        &placement.lines,
+        cfg,
+        &tol,
+        &placement.tolerances,
+        scale,
+    );
     let Placement {
-        warnings, choices, ..
+        warnings,
+        choices,
+        tolerances,
+        ..
     } = placement;
     let out = Extraction {
         table,
@@ -103,6 +114,7 @@ pub fn extract(robot: &RobotAxes, cfg: &Config) -> Result<Extraction, ExtractErr
         verification,
         scale,
         tolerance: tol,
+        row_tolerances: tolerances,
     };
     if out.verification.passed() {
         Ok(out)
@@ -193,6 +205,20 @@ fn validate_and_scale(robot: &RobotAxes) -> Result<f64, ExtractError> {
         )?;
         if let Some(p) = &axis.point {
             include(p, &|| format!("axis {} ({:?})'s point", i + 1, axis.name))?;
+        }
+        if let Some(t) = axis.tolerance {
+            for (what, value) in [
+                ("an axis' own angular tolerance", t.angular),
+                ("an axis' own linear tolerance", t.linear),
+            ] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(ExtractError::BadConfig {
+                        what,
+                        value,
+                        why: "a tolerance is a finite number at least 0",
+                    });
+                }
+            }
         }
     }
     match &robot.tool {

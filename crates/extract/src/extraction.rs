@@ -24,8 +24,12 @@ pub struct Extraction {
     pub verification: Verification,
     /// The model size (m) the linear tolerance was scaled by.
     pub scale: f64,
-    /// The tolerance used to classify axis pairs.
+    /// The model's tolerance: what every row takes as zero and as parallel unless its axes'
+    /// own bounds raise it ([`crate::AxisTolerance`]).
     pub tolerance: Tolerance,
+    /// Each row's tolerance (the model's, or its axes' own bounds where larger), as the
+    /// rows: row i classifies axes i and i+1, the last row places the tool.
+    pub row_tolerances: Vec<Tolerance>,
 }
 
 impl Extraction {

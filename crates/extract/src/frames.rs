@@ -9,7 +9,7 @@ use crate::config::{Config, NearParallel, XRule};
 use crate::pose::angle_about;
 use crate::table::RowRelation;
 use crate::warning::{Warning, WarningKind};
-use crate::{ExtractError, JointKind, RobotAxes, Tool};
+use crate::{ExtractError, JointAxis, JointKind, RobotAxes, Tool};
 use dhx_geom::{Line, LinePair, Relation, Tolerance};
 use nalgebra::{Point3, Vector3};
 
@@ -42,6 +42,21 @@ pub(crate) struct Placement {
     pub hayati: Vec<Option<Hayati>>,
     pub warnings: Vec<Warning>,
     pub choices: Vec<Choice>,
+    /// Each row's tolerance: the model's, raised to its axes' own bounds (row i: axes i and
+    /// i+1; the last row: the last axis and the tool point).
+    pub tolerances: Vec<Tolerance>,
+}
+
+/// The tolerance of a row: the model's, or the sum of its axes' own bounds where larger (two
+/// axes each within its bound of the truth may be that far from parallel or intersecting
+/// when the truth is).
+pub(crate) fn row_tolerance(tol: &Tolerance, axes: &[&JointAxis]) -> Tolerance {
+    let (mut angular, mut linear) = (0.0, 0.0);
+    for t in axes.iter().filter_map(|a| a.tolerance) {
+        angular += t.angular;
+        linear += t.linear;
+    }
+    Tolerance::new(tol.angular.max(angular), tol.linear.max(linear))
 }
 
 /// Places all frames. `tol` is already scaled to the model.
@@ -60,6 +75,7 @@ pub(crate) fn place(
         hayati: Vec::with_capacity(n),
         warnings: Vec::new(),
         choices: Vec::new(),
+        tolerances: Vec::with_capacity(n),
     };
     let first = line_of(robot, 0, Point3::origin())?;
     let z1 = first.direction();
@@ -77,6 +93,9 @@ pub(crate) fn place(
     for i in 0..n.saturating_sub(1) {
         let prev = out.frames[i];
         let next = line_of(robot, i + 1, prev.o)?;
+        let row_tol = row_tolerance(tol, &[&axes[i], &axes[i + 1]]);
+        let tol = &row_tol;
+        out.tolerances.push(row_tol);
         let pair = LinePair::new(&line_i, &next, tol);
         let off_parallel = pair.sin().atan2(pair.cos().abs());
         let nearly = matches!(pair.relation(), Relation::Skew | Relation::Intersecting)
@@ -148,7 +167,9 @@ pub(crate) fn place(
         line_i = Line::through(placed.o, placed.z).unwrap_or(next);
     }
     let last = out.frames[n - 1];
-    let (frame, foot) = tool_frame(&last, &line_i, robot, cfg, tol, &mut out);
+    let tool_tol = row_tolerance(tol, &[&axes[n - 1]]);
+    out.tolerances.push(tool_tol);
+    let (frame, foot) = tool_frame(&last, &line_i, robot, cfg, &tool_tol, &mut out);
     out.frames.push(frame);
     out.feet.push(foot);
     out.relations.push(RowRelation::Tool);

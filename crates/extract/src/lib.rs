@@ -48,7 +48,7 @@ mod table;
 mod verify;
 mod warning;
 
-pub use axes::{JointAxis, JointKind, RobotAxes, Tool};
+pub use axes::{AxisTolerance, JointAxis, JointKind, RobotAxes, Tool};
 pub use choice::Choice;
 pub use compare::{RowDeviation, TableComparison, compare_tables};
 pub use config::{Config, Convention, NearParallel, ToleranceConfig, XRule};

@@ -289,6 +289,7 @@ impl DhTable {
                 point: Some(Point3::from(f.translation.vector)),
                 direction: f.rotation * Vector3::z(),
                 limits: row.limits,
+                tolerance: None,
             })
             .collect();
         RobotAxes {

@@ -206,6 +206,7 @@ pub(crate) fn verify(
     lines: &[Line],
     cfg: &Config,
     tol: &Tolerance,
+    rows_tol: &[Tolerance],
     scale: f64,
 ) -> Verification {
     let n = table.rows.len();
@@ -267,7 +268,11 @@ pub(crate) fn verify(
         .iter()
         .map(|f| f.translation.vector.norm())
         .fold(scale, f64::max);
-    let rows = (n + 1) as f64;
+    // one term for the base and one for each row, each at its own tolerance: a row whose axes
+    // are known less well (their own bounds) loosens the limits by its share only
+    let terms = (n + 1) as f64;
+    let angular: f64 = tol.angular + rows_tol.iter().map(|t| t.angular).sum::<f64>();
+    let linear: f64 = tol.linear + rows_tol.iter().map(|t| t.linear).sum::<f64>();
     Verification {
         axis_angle,
         axis_offset,
@@ -277,7 +282,7 @@ pub(crate) fn verify(
         fk_angle,
         samples,
         source: None,
-        angle_tolerance: rows * (tol.angular + 1e-12),
-        length_tolerance: rows * (tol.linear + tol.angular * reach + 1e-12 * reach),
+        angle_tolerance: angular + terms * 1e-12,
+        length_tolerance: linear + angular * reach + terms * 1e-12 * reach,
     }
 }

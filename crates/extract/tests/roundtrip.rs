@@ -293,6 +293,96 @@ fn a_loose_angular_tolerance_treats_nearly_parallel_axes_as_parallel() {
     assert_eq!(got.table.rows[0].alpha, 0.0);
 }
 
+/// An axis known less well (its own bounds, e.g. a poor mesh fit) loosens its own rows only:
+/// the pair it belongs to is taken as parallel within the sum of the two bounds, a pair of
+/// exact axes as far off parallel is not, and the verification limits grow by the raised
+/// rows' share, not by the row count times the worst.
+#[test]
+fn an_axis_own_tolerance_loosens_its_rows_only() {
+    // J2 and J3 are 5e-5 rad off parallel, and so are J4 and J5
+    let off = 5e-5;
+    let orig = std_table(vec![
+        row(0.3, 0.4, 0.0, FRAC_PI_2),
+        row(0.2, 0.0, 0.5, off),
+        row(-0.4, 0.1, 0.4, FRAC_PI_2),
+        row(0.1, 0.2, 0.3, off),
+        row(0.0, 0.1, 0.0, 0.0),
+    ]);
+    let exact = orig.axes();
+    let plain = extract(&exact, &Config::default()).unwrap();
+    let relation = |x: &dhx_extract::Extraction, i: usize| x.table.rows[i].relation;
+    let skew = RowRelation::Axes(dhx_geom::Relation::Skew);
+    let parallel = RowRelation::Axes(dhx_geom::Relation::Parallel);
+    assert_eq!((relation(&plain, 1), relation(&plain, 3)), (skew, skew));
+    // J2's and J3's fits are known to 3e-5 rad and 1e-5 m each: 6e-5 rad for their pair
+    let bound = dhx_extract::AxisTolerance {
+        angular: 3e-5,
+        linear: 1e-5,
+    };
+    let mut loose = exact.clone();
+    for i in [1, 2] {
+        loose.axes[i] = loose.axes[i].clone().with_tolerance(bound);
+    }
+    let got = extract(&loose, &Config::default()).unwrap();
+    assert_eq!((relation(&got, 1), relation(&got, 3)), (parallel, skew));
+    let model = got.tolerance;
+    let rows: Vec<(f64, f64)> = got
+        .row_tolerances
+        .iter()
+        .map(|t| (t.angular, t.linear))
+        .collect();
+    // row 0 (J1, J2) and row 2 (J3, J4) hold one bound each, row 1 both, the rest none
+    assert_eq!(rows[0], (3e-5, 1e-5));
+    assert_eq!(rows[1], (6e-5, 2e-5));
+    assert_eq!(rows[2], (3e-5, 1e-5));
+    assert_eq!(rows[3], (model.angular, model.linear));
+    assert_eq!(rows[4], (model.angular, model.linear));
+    let v = &got.verification;
+    let angular = model.angular * 3.0 + 12e-5;
+    assert!(
+        (v.angle_tolerance - angular - 6.0 * 1e-12).abs() < 1e-15,
+        "{}",
+        v.angle_tolerance
+    );
+    // the table taken as parallel there still moves the tool as the axes do, within the
+    // bound: the tip's error is of the order of the rounded angle times the reach
+    let poe: Vec<(JointKind, dhx_geom::Line)> = exact
+        .axes
+        .iter()
+        .map(|a| {
+            (
+                a.kind,
+                dhx_geom::Line::through(a.point.unwrap(), a.direction).unwrap(),
+            )
+        })
+        .collect();
+    let home = got.table.fk(&[0.0; 5]);
+    for k in 0..20 {
+        let q: Vec<f64> = (0..5)
+            .map(|j| ((k * 5 + j) as f64 * 0.77).sin() * PI)
+            .collect();
+        let a = got.table.fk(&q);
+        let b = dhx_extract::poe_fk(&poe, &q, &home);
+        let err = (a.translation.vector - b.translation.vector).norm();
+        assert!(
+            err < 3.0 * off * 2.0 && err <= v.length_tolerance,
+            "pose {k}: {err}"
+        );
+    }
+    // bounds that are not numbers are refused
+    let mut bad = exact.clone();
+    bad.axes[0] = bad.axes[0]
+        .clone()
+        .with_tolerance(dhx_extract::AxisTolerance {
+            angular: f64::NAN,
+            linear: 0.0,
+        });
+    assert!(matches!(
+        extract(&bad, &Config::default()),
+        Err(ExtractError::BadConfig { .. })
+    ));
+}
+
 #[test]
 fn tool_point_on_the_last_axis_warns() {
     let mut axes = std_table(vec![row(0.0, 0.3, 0.2, FRAC_PI_2)]).axes();

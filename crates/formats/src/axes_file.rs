@@ -176,6 +176,7 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
             point,
             direction: dir,
             limits: None,
+            tolerance: None,
         });
     }
     let tool = match (&file.tool_frame, &file.tool_point) {

@@ -65,6 +65,18 @@ pub struct JointEntry {
     /// `<inertial>`s); absent for kinematic-only sources.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inertial: Option<InertialEntry>,
+    /// 1σ of the joint axis' direction (rad), where its source states one (a fit to mesh
+    /// circles or to measured points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_direction: Option<f64>,
+    /// 1σ of the joint axis' position across it (m), likewise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_position: Option<f64>,
+    /// This row's own tolerance, where its axes' own bounds raised it above the document's
+    /// `tolerance` (row i took axes i and i+1 as parallel, intersecting or collinear within
+    /// it; the last row, the tool point as on the last axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<ToleranceEntry>,
 }
 
 /// `"inertial"` of a row: the mass properties of the link the joint moves (everything
@@ -317,7 +329,25 @@ impl DhDocument {
             },
             base: to_rows(&t.base),
             tool: to_rows(&t.tool),
-            joints: t.rows.iter().map(entry).collect(),
+            joints: t
+                .rows
+                .iter()
+                .zip(
+                    x.row_tolerances
+                        .iter()
+                        .map(Some)
+                        .chain(std::iter::repeat(None)),
+                )
+                .map(|(r, own)| JointEntry {
+                    tolerance: own
+                        .filter(|own| **own != x.tolerance)
+                        .map(|own| ToleranceEntry {
+                            linear: own.linear,
+                            angular: own.angular,
+                        }),
+                    ..entry(r)
+                })
+                .collect(),
             warnings: x.warnings.iter().map(|w| w.message.clone()).collect(),
             verification: Some((&x.verification).into()),
             choices: x.choice_texts(),
@@ -460,6 +490,9 @@ fn entry(r: &DhRow) -> JointEntry {
         friction: None,
         armature: None,
         inertial: None,
+        sigma_direction: None,
+        sigma_position: None,
+        tolerance: None,
     }
 }
 

@@ -298,6 +298,7 @@ fn table(doc: &DhDocument, unit: LengthUnit) -> String {
     let _ = writeln!(out, "\nbase: {}", pose_text(&doc.base, unit));
     let _ = writeln!(out, "tool: {}", pose_text(&doc.tool, unit));
     let _ = writeln!(out, "verification: {}", verification_text(doc));
+    out += &precision_text(doc);
     if let Some(m) = &doc.measurement {
         out += &measurement_text(m, unit);
     }
@@ -422,8 +423,47 @@ fn markdown(doc: &DhDocument, unit: LengthUnit) -> String {
     let _ = writeln!(out, "\n- base: {}", pose_text(&doc.base, unit));
     let _ = writeln!(out, "- tool: {}", pose_text(&doc.tool, unit));
     let _ = writeln!(out, "- verification: {}", verification_text(doc));
+    for l in precision_text(doc).lines() {
+        let _ = writeln!(out, "- {l}");
+    }
     for w in &doc.warnings {
         let _ = writeln!(out, "- warning: {w}");
+    }
+    out
+}
+
+/// Each axis' stated 1σ and the rows whose own tolerance its bounds raised, one line each
+/// (nothing for sources that state none: URDF, MJCF, a plain axes file). Traces state theirs
+/// in the measurement table.
+fn precision_text(doc: &DhDocument) -> String {
+    let mut out = String::new();
+    if doc.measurement.is_none() {
+        let sigmas: Vec<String> = doc
+            .joints
+            .iter()
+            .filter_map(|j| match (j.sigma_direction, j.sigma_position) {
+                (Some(d), Some(p)) => Some(format!("{} {d:.1e} rad {p:.1e} m", j.name)),
+                _ => None,
+            })
+            .collect();
+        if !sigmas.is_empty() {
+            let _ = writeln!(out, "axes' 1σ (direction, position): {}", sigmas.join(", "));
+        }
+    }
+    let own: Vec<String> = doc
+        .joints
+        .iter()
+        .filter_map(|j| {
+            j.tolerance
+                .map(|t| format!("{} {:.1e} rad {:.1e} m", j.name, t.angular, t.linear))
+        })
+        .collect();
+    if !own.is_empty() {
+        let _ = writeln!(
+            out,
+            "rows with their own tolerance (their axes' bounds): {}",
+            own.join(", ")
+        );
     }
     out
 }

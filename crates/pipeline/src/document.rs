@@ -107,6 +107,12 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         (_, failed) => (extraction, failed),
     };
     let mut document = DhDocument::new(&loaded.robot, &loaded.file, &extraction);
+    // each axis' stated 1σ (CAD and mesh fits, traces, an axes file that records them)
+    for (j, d) in document.joints.iter_mut().zip(&loaded.diagnostics) {
+        let finite = |v: Option<f64>| v.filter(|v| v.is_finite());
+        j.sigma_direction = finite(d.sigma_direction);
+        j.sigma_position = finite(d.sigma_position);
+    }
     document
         .warnings
         .extend(loaded.notes.iter().map(ToString::to_string));

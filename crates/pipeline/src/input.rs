@@ -297,13 +297,15 @@ fn loaded_of_assembly(
             sigma_position: Some(e.position_sigma),
         })
         .collect();
-    let (angular, linear) = mesh_precision(&found.axes, &evidence);
+    let (angular, linear) = mesh_precision(&found.axes);
     let mut notes: Vec<Note> = found.warnings.into_iter().map(Note::Cad).collect();
     notes.push(Note::MeshPrecision { angular, linear });
+    let mut axes = found.axes;
+    notes.extend(bound_by_fits(&mut axes, &evidence, (angular, linear)));
     Loaded {
         file,
         robot,
-        axes: found.axes,
+        axes,
         source: Source::Assembly {
             parts,
             gltf: !path.is_dir(),
@@ -314,22 +316,50 @@ fn loaded_of_assembly(
     }
 }
 
-/// The precision of axes fitted to mesh circles: f32 vertices and circle fits give 1e-6 rad
-/// and 1e-6 of the model size, or 3 times the worst fit (its residual, over its radius for
-/// the angle). Axes without circles (given by a manifest) tell nothing and are skipped.
-fn mesh_precision(axes: &RobotAxes, diagnostics: &[dhx_formats::AxisDiagnostics]) -> (f64, f64) {
-    let size = dhx_extract::model_size(axes);
-    let (mut rms, mut angle) = (0.0f64, 0.0f64);
-    for d in diagnostics {
-        if let (Some(r), Some(radius), Some(n)) = (d.fit_rms, d.radius, d.evidence)
-            && n > 0
-            && radius > 0.0
-        {
-            rms = rms.max(r);
-            angle = angle.max(r / radius);
+/// The model-wide precision of axes fitted to mesh circles: what f32 vertices allow, 1e-6 rad
+/// and 1e-6 of the model size. A joint whose own fit is poorer raises its own rows only
+/// ([`bound_by_fits`]), never the whole model.
+fn mesh_precision(axes: &RobotAxes) -> (f64, f64) {
+    (1e-6, 1e-6 * dhx_extract::model_size(axes))
+}
+
+/// How many standard deviations an axis' bound is: two axes each within it of the truth fail
+/// to be taken as parallel once in about 30,000 pairs of Gaussian errors.
+const SIGMAS: f64 = 4.0;
+
+/// Each fitted axis' own bounds ([`dhx_extract::AxisTolerance`]): 4σ of its direction and
+/// position (the fit's covariance, the vertices' precision included), or 3 times its
+/// residual (over its radius for the angle) where larger, for a misfit that is systematic
+/// (an arc of another feature in the fit), which a covariance of independent errors does not
+/// see. Axes without circles (given by a manifest) have none. Returns a note for each joint
+/// whose bounds exceed the model's `floor` (rad, m): its rows are loosened, and it says so.
+fn bound_by_fits(
+    axes: &mut RobotAxes,
+    diagnostics: &[dhx_formats::AxisDiagnostics],
+    floor: (f64, f64),
+) -> Vec<Note> {
+    let mut notes = Vec::new();
+    for (axis, d) in axes.axes.iter_mut().zip(diagnostics) {
+        let (Some(rms), Some(radius), Some(n)) = (d.fit_rms, d.radius, d.evidence) else {
+            continue;
+        };
+        if n == 0 || radius.is_nan() || radius <= 0.0 || !rms.is_finite() {
+            continue;
+        }
+        let sigma = |s: Option<f64>| s.filter(|v| v.is_finite()).unwrap_or(0.0);
+        let angular = (SIGMAS * sigma(d.sigma_direction)).max(3.0 * rms / radius);
+        let linear = (SIGMAS * sigma(d.sigma_position)).max(3.0 * rms);
+        axis.tolerance = Some(dhx_extract::AxisTolerance { angular, linear });
+        if angular > floor.0 || linear > floor.1 {
+            notes.push(Note::AxisPrecision {
+                joint: axis.name.clone(),
+                angular,
+                linear,
+                rms,
+            });
         }
     }
-    ((1e-6f64).max(3.0 * angle), (1e-6 * size).max(3.0 * rms))
+    notes
 }
 
 /// Reads `path` into joint axes.
@@ -371,15 +401,21 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
             // axes fitted to CAD circles (they record their evidence) are only as precise as
             // the meshes; measured axes keep the engine's tolerances, near-parallel and all
             let from_cad = doc.diagnostics.iter().any(|d| d.evidence.is_some());
-            let precision = from_cad.then(|| mesh_precision(&doc.axes, &doc.diagnostics));
+            let precision = from_cad.then(|| mesh_precision(&doc.axes));
             let mut notes = Vec::new();
+            let mut axes = doc.axes;
             if let Some((angular, linear)) = precision {
                 notes.push(Note::RecordedPrecision { angular, linear });
+                notes.extend(bound_by_fits(
+                    &mut axes,
+                    &doc.diagnostics,
+                    (angular, linear),
+                ));
             }
             Ok(Loaded {
                 robot: doc.robot.unwrap_or_else(|| file_stem(path)),
                 file,
-                axes: doc.axes,
+                axes,
                 source: Source::Axes,
                 notes,
                 diagnostics: doc.diagnostics,

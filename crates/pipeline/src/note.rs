@@ -21,6 +21,18 @@ pub enum Note {
         /// m.
         linear: f64,
     },
+    /// A joint whose own fit is poorer than the meshes' precision: the rows it belongs to
+    /// take its bounds ([`dhx_extract::AxisTolerance`]), the rest of the model does not.
+    AxisPrecision {
+        /// The joint.
+        joint: String,
+        /// Its direction's bound (rad).
+        angular: f64,
+        /// Its position's bound (m).
+        linear: f64,
+        /// Its fit's RMS residual (m).
+        rms: f64,
+    },
     /// The engine's tolerances raised to the CAD fits' precision an axes file records.
     RecordedPrecision {
         /// rad.
@@ -56,7 +68,16 @@ impl fmt::Display for Note {
             Note::Urdf(n) => n.fmt(f),
             Note::MeshPrecision { angular, linear } => write!(
                 f,
-                "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices, circle fits)"
+                "tolerances raised to the meshes' precision: {angular:.1e} rad and {linear:.1e} m (f32 vertices)"
+            ),
+            Note::AxisPrecision {
+                joint,
+                angular,
+                linear,
+                rms,
+            } => write!(
+                f,
+                "joint {joint}'s axis is known to {angular:.1e} rad and {linear:.1e} m (4 sigma of its fit, or 3 times its residual of {rms:.1e} m): the tolerances of its rows are raised to that, the rest of the model's are not"
             ),
             Note::RecordedPrecision { angular, linear } => write!(
                 f,

@@ -456,6 +456,7 @@ impl Chain {
                     point: Some(Point3::from(t.translation.vector)),
                     direction: t.rotation * j.unit_axis(),
                     limits: j.limits,
+                    tolerance: None,
                 });
             }
         }
