@@ -360,8 +360,11 @@ impl<'a> LineCounter<'a> {
         loop {
             let rest = &text[at..];
             let end = rest.find('\n').map_or(rest.len(), |e| e + 1);
-            let line = rest[..end].trim();
-            if !(line.is_empty() || line.starts_with('#')) || end == rest.len() {
+            // as the csv crate skips them: a `#` in the line's first byte (a `#` after
+            // blanks or a vertical tab starts a record) or an empty line
+            let line = &rest[..end];
+            let empty = line.trim_end_matches(['\n', '\r']).is_empty();
+            if !(empty || line.starts_with('#')) || end == rest.len() {
                 break;
             }
             at += end;
@@ -581,7 +584,7 @@ mod tests {
         #[test]
         fn line_reader_is_the_csv_reader(
             rows in proptest::collection::vec(
-                (0usize..3, -1e3..1e3f64, -1e3..1e3f64, -1e3..1e3f64, proptest::option::of(-3.0..3.0f64), 0usize..12),
+                (0usize..3, -1e3..1e3f64, -1e3..1e3f64, -1e3..1e3f64, proptest::option::of(-3.0..3.0f64), 0usize..14),
                 1..40,
             ),
             final_break in proptest::bool::ANY,
@@ -600,6 +603,10 @@ mod tests {
                     7 => format!("{},{x},{y},{z},{q},extra,cells\n", j + 1),
                     8 => format!(",{x},{y},{z},{q}\n"),
                     9 => format!("{}\u{a0},{x},{y},{z},\u{b}{q}\u{c}\n", j + 1),
+                    // a `#` after blanks is no comment to the csv crate: a record of one cell
+                    // (found by the traces_csv fuzz target, 2026-12-22)
+                    10 => "\u{b}\u{b}# not a comment\n".to_string(),
+                    11 => "  # nor this, a,b\n".to_string(),
                     _ => format!("{},{x},{y},{z},{q}\n", j + 1),
                 };
             }
