@@ -3,7 +3,7 @@
 
 use crate::CadError;
 use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
-use crate::mesh_joints::{EvidenceConfig, Side, mesh_joints};
+use crate::mesh_joints::{EvidenceConfig, ExpectedAxis, Side, mesh_joints_avoiding};
 use crate::note::CadNote;
 use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 use dhx_extract::{JointAxis, RobotAxes, Tool};
@@ -182,9 +182,84 @@ pub fn found_axes_from_assembly(
         distance: tol,
         radius: cfg.radius,
     };
+    // every joint's Insert pair, as the manifest leaves it (no hint): joints are independent
+    let mut inserts: Vec<Option<JointAxisFit>> = (0..asm.parts.len() - 1)
+        .into_par_iter()
+        .map(|i| joint_axis(&circles[i], &circles[i + 1], &co, None))
+        .collect();
+    // two revolute joints on one line would turn the same part twice: an Insert on the
+    // previous joint's line is the parts' own shape carrying on (tubes end to end), not a joint
+    let on_line = |a: (Point3<f64>, nalgebra::Vector3<f64>),
+                   b: (Point3<f64>, nalgebra::Vector3<f64>)| {
+        let (ea, eb) = (a.1.normalize(), b.1.normalize());
+        let off = b.0 - a.0;
+        ea.cross(&eb).norm() <= cfg.angle && (off - ea * off.dot(&ea)).norm() <= tol
+    };
+    // a pair of consecutive Inserts on one line: the joint whose parts show another axis
+    // (off that line) takes it and the other keeps the line; where neither does, the first
+    // keeps it and the second has none (a Panda's elbow tubes carry on its J3's line)
+    let n = inserts.len();
+    let mut avoid: Vec<Option<(Point3<f64>, nalgebra::Vector3<f64>)>> = vec![None; n];
+    // base to tip, the second of a pair gives the line up first, so a third Insert on the
+    // line meets no conflict with the one that gave it up (a Panda's J3, J4 and J5)
+    let mut conflicts = Vec::new();
+    let mut given_up: Vec<Option<JointAxisFit>> = vec![None; n];
+    for k in 1..n {
+        let (Some(prev), Some(this)) = (&inserts[k - 1], &inserts[k]) else {
+            continue;
+        };
+        if manifest_hint(asm, k).is_none()
+            && manifest_hint(asm, k - 1).is_none()
+            && on_line((prev.point, prev.direction), (this.point, this.direction))
+        {
+            let line = (prev.point, prev.direction);
+            avoid[k - 1] = Some(line);
+            avoid[k] = Some(line);
+            conflicts.push(k);
+            given_up[k] = inserts[k].take();
+        }
+    }
+    let hints_of =
+        |inserts: &[Option<JointAxisFit>], avoid: &[Option<_>]| -> Vec<Option<ExpectedAxis>> {
+            (0..inserts.len())
+                .map(|k| {
+                    let avoided: &Option<(Point3<f64>, nalgebra::Vector3<f64>)> = &avoid[k];
+                    manifest_hint(asm, k)
+                        .or_else(|| {
+                            avoided
+                                .is_none()
+                                .then(|| inserts[k].as_ref().map(|f| (f.point, f.direction)))
+                                .flatten()
+                        })
+                        .map(|(p, d)| (Some(p), d))
+                })
+                .collect()
+        };
+    let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
+    if !conflicts.is_empty() {
+        let hints = hints_of(&inserts, &avoid);
+        let mesh = mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid);
+        for &k in &conflicts {
+            // the joint that gives up the line takes its parts' other axis (or none): the
+            // first, where only its parts show another
+            let (yield_k, keep_k) = if mesh[k - 1].axis.is_some() && mesh[k].axis.is_none() {
+                inserts[k] = given_up[k].take();
+                inserts[k - 1] = None;
+                (k - 1, k)
+            } else {
+                (k, k - 1)
+            };
+            warnings.push(CadNote::InsertOnAnotherAxis {
+                joint: joint_name(asm, yield_k),
+                other: joint_name(asm, keep_k),
+                parent: asm.parts[yield_k].name.clone(),
+                child: asm.parts[yield_k + 1].name.clone(),
+            });
+        }
+        mesh_evidence = Some(mesh);
+    }
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
-    let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
     let mut missing: Vec<(usize, CadError)> = Vec::new();
     for i in 0..asm.parts.len() - 1 {
         let spec = asm.manifest.joints.as_ref().and_then(|j| j.get(i));
@@ -259,7 +334,11 @@ pub fn found_axes_from_assembly(
         }
         let hint = hint_point.zip(hint_dir);
         let (pc, cc) = (&circles[i], &circles[i + 1]);
-        let fit = match (joint_axis(pc, cc, &co, hint), hint) {
+        let insert = match hint {
+            None => inserts[i].clone(),
+            Some(_) => joint_axis(pc, cc, &co, hint),
+        };
+        let fit = match (insert, hint) {
             (Some(f), _) => f,
             (None, Some((p, d))) => {
                 warnings.push(CadNote::ManifestAxis {
@@ -275,9 +354,21 @@ pub fn found_axes_from_assembly(
             (None, None) => {
                 // no equal-radius Insert: the evidence real exports carry (coaxial features of
                 // other radii, cylindrical surfaces, ranked by contact along the whole chain)
-                let mesh = mesh_evidence
-                    .get_or_insert_with(|| mesh_joints(&asm.parts, &EvidenceConfig::default()));
-                if let (Some((p, d)), Some(c)) = (mesh[i].axis, mesh[i].contact) {
+                // the joints that have an Insert (or a manifest axis) are held to it, so their
+                // families cannot take the features of the joints that have none
+                let mesh = mesh_evidence.get_or_insert_with(|| {
+                    let hints = hints_of(&inserts, &avoid);
+                    mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid)
+                });
+                let previous = (i > 0 && !missing.iter().any(|(m, _)| *m == i - 1))
+                    .then(|| (axes[i - 1].point, axes[i - 1].direction));
+                let after_previous = |line| match previous {
+                    Some((Some(p), d)) => on_line((p, d), line),
+                    _ => false,
+                };
+                if let (Some((p, d)), Some(c)) = (mesh[i].axis, mesh[i].contact)
+                    && !after_previous((p, d))
+                {
                     let mean = |side: Side| {
                         let f: Vec<_> =
                             mesh[i].features.iter().filter(|f| f.side == side).collect();
@@ -486,6 +577,31 @@ fn flange_centre(
             )
         }
         None => (Tool::None, None),
+    }
+}
+
+/// The axis the manifest gives joint `k` (point and direction), if it gives one; its
+/// errors are reported where the joint is read.
+fn manifest_hint(asm: &Assembly, k: usize) -> Option<(Point3<f64>, nalgebra::Vector3<f64>)> {
+    match asm.manifest.joints.as_ref()?.get(k)? {
+        ManifestJoint::Spec(JointSpec {
+            point: Some(p),
+            direction: Some(d),
+            ..
+        }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => Some((
+            Point3::from(*p) * asm.scale,
+            nalgebra::Vector3::from(*d).normalize(),
+        )),
+        _ => None,
+    }
+}
+
+/// Joint `k`'s name: the manifest's, or `J{k+1}`.
+fn joint_name(asm: &Assembly, k: usize) -> String {
+    match asm.manifest.joints.as_ref().and_then(|j| j.get(k)) {
+        Some(ManifestJoint::Name(n)) => n.clone(),
+        Some(ManifestJoint::Spec(JointSpec { name: Some(n), .. })) => n.clone(),
+        _ => format!("J{}", k + 1),
     }
 }
 

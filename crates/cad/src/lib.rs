@@ -45,7 +45,7 @@ pub use cylinder_patches::cylinder_patches;
 pub use error::CadError;
 pub use mesh_joints::{
     BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, Split, body_features,
-    joints_from_features, mesh_joints, mesh_joints_near,
+    joints_from_features, mesh_joints, mesh_joints_avoiding, mesh_joints_near,
 };
 pub use note::CadNote;
 pub use pair_coaxial::{CoaxialConfig, JointAxisFit, POOR_FIT, joint_axis};

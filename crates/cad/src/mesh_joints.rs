@@ -161,6 +161,10 @@ pub struct MeshJoint {
     pub split: Option<Split>,
 }
 
+/// The best family of housing cylinders found around a proposed axis: the family, the
+/// parent's and the child's cylinders, the runner-up's score and the number of rivals.
+type Housing = (Family, Vec<CircleEdge>, Vec<CircleEdge>, f64, usize);
+
 /// A candidate family of one joint.
 #[derive(Debug, Clone)]
 struct Family {
@@ -342,6 +346,43 @@ pub fn joints_from_features(
     cfg: &EvidenceConfig,
     hints: &[Option<ExpectedAxis>],
 ) -> Vec<MeshJoint> {
+    joints_from_features_avoiding(features, parts, cfg, hints, &[])
+}
+
+/// A line (a point, a direction).
+type LineOf = (Point3<f64>, Vector3<f64>);
+
+/// [`mesh_joints_near`] where a joint may also come with a line its axis must not be: a
+/// neighbour's, which two revolute joints cannot share (within 1e-2 rad and 1e-2 of the
+/// median part size).
+pub fn mesh_joints_avoiding(
+    parts: &[Part],
+    cfg: &EvidenceConfig,
+    hints: &[Option<ExpectedAxis>],
+    avoid: &[Option<LineOf>],
+) -> Vec<MeshJoint> {
+    joints_from_features_avoiding(&body_features(parts, cfg), parts, cfg, hints, avoid)
+}
+
+/// Two lines within 1e-2 rad and 1e-2 of `size` of each other (unit directions).
+fn same_line(a: &LineOf, b: &LineOf, size: f64) -> bool {
+    let off = b.0 - a.0;
+    a.1.cross(&b.1).norm() <= 1e-2 && (off - a.1 * off.dot(&a.1)).norm() <= 1e-2 * size
+}
+
+/// [`mesh_joints_avoiding`] on features already found.
+fn joints_from_features_avoiding(
+    features: &BodyFeatures,
+    parts: &[Part],
+    cfg: &EvidenceConfig,
+    hints: &[Option<ExpectedAxis>],
+    avoid: &[Option<LineOf>],
+) -> Vec<MeshJoint> {
+    let avoided = |k: usize, (p, n): LineOf| {
+        avoid.get(k).copied().flatten().is_some_and(|(q, d)| {
+            same_line(&(q, d.normalize()), &(p, n.normalize()), features.size)
+        })
+    };
     let (circles, size) = (&features.circles, features.size);
     let distance = cfg.relative * size;
     let contact = cfg.contact * size;
@@ -359,6 +400,7 @@ pub fn joints_from_features(
                 largest(&f.parent, &circles[k]) >= bearing
                     && largest(&f.child, &circles[k + 1]) >= bearing
             });
+            f.retain(|f| !avoided(k, f.axis));
             if let Some(Some((point, direction))) = hints.get(k) {
                 let d = direction.normalize();
                 f.retain(|f| {
@@ -405,28 +447,61 @@ pub fn joints_from_features(
             // sharp circles that miss each other say more than smooth surfaces can
             let split = split_mate((pc, cc), (&parts[k], &parts[k + 1]), cfg, size, hint);
             // smooth housings show no sharp circle: their cylindrical surfaces around the
-            // expected axis, fitted freely, may still share one
-            if let (None, Some((Some(q), d))) = (&split, hint) {
-                let (q, d): (Point3<f64>, Vector3<f64>) = (q, d);
+            // expected axis, fitted freely, may still share one. Without an expected axis
+            // each feature of the two parts proposes one, except on a neighbour's expected
+            // line (two revolute joints on one line would turn the same part twice)
+            let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
+            let proposals: Vec<(Point3<f64>, Vector3<f64>)> = match (&split, hint) {
+                (None, Some((Some(q), d))) => vec![(q, d.normalize())],
+                (None, None) => {
+                    let neighbours: Vec<(Point3<f64>, Vector3<f64>)> =
+                        [k.checked_sub(1), Some(k + 1)]
+                            .into_iter()
+                            .flatten()
+                            .filter_map(|j| hints.get(j).copied().flatten())
+                            .filter_map(|(q, d)| q.map(|q| (q, d.normalize())))
+                            .collect();
+                    let same = |a: &LineOf, b: &LineOf| same_line(a, b, size);
+                    let mut out: Vec<(Point3<f64>, Vector3<f64>)> = Vec::new();
+                    for c in pc.iter().chain(cc.iter()).filter(|c| c.radius >= bearing) {
+                        let line = (c.center, c.normal.normalize());
+                        if !neighbours.iter().any(|n| same(n, &line))
+                            && !out.iter().any(|o| same(o, &line))
+                            && !avoided(k, line)
+                        {
+                            out.push(line);
+                        }
+                    }
+                    out
+                }
+                _ => Vec::new(),
+            };
+            let mut found: Option<Housing> = None;
+            for (q, d) in proposals {
                 let hp = housing_cylinders(&features.welded[k], (q, d), cfg);
                 let hc = housing_cylinders(&features.welded[k + 1], (q, d), cfg);
                 let mut f = families(&hp, &hc, cfg, distance, contact);
-                let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
                 f.retain(|f| {
                     let (p, n) = f.axis;
-                    let d = d.normalize();
-                    f.gap <= cfg.max_gap * size
+                    !avoided(k, f.axis)
+                        && f.gap <= cfg.max_gap * size
                         && n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle
                         && (p - q).cross(&d).norm() <= cfg.hint_distance * size
                         && f.parent.iter().any(|&i| hp[i].radius >= bearing)
                         && f.child.iter().any(|&j| hc[j].radius >= bearing)
                 });
-                if let Some(best) = f.first() {
+                if let Some(best) = f.first()
+                    && found.as_ref().is_none_or(|b| best.score > b.0.score)
+                {
                     let runner = f.get(1).map_or(0.0, |r| r.score);
-                    let mut j = joint_of(best, (&hp, &hc), names, contact, runner, f.len() - 1);
-                    j.circles = (pc.len(), cc.len());
-                    return j;
+                    let rivals = f.len() - 1;
+                    found = Some((best.clone(), hp, hc, runner, rivals));
                 }
+            }
+            if let Some((best, hp, hc, runner, rivals)) = found {
+                let mut j = joint_of(&best, (&hp, &hc), names, contact, runner, rivals);
+                j.circles = (pc.len(), cc.len());
+                return j;
             }
             MeshJoint {
                 axis: None,

@@ -39,6 +39,18 @@ pub enum CadNote {
         /// The child part.
         child: String,
     },
+    /// Two consecutive joints' Inserts lie on one line: one of them (`joint`) gives it up, as
+    /// the parts' own shape, and takes the other axis its parts show, or none.
+    InsertOnAnotherAxis {
+        /// The joint that gives the line up.
+        joint: String,
+        /// The joint next to it that keeps the line.
+        other: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+    },
     /// No equal-radius pair: the axis is a coaxial family of other radii.
     OtherRadii {
         /// The joint.
@@ -133,6 +145,15 @@ impl fmt::Display for CadNote {
             } => write!(
                 f,
                 "joint {joint}: no coaxial circles between {parent:?} and {child:?}; the manifest's axis is used as given"
+            ),
+            CadNote::InsertOnAnotherAxis {
+                joint,
+                other,
+                parent,
+                child,
+            } => write!(
+                f,
+                "joint {joint}: the equal-radius circles between {parent:?} and {child:?} lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice: they are taken as the parts' own shape, not as {joint}'s axis, which is the other axis its parts show, or none (give {joint}'s axis in the manifest if this is wrong)"
             ),
             CadNote::OtherRadii {
                 joint,

@@ -166,6 +166,49 @@ fn parts_without_shared_circles_are_a_named_error() {
     assert!(e.contains("04_link4"), "{e}");
 }
 
+/// Three tubes end to end: the second Insert lies on the first joint's line, and two revolute
+/// joints on one line would turn the middle tube twice. It is taken as the tubes' shape and
+/// the joint is named as without evidence, never guessed (a Panda's elbow housings, read as
+/// one GLB, gave a vertical J4 on J3's line before).
+#[test]
+fn an_insert_on_the_previous_joints_line_is_no_joint() {
+    let tube = |name: &str, a: f64, b: f64, x: f64| dhx_mesh::Part {
+        name: name.into(),
+        meshes: vec![dhx_testkit::cylinder(
+            Point3::new(x, 0.0, a),
+            Point3::new(x, 0.0, b),
+            0.04,
+            64,
+        )],
+    };
+    let asm = |parts| dhx_mesh::Assembly {
+        parts,
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let cfg = AssemblyConfig::default();
+    let inline = asm(vec![
+        tube("base", 0.0, 0.1, 0.0),
+        tube("middle", 0.1, 0.2, 0.0),
+        tube("top", 0.2, 0.3, 0.0),
+    ]);
+    let found = dhx_cad::found_axes_from_assembly(&inline, &cfg).unwrap();
+    assert!(found.joints[0].is_ok(), "J1 is the first Insert");
+    assert!(
+        matches!(found.joints[1], Err(CadError::NoEvidence { joint: 2, .. })),
+        "{:?}",
+        found.joints[1]
+    );
+    assert!(
+        found
+            .warnings
+            .iter()
+            .any(|w| w.to_string().contains("lie on joint J1's axis")),
+        "{:?}",
+        found.warnings
+    );
+}
+
 /// One GLB file holding the assembly: a node per part under a grouping root, nested
 /// transforms, each part split into several primitives, f32 positions.
 #[test]

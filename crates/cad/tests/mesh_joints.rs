@@ -276,8 +276,8 @@ fn screw_holes_are_no_bearing() {
 
 /// Smooth-shaded housings: drums whose mating ends are filleted (no sharp circle where they
 /// meet; their far rims are too far apart to mate). Only their cylindrical surfaces show the
-/// joint, and only around an expected axis: fitted freely, so an expected axis 2 mm off
-/// still gives the drums' own.
+/// joint, around an expected axis (fitted freely, so an expected axis 2 mm off still gives
+/// the drums' own) or, without one, around each axis the parts' own features propose.
 #[test]
 fn smooth_housings_show_their_axis_around_an_expected_one() {
     use dhx_testkit::filleted_cylinder;
@@ -305,13 +305,12 @@ fn smooth_housings_show_their_axis_around_an_expected_one() {
         },
     ];
     let cfg = EvidenceConfig::default();
-    assert!(
-        mesh_joints(&parts, &cfg)[0].axis.is_none(),
-        "no sharp circle mates"
-    );
-    for shift in [0.0, 2e-3] {
-        let hint = [Some((Some(p(shift, 0.0, 0.1)), Vector3::z()))];
-        let j = &dhx_cad::mesh_joints_near(&parts, &cfg, &hint)[0];
+    for hint in [
+        None,
+        Some((Some(p(0.0, 0.0, 0.1)), Vector3::z())),
+        Some((Some(p(2e-3, 0.0, 0.1)), Vector3::z())),
+    ] {
+        let j = &dhx_cad::mesh_joints_near(&parts, &cfg, &[hint])[0];
         let (o, d) = j.axis.expect("the housings' axis");
         assert!(d.cross(&Vector3::z()).norm() < 1e-9, "{d:?}");
         assert!(
