@@ -20,7 +20,9 @@ Then the tool is put to its purpose: in a copy of a URDF, one joint's axis is mo
 sideways (its origin shifted, the child link's geometry and the next joints' origins shifted
 back, so every mesh stays where it was); `dhx check` must flag that joint, and only it, and
 pass the original. `dhx axes --from-meshes` must write null axes for the joints without
-evidence, which `dhx extract` must refuse by name.
+evidence, which `dhx extract` must refuse by name. And each arm's chain meshes, written as
+one GLB (a node per link, no URDF beside it), must give by `dhx axes` every joint the check
+finds on the URDF, within the same limits, and no guessed axis where it finds no evidence.
 
     python tests/conformance/mesh_check.py path/to/dhx
 """
@@ -28,6 +30,7 @@ evidence, which `dhx extract` must refuse by name.
 import json
 import math
 import pathlib
+import struct
 import subprocess
 import sys
 import sysconfig
@@ -86,6 +89,24 @@ SHIFTED = [
     ("ur_description/urdf/ur5_robot.urdf", "tool0", "elbow_joint"),
     ("xarm_description/urdf/xarm7.urdf", None, "joint6"),
 ]
+
+
+# joints the check finds on the URDF that the chain's meshes as one GLB do not give, pinned
+# with the reason (a change either way fails, so the pin follows the engine)
+GLB_MISSES = {
+    "tiago_no_hand.urdf": {
+        "arm_5_joint": "arm_3, arm_5 and arm_7 share one vertical line at home; arm_3 shows no evidence and the "
+        "arm_3/arm_4 tubes' Insert on that line is taken for arm_4 (whose horizontal axis only smooth housings show), "
+        "so arm_5's Insert, the next on the same line, is refused as the parts' shape",
+    },
+}
+# joints the GLB gives a wrong axis for (over 0.1 rad off the URDF's), pinned likewise
+GLB_WRONG = {
+    "tiago_no_hand.urdf": {
+        "arm_4_joint": "the arm_3/arm_4 tubes' Insert on arm_3's vertical line, where arm_4 turns about a horizontal "
+        "axis that only smooth housings show (ambiguous even to the check, which has the URDF's axis to look near)",
+    },
+}
 
 
 def robots_dir() -> pathlib.Path:
@@ -171,6 +192,116 @@ def check_shifted(dhx: str, src: pathlib.Path, tip, joint: str):
         dest.unlink(missing_ok=True)
 
 
+def chain_glb(dhx: str, urdf: pathlib.Path, tip, report, out: pathlib.Path):
+    """The arm's visual meshes as one GLB, a node per chain body at the home pose, as a CAD
+    export would hold them (no URDF beside it): dhx's --gltf-out scene (the links in the chain
+    base's frame, turned Z-up to Y-up), its DH frames and the links off the chain (fingers)
+    left out, the links fixed together (the check's "a+b" bodies) one node of one mesh, the
+    bodies in chain order. Returns each body of the check's chain: its name, or None where
+    none of its links has visual geometry."""
+    args = [dhx, "extract", str(urdf), "-q", "--gltf-out", str(out)] + (["--tip", tip] if tip else [])
+    run = subprocess.run(args, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"{' '.join(args)} exited {run.returncode}: {run.stderr}")
+    data = out.read_bytes()
+    (length,) = struct.unpack("<I", data[12:16])
+    doc, rest = json.loads(data[20 : 20 + length]), data[20 + length :]
+    bodies = [report["joints"][0]["parent"]] + [j["child"] for j in report["joints"]]
+    index = {n.get("name"): i for i, n in enumerate(doc["nodes"])}
+    kept, nodes = [], []
+    for body in bodies:
+        links = [l for l in body.split("+") if l in index and "mesh" in doc["nodes"][index[l]]]
+        if not links:
+            kept.append(None)
+            continue
+        node = doc["nodes"][index[links[0]]]
+        if len(links) > 1:
+            # the vertices are in the base frame (no node transforms): one mesh of every
+            # link's primitives
+            prims = [p for l in links for p in doc["meshes"][doc["nodes"][index[l]]["mesh"]]["primitives"]]
+            doc["meshes"].append({"primitives": prims})
+            node["mesh"] = len(doc["meshes"]) - 1
+        node["name"] = body
+        kept.append(body)
+        nodes.append(index[links[0]])
+    root = next(n for n in doc["nodes"] if n.get("name", "").startswith("dhx: the source"))
+    root["children"] = nodes
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    out.write_bytes(struct.pack("<III", 0x46546C67, 2, 20 + len(text) + len(rest)) + struct.pack("<II", len(text), 0x4E4F534A) + text + rest)
+    return kept
+
+
+def y_up(v):
+    """A vector of the chain base's Z-up frame in the GLB's Y-up one."""
+    return [v[0], v[2], -v[1]]
+
+
+def glb_joints(dhx: str, urdf: pathlib.Path, tip, report, tmp: pathlib.Path):
+    """`dhx axes` on the arm's chain GLB against `dhx check` on its URDF: every joint the check
+    finds ("agrees") must be found from the meshes alone within the same limits, and a joint
+    the check finds no evidence for must be written null (never guessed) or agree. Returns
+    the failures and the counts: found as the check finds them, written null where the check
+    has no evidence, pinned misses and wrong axes (`GLB_MISSES`, `GLB_WRONG`; a joint the
+    check calls ambiguous, misaligned or disagreeing must not be given an axis over 0.1 rad
+    off the URDF's), joints compared."""
+    glb = tmp / (urdf.stem + ".glb")
+    kept = chain_glb(dhx, urdf, tip, report, glb)
+    run = subprocess.run([dhx, "axes", str(glb)], capture_output=True, text=True)
+    if run.returncode != 0:
+        return [f"{urdf.name} as one GLB: dhx axes exited {run.returncode}: {run.stderr.strip()[-300:]}"], (0, 0, 0, 0)
+    axes = json.loads(run.stdout)["axes"]
+    failures, found, compared, nulls, missed = [], 0, 0, 0, 0
+    parts = [b for b in kept if b is not None]
+    for i, j in enumerate(report["joints"]):
+        if kept[i] is None or kept[i + 1] is None:
+            continue
+        if j["verdict"] not in ("agrees", "no evidence"):
+            # not pinned on the URDF either way: the GLB's axis must not be a wrong one
+            a = axes[parts.index(kept[i])]
+            wrong = GLB_WRONG.get(urdf.name, {}).get(j["name"])
+            if a["direction"] is not None:
+                e, d = y_up(j["urdf_axis"]["direction"]), a["direction"]
+                cos = abs(sum(x * y for x, y in zip(d, e))) / math.sqrt(sum(x * x for x in d) * sum(x * x for x in e))
+                off = math.acos(min(1.0, cos)) > 0.1
+                if off and not wrong:
+                    failures.append(f"{urdf.name} as one GLB: {j['name']} ({j['verdict']} on the URDF) is given an axis {math.acos(min(1.0, cos)):.2f} rad off")
+                elif off:
+                    missed += 1
+                    continue
+            if wrong:
+                failures.append(f"{urdf.name} as one GLB: {j['name']} is no longer wrong (pinned: {wrong}): update GLB_WRONG")
+            continue
+        compared += 1
+        a = axes[parts.index(kept[i])]
+        pinned = GLB_MISSES.get(urdf.name, {}).get(j["name"])
+        if a["direction"] is None:
+            if j["verdict"] == "agrees" and not pinned:
+                failures.append(f"{urdf.name} as one GLB: {j['name']} ({kept[i]} -> {kept[i + 1]}) has no axis, where the check on the URDF finds it")
+            elif pinned:
+                missed += 1
+            else:
+                nulls += 1
+            continue
+        if pinned:
+            failures.append(f"{urdf.name} as one GLB: {j['name']} is now found (pinned as missed: {pinned}): update GLB_MISSES")
+            continue
+        e = y_up(j["urdf_axis"]["direction"])
+        q = y_up(j["urdf_axis"]["point"])
+        d, p = a["direction"], a["point"]
+        nd, ne = math.sqrt(sum(x * x for x in d)), math.sqrt(sum(x * x for x in e))
+        cos = abs(sum(x * y for x, y in zip(d, e))) / (nd * ne)
+        angle = math.acos(min(1.0, cos))
+        off = [pi - qi for pi, qi in zip(p, q)]
+        along = sum(o * x for o, x in zip(off, e)) / ne
+        offset = math.sqrt(max(0.0, sum(o * o for o in off) - along * along))
+        if angle <= max(ANGLE, j["allowed_angle"]) and offset <= max(OFFSET, j["allowed_offset"]):
+            found += 1
+        else:
+            failures.append(f"{urdf.name} as one GLB: {j['name']} found {angle:.2e} rad and {offset * 1e3:.3f} mm off the URDF axis ({j['verdict']} on the URDF)")
+    return failures, (found, nulls, missed, compared)
+
+
 def main() -> int:
     dhx = sys.argv[1]
     robots = robots_dir()
@@ -221,6 +352,17 @@ def main() -> int:
             if moved["verdict"] != "ambiguous" or abs(moved["offset"] - 2e-3) > 1e-4:
                 failures.append(f"shifted {joint} in {rel} (housings only): {moved['verdict']} at {moved['offset']}")
             print(f"  {rel} with {joint} moved 2 mm (housings only): {moved['verdict']} (offset {moved['offset'] * 1e3:.3f} mm)")
+
+        # the same meshes as one GLB, no URDF beside them
+        for rel, tip, _ in ARMS:
+            urdf = robots / rel
+            fails, (found, nulls, missed, compared) = glb_joints(dhx, urdf, tip, check(dhx, urdf, tip), pathlib.Path(tmp))
+            cases += 1
+            failures += fails
+            print(
+                f"  {rel} as one GLB of its chain's meshes: of {compared} joints, {found} found as the check finds them, "
+                f"{nulls} without evidence written null, {missed} pinned misses or wrong axes" + (f", {len(fails)} failed" if fails else "")
+            )
 
         # null axes for the joints without evidence, refused by name
         axes = pathlib.Path(tmp) / "panda.axes.json"
