@@ -113,6 +113,7 @@ fn from_meshes(a: &AxesArgs) -> Result<(), Failure> {
             evidence: Some((parents * (m.features.len() - parents)) as u64),
             sigma_direction: Some(m.direction_sigma),
             sigma_position: Some(m.position_sigma),
+            confidence: m.axis.is_some().then_some(m.confidence),
         });
         found.push(FoundAxis {
             name: u.name.clone(),

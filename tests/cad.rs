@@ -107,6 +107,9 @@ fn cad_axes_state_an_honest_sigma() {
             .zip(&truth.axes.axes)
         {
             let (sd, sp) = (d.sigma_direction.unwrap(), d.sigma_position.unwrap());
+            // one clean Insert a joint: no rival axis shares its support
+            let c = d.confidence.unwrap();
+            assert!(c > 0.5 && c <= 1.0, "{input} {}: confidence {c}", a.name);
             assert!(
                 sd > 0.0 && sd < 1e-6 && sp > 0.0 && sp < 1e-6,
                 "{input} {}: {d:?}",

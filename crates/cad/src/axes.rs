@@ -407,7 +407,12 @@ pub fn found_axes_from_assembly(
                         rms: mesh[i].rms,
                         direction_sigma: mesh[i].direction_sigma,
                         position_sigma: mesh[i].position_sigma,
-                        runner_up: 0.0,
+                        // the family's share of the support, as a runner-up's fraction
+                        runner_up: if mesh[i].confidence > 0.0 {
+                            (1.0 - mesh[i].confidence) / mesh[i].confidence
+                        } else {
+                            f64::INFINITY
+                        },
                         runner_up_axis: None,
                         circles: (Vec::new(), Vec::new()),
                         rejected: Vec::new(),

@@ -50,6 +50,14 @@ pub struct JointAxisFit {
     pub cleanest: f64,
 }
 
+impl JointAxisFit {
+    /// The share of the joint's candidate support this axis has: 1 without a runner-up,
+    /// 0.5 for a tie.
+    pub fn confidence(&self) -> f64 {
+        1.0 / (1.0 + self.runner_up)
+    }
+}
+
 /// The precision of a mesh vertex relative to its coordinates: file formats store f32
 /// (binary STL, glTF; text formats rarely write more digits), half an f32 ulp.
 const VERTEX_PRECISION: f64 = f32::EPSILON as f64 / 2.0;

@@ -42,6 +42,8 @@ struct AxisEntry {
     sigma_direction: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     sigma_position: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    confidence: Option<f64>,
 }
 
 /// Optional per-axis diagnostics of an axes file (`radius`, `fit_rms`).
@@ -57,6 +59,9 @@ pub struct AxisDiagnostics {
     pub sigma_direction: Option<f64>,
     /// 1σ of its position across the axis, at its point (m).
     pub sigma_position: Option<f64>,
+    /// The share of the joint's candidate support its axis has (CAD and mesh evidence):
+    /// 1 without a rival, 0.5 for a tie.
+    pub confidence: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -197,6 +202,7 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
             evidence: e.evidence,
             sigma_direction: e.sigma_direction,
             sigma_position: e.sigma_position.map(|r| r * scale),
+            confidence: e.confidence,
         })
         .collect();
     Ok(AxesDocument {
@@ -268,6 +274,10 @@ pub fn write_found_axes(
                 sigma_position: diagnostics
                     .get(i)
                     .and_then(|d| d.sigma_position)
+                    .filter(|v| v.is_finite()),
+                confidence: a
+                    .line
+                    .and(diagnostics.get(i).and_then(|d| d.confidence))
                     .filter(|v| v.is_finite()),
                 kind: Some(a.kind.as_str().into()),
                 point: a

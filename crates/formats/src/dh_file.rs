@@ -72,6 +72,10 @@ pub struct JointEntry {
     /// 1σ of the joint axis' position across it (m), likewise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma_position: Option<f64>,
+    /// The share of the joint's candidate support its axis has, where the source weighs
+    /// rivals (CAD and mesh evidence): 1 without a rival, 0.5 for a tie.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confidence: Option<f64>,
     /// This row's own tolerance, where its axes' own bounds raised it above the document's
     /// `tolerance` (row i took axes i and i+1 as parallel, intersecting or collinear within
     /// it; the last row, the tool point as on the last axis).
@@ -492,6 +496,7 @@ fn entry(r: &DhRow) -> JointEntry {
         inertial: None,
         sigma_direction: None,
         sigma_position: None,
+        confidence: None,
         tolerance: None,
     }
 }

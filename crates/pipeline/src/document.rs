@@ -112,6 +112,7 @@ pub fn extract_loaded(loaded: Loaded, cfg: &Config) -> Result<Outcome, PipelineE
         let finite = |v: Option<f64>| v.filter(|v| v.is_finite());
         j.sigma_direction = finite(d.sigma_direction);
         j.sigma_position = finite(d.sigma_position);
+        j.confidence = finite(d.confidence);
     }
     document
         .warnings

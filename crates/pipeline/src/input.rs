@@ -295,6 +295,7 @@ fn loaded_of_assembly(
             evidence: Some(e.pairs as u64),
             sigma_direction: Some(e.direction_sigma),
             sigma_position: Some(e.position_sigma),
+            confidence: (e.pairs > 0).then(|| e.confidence()),
         })
         .collect();
     let (angular, linear) = mesh_precision(&found.axes);
@@ -442,6 +443,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
                     evidence: None,
                     sigma_direction: Some(f.sigma_direction),
                     sigma_position: Some(f.sigma_position),
+                    confidence: None,
                 })
                 .collect();
             Ok(Loaded {
@@ -587,6 +589,7 @@ pub fn load_found(path: &Path, o: &SourceOptions) -> Result<FoundAxes, PipelineE
                     evidence: Some(e.pairs as u64),
                     sigma_direction: Some(e.direction_sigma),
                     sigma_position: Some(e.position_sigma),
+                    confidence: (e.pairs > 0).then(|| e.confidence()),
                 });
             }
             Err(e) => {
