@@ -205,6 +205,20 @@ fn a_poor_joint_loosens_its_own_rows_only() {
     );
     // the stated 1σ comes through to the table's document
     assert!(poor["joints"][2]["sigma_direction"].as_f64().unwrap() > 0.0);
+    // a fit too poor to place a joint (or a hostile file's) is refused by name, never a
+    // verification loosened until a wrong table passes; so is a confidence that is no share
+    for (field, value, says) in [
+        ("fit_rms", 0.05 * radius, "axis 3 (\"J3\") is known only to"),
+        ("sigma_direction", 0.1, "axis 3 (\"J3\") is known only to"),
+        ("confidence", 3.0, "axes[2].confidence"),
+    ] {
+        let mut hostile: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+        hostile["axes"][2][field] = value.into();
+        let (_dir, path) = crate::harness::temp_file("hostile.axes.json", &hostile.to_string());
+        let bad = run(&["extract", path.to_str().unwrap()]);
+        assert_eq!(bad.code, 3, "{field}: {}", bad.stderr);
+        assert!(bad.stderr.contains(says), "{field}: {}", bad.stderr);
+    }
 }
 
 /// Regressions from a review that tried to break the CAD path.

@@ -199,7 +199,10 @@ pub fn found_axes_from_assembly(
     // (off that line) takes it and the other keeps the line; where neither does, the first
     // keeps it and the second has none (a Panda's elbow tubes carry on its J3's line)
     let n = inserts.len();
-    let mut avoid: Vec<Option<(Point3<f64>, nalgebra::Vector3<f64>)>> = vec![None; n];
+    let revolute = |k: usize| !is_prismatic(asm, k);
+    // the lines a joint's mesh evidence must not lie on: a revolute joint's revolute
+    // neighbours' (their Inserts or manifest axes) and the line of a pair in conflict
+    let mut avoid: Vec<Vec<(Point3<f64>, nalgebra::Vector3<f64>)>> = vec![Vec::new(); n];
     // base to tip, the second of a pair gives the line up first, so a third Insert on the
     // line meets no conflict with the one that gave it up (a Panda's J3, J4 and J5)
     let mut conflicts = Vec::new();
@@ -210,34 +213,38 @@ pub fn found_axes_from_assembly(
         };
         if manifest_hint(asm, k).is_none()
             && manifest_hint(asm, k - 1).is_none()
+            && revolute(k)
+            && revolute(k - 1)
             && on_line((prev.point, prev.direction), (this.point, this.direction))
         {
             let line = (prev.point, prev.direction);
-            avoid[k - 1] = Some(line);
-            avoid[k] = Some(line);
+            avoid[k - 1].push(line);
+            avoid[k].push(line);
             conflicts.push(k);
             given_up[k] = inserts[k].take();
         }
     }
-    let hints_of =
-        |inserts: &[Option<JointAxisFit>], avoid: &[Option<_>]| -> Vec<Option<ExpectedAxis>> {
-            (0..inserts.len())
-                .map(|k| {
-                    let avoided: &Option<(Point3<f64>, nalgebra::Vector3<f64>)> = &avoid[k];
-                    manifest_hint(asm, k)
-                        .or_else(|| {
-                            avoided
-                                .is_none()
-                                .then(|| inserts[k].as_ref().map(|f| (f.point, f.direction)))
-                                .flatten()
-                        })
-                        .map(|(p, d)| (Some(p), d))
-                })
-                .collect()
-        };
+    for (k, lines) in avoid.iter_mut().enumerate() {
+        for j in [k.checked_sub(1), Some(k + 1)].into_iter().flatten() {
+            if j < n && revolute(k) && revolute(j) {
+                let line = manifest_hint(asm, j)
+                    .or_else(|| inserts[j].as_ref().map(|f| (f.point, f.direction)));
+                lines.extend(line);
+            }
+        }
+    }
+    let hints_of = |inserts: &[Option<JointAxisFit>]| -> Vec<Option<ExpectedAxis>> {
+        (0..inserts.len())
+            .map(|k| {
+                manifest_hint(asm, k)
+                    .or_else(|| inserts[k].as_ref().map(|f| (f.point, f.direction)))
+                    .map(|(p, d)| (Some(p), d))
+            })
+            .collect()
+    };
     let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
     if !conflicts.is_empty() {
-        let hints = hints_of(&inserts, &avoid);
+        let hints = hints_of(&inserts);
         let mesh = mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid);
         for &k in &conflicts {
             // the joint that gives up the line takes its parts' other axis (or none): the
@@ -255,6 +262,23 @@ pub fn found_axes_from_assembly(
                 parent: asm.parts[yield_k].name.clone(),
                 child: asm.parts[yield_k + 1].name.clone(),
             });
+        }
+        // a swap gives joint k its line back: a third Insert on it, at k+1, gives it up too
+        for k in 1..n {
+            if let (Some(prev), Some(this)) = (&inserts[k - 1], &inserts[k])
+                && manifest_hint(asm, k).is_none()
+                && revolute(k)
+                && revolute(k - 1)
+                && on_line((prev.point, prev.direction), (this.point, this.direction))
+            {
+                warnings.push(CadNote::InsertOnAnotherAxis {
+                    joint: joint_name(asm, k),
+                    other: joint_name(asm, k - 1),
+                    parent: asm.parts[k].name.clone(),
+                    child: asm.parts[k + 1].name.clone(),
+                });
+                inserts[k] = None;
+            }
         }
         mesh_evidence = Some(mesh);
     }
@@ -357,10 +381,12 @@ pub fn found_axes_from_assembly(
                 // the joints that have an Insert (or a manifest axis) are held to it, so their
                 // families cannot take the features of the joints that have none
                 let mesh = mesh_evidence.get_or_insert_with(|| {
-                    let hints = hints_of(&inserts, &avoid);
+                    let hints = hints_of(&inserts);
                     mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid)
                 });
-                let previous = (i > 0 && !missing.iter().any(|(m, _)| *m == i - 1))
+                let previous = (i > 0
+                    && !missing.iter().any(|(m, _)| *m == i - 1)
+                    && axes[i - 1].kind == dhx_extract::JointKind::Revolute)
                     .then(|| (axes[i - 1].point, axes[i - 1].direction));
                 let after_previous = |line| match previous {
                     Some((Some(p), d)) => on_line((p, d), line),
@@ -599,6 +625,14 @@ fn manifest_hint(asm: &Assembly, k: usize) -> Option<(Point3<f64>, nalgebra::Vec
         )),
         _ => None,
     }
+}
+
+/// Whether the manifest says joint `k` slides.
+fn is_prismatic(asm: &Assembly, k: usize) -> bool {
+    matches!(
+        asm.manifest.joints.as_ref().and_then(|j| j.get(k)),
+        Some(ManifestJoint::Spec(JointSpec { kind: Some(kind), .. })) if kind == "prismatic"
+    )
 }
 
 /// Joint `k`'s name: the manifest's, or `J{k+1}`.

@@ -352,14 +352,19 @@ pub fn joints_from_features(
 /// A line (a point, a direction).
 type LineOf = (Point3<f64>, Vector3<f64>);
 
-/// [`mesh_joints_near`] where a joint may also come with a line its axis must not be: a
-/// neighbour's, which two revolute joints cannot share (within 1e-2 rad and 1e-2 of the
-/// median part size).
+/// The most axes a joint without an expected one searches housings around: its parts'
+/// largest features' (a perforated plate's thousand holes would make as many passes).
+const PROPOSALS: usize = 8;
+
+/// [`mesh_joints_near`] where a joint may also come with lines its axis must not be: its
+/// revolute neighbours', which a revolute joint cannot share (within
+/// [`EvidenceConfig::hint_angle`] and [`EvidenceConfig::hint_distance`] of the line); the
+/// caller knows the joints' types.
 pub fn mesh_joints_avoiding(
     parts: &[Part],
     cfg: &EvidenceConfig,
     hints: &[Option<ExpectedAxis>],
-    avoid: &[Option<LineOf>],
+    avoid: &[Vec<LineOf>],
 ) -> Vec<MeshJoint> {
     joints_from_features_avoiding(&body_features(parts, cfg), parts, cfg, hints, avoid)
 }
@@ -376,11 +381,18 @@ fn joints_from_features_avoiding(
     parts: &[Part],
     cfg: &EvidenceConfig,
     hints: &[Option<ExpectedAxis>],
-    avoid: &[Option<LineOf>],
+    avoid: &[Vec<LineOf>],
 ) -> Vec<MeshJoint> {
+    // near a line to avoid is on it: within the hint's angle and distance, a family a
+    // sloppy fit tilts off the line is still that line
     let avoided = |k: usize, (p, n): LineOf| {
-        avoid.get(k).copied().flatten().is_some_and(|(q, d)| {
-            same_line(&(q, d.normalize()), &(p, n.normalize()), features.size)
+        avoid.get(k).is_some_and(|lines| {
+            lines.iter().any(|&(q, d)| {
+                let (d, n) = (d.normalize(), n.normalize());
+                let off = p - q;
+                d.cross(&n).norm() <= cfg.hint_angle.sin()
+                    && (off - d * off.dot(&d)).norm() <= cfg.hint_distance * features.size
+            })
         })
     };
     let (circles, size) = (&features.circles, features.size);
@@ -448,27 +460,25 @@ fn joints_from_features_avoiding(
             let split = split_mate((pc, cc), (&parts[k], &parts[k + 1]), cfg, size, hint);
             // smooth housings show no sharp circle: their cylindrical surfaces around the
             // expected axis, fitted freely, may still share one. Without an expected axis
-            // each feature of the two parts proposes one, except on a neighbour's expected
-            // line (two revolute joints on one line would turn the same part twice)
+            // the largest features of the two parts propose one each (not on a line the
+            // joint must avoid), at most PROPOSALS: each is a pass over both parts' faces
             let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
             let proposals: Vec<(Point3<f64>, Vector3<f64>)> = match (&split, hint) {
                 (None, Some((Some(q), d))) => vec![(q, d.normalize())],
                 (None, None) => {
-                    let neighbours: Vec<(Point3<f64>, Vector3<f64>)> =
-                        [k.checked_sub(1), Some(k + 1)]
-                            .into_iter()
-                            .flatten()
-                            .filter_map(|j| hints.get(j).copied().flatten())
-                            .filter_map(|(q, d)| q.map(|q| (q, d.normalize())))
-                            .collect();
-                    let same = |a: &LineOf, b: &LineOf| same_line(a, b, size);
-                    let mut out: Vec<(Point3<f64>, Vector3<f64>)> = Vec::new();
-                    for c in pc.iter().chain(cc.iter()).filter(|c| c.radius >= bearing) {
+                    let mut by_size: Vec<&CircleEdge> = pc
+                        .iter()
+                        .chain(cc.iter())
+                        .filter(|c| c.radius >= bearing)
+                        .collect();
+                    by_size.sort_by(|a, b| b.radius.total_cmp(&a.radius));
+                    let mut out: Vec<LineOf> = Vec::new();
+                    for c in by_size {
+                        if out.len() == PROPOSALS {
+                            break;
+                        }
                         let line = (c.center, c.normal.normalize());
-                        if !neighbours.iter().any(|n| same(n, &line))
-                            && !out.iter().any(|o| same(o, &line))
-                            && !avoided(k, line)
-                        {
+                        if !out.iter().any(|o| same_line(o, &line, size)) && !avoided(k, line) {
                             out.push(line);
                         }
                     }

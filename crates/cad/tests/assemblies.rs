@@ -209,6 +209,56 @@ fn an_insert_on_the_previous_joints_line_is_no_joint() {
     );
 }
 
+/// A slide and a turn on one line are no conflict (a SCARA's quill): a prismatic Z given by
+/// the manifest, then a revolute J2 on its line shown only by features of other radii, keeps
+/// its axis (a review's case: the rule for two revolute joints once discarded it).
+#[test]
+fn a_turn_on_a_slides_line_keeps_its_axis() {
+    let p = Point3::new;
+    let part = |name: &str, meshes| dhx_mesh::Part {
+        name: name.into(),
+        meshes,
+    };
+    let c = dhx_testkit::cylinder;
+    let dir = tempfile::tempdir().unwrap();
+    let parts = [
+        part("00_base", vec![c(p(0., 0., 0.), p(0., 0., 0.1), 0.06, 48)]),
+        part(
+            "01_quill",
+            vec![c(p(0., 0., 0.1), p(0., 0., 0.3), 0.04, 48)],
+        ),
+        part(
+            "02_arm",
+            vec![
+                c(p(0., 0., 0.3), p(0., 0., 0.33), 0.05, 48),
+                c(p(0., 0., 0.32), p(0.3, 0., 0.32), 0.01, 24),
+            ],
+        ),
+    ];
+    for part in &parts {
+        std::fs::write(
+            dir.path().join(format!("{}.stl", part.name)),
+            to_stl(part, 1.0),
+        )
+        .unwrap();
+    }
+    std::fs::write(
+        dir.path().join("assembly.toml"),
+        "joints = [{ name = \"Z\", type = \"prismatic\", point = [0, 0, 0.1], direction = [0, 0, 1] }, \"J2\"]\ntool_point = [0.3, 0, 0.32]\n",
+    )
+    .unwrap();
+    let asm = load_folder(dir.path(), None).unwrap();
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    let j2 = &found.axes.axes[1];
+    assert_eq!(j2.kind, JointKind::Revolute);
+    assert!(
+        j2.direction.normalize().cross(&Vector3::z()).norm() < 1e-6,
+        "{j2:?}"
+    );
+    let on = j2.point.unwrap();
+    assert!((on.x.powi(2) + on.y.powi(2)).sqrt() < 1e-6, "{on:?}");
+}
+
 /// One GLB file holding the assembly: a node per part under a grouping root, nested
 /// transforms, each part split into several primitives, f32 positions.
 #[test]

@@ -15,6 +15,10 @@ use nalgebra::Point3;
 /// f64 keeps only about 1e-10 m of precision there.
 pub const MAX_COORDINATE: f64 = 1.0e6;
 
+/// The largest linear bound an axis may bring of its own ([`crate::AxisTolerance`]), as a
+/// fraction of the model size.
+const MAX_AXIS_BOUND: f64 = 1e-2;
+
 /// Above this size (m) a model gets a warning about its length unit.
 const LARGE_MODEL: f64 = 50.0;
 
@@ -66,6 +70,7 @@ pub fn extract(robot: &RobotAxes, cfg: &Config) -> Result<Extraction, ExtractErr
         ));
     }
     let scale = validate_and_scale(robot)?;
+    validate_bounds(robot, cfg, scale)?;
     let linear = cfg
         .tolerance
         .absolute
@@ -179,6 +184,37 @@ pub fn model_size(robot: &RobotAxes) -> f64 {
     if diag > 0.0 { diag } else { 1.0 }
 }
 
+/// Checks each axis' own bounds ([`crate::AxisTolerance`]) against what a table can be
+/// placed and verified with in a model of `size` (m).
+fn validate_bounds(robot: &RobotAxes, cfg: &Config, size: f64) -> Result<(), ExtractError> {
+    for (i, axis) in robot.axes.iter().enumerate() {
+        if let Some(t) = axis.tolerance {
+            let bad = |why: String| ExtractError::ImpreciseAxis {
+                index: i + 1,
+                name: axis.name.clone(),
+                angular: t.angular,
+                linear: t.linear,
+                why,
+            };
+            let numbers = [t.angular, t.linear];
+            if !numbers.iter().all(|v| v.is_finite() && *v >= 0.0) {
+                return Err(bad("bounds are finite numbers at least 0".into()));
+            }
+            // over these, a pair's relation and the verification limits would mean nothing:
+            // two axes at their bounds reach the near-parallel threshold, and a hundredth of
+            // the model is no longer a joint's place
+            let max_angular = cfg.tolerance.near_parallel / 2.0;
+            let max_linear = MAX_AXIS_BOUND * size;
+            if t.angular > max_angular || t.linear > max_linear {
+                return Err(bad(format!(
+                    "over the {max_angular:.1e} rad (half the near-parallel threshold) and {max_linear:.1e} m ({MAX_AXIS_BOUND} of the model's size) a DH table can be placed and verified with; the fit is too poor to place a joint"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Checks every number and returns the model size: the diagonal of the bounding box of the
 /// world origin, the axis points and the tool point (1 m if that is zero, e.g. a lone axis
 /// through the origin, which has no length of its own).
@@ -205,20 +241,6 @@ fn validate_and_scale(robot: &RobotAxes) -> Result<f64, ExtractError> {
         )?;
         if let Some(p) = &axis.point {
             include(p, &|| format!("axis {} ({:?})'s point", i + 1, axis.name))?;
-        }
-        if let Some(t) = axis.tolerance {
-            for (what, value) in [
-                ("an axis' own angular tolerance", t.angular),
-                ("an axis' own linear tolerance", t.linear),
-            ] {
-                if !(value.is_finite() && value >= 0.0) {
-                    return Err(ExtractError::BadConfig {
-                        what,
-                        value,
-                        why: "a tolerance is a finite number at least 0",
-                    });
-                }
-            }
         }
     }
     match &robot.tool {

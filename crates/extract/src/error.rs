@@ -56,6 +56,23 @@ pub enum ExtractError {
         /// The limit (m).
         limit: f64,
     },
+    /// An axis' own bounds ([`crate::AxisTolerance`]) are not numbers, or so loose that no
+    /// row could be classified or verified with them.
+    #[error(
+        "axis {index} ({name:?}) is known only to {angular:.1e} rad and {linear:.1e} m (its own bounds): {why}"
+    )]
+    ImpreciseAxis {
+        /// 1-based position of the axis, base to tip.
+        index: usize,
+        /// The axis' name.
+        name: String,
+        /// Its angular bound (rad).
+        angular: f64,
+        /// Its linear bound (m).
+        linear: f64,
+        /// What the bounds must be.
+        why: String,
+    },
     /// A tolerance or count of the configuration that no extraction can use.
     #[error("the configuration's {what} is {value}: {why}")]
     BadConfig {

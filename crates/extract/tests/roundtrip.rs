@@ -369,18 +369,36 @@ fn an_axis_own_tolerance_loosens_its_rows_only() {
             "pose {k}: {err}"
         );
     }
-    // bounds that are not numbers are refused
-    let mut bad = exact.clone();
-    bad.axes[0] = bad.axes[0]
+    // bounds that are not numbers, and bounds so loose that a pair at them would reach the
+    // near-parallel threshold or the model's hundredth (a wrong table would pass a
+    // verification that loose), are refused, naming the axis
+    for (angular, linear) in [
+        (f64::NAN, 0.0),
+        (-1e-9, 0.0),
+        (0.01, 0.0),
+        (0.0, 0.05),
+        (1e300, 1e300),
+    ] {
+        let mut bad = exact.clone();
+        bad.axes[2] = bad.axes[2]
+            .clone()
+            .with_tolerance(dhx_extract::AxisTolerance { angular, linear });
+        let e = extract(&bad, &Config::default()).map(|_| ()).unwrap_err();
+        assert!(
+            matches!(&e, ExtractError::ImpreciseAxis { index: 3, .. }),
+            "{angular} {linear}: {e}"
+        );
+    }
+    // just within the caps: accepted
+    let mut edge = exact.clone();
+    let size = dhx_extract::model_size(&edge);
+    edge.axes[2] = edge.axes[2]
         .clone()
         .with_tolerance(dhx_extract::AxisTolerance {
-            angular: f64::NAN,
-            linear: 0.0,
+            angular: 0.99 * 1f64.to_radians() / 2.0,
+            linear: 0.99e-2 * size,
         });
-    assert!(matches!(
-        extract(&bad, &Config::default()),
-        Err(ExtractError::BadConfig { .. })
-    ));
+    assert!(extract(&edge, &Config::default()).is_ok());
 }
 
 #[test]

@@ -193,6 +193,17 @@ pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument
         (None, Some(p)) => Tool::Point(Point3::from(vec3(p, "tool_point")?) * scale),
         (None, None) => Tool::None,
     };
+    // a share of support: a value outside [0, 1] would be carried into every document
+    if let Some(i) = file
+        .axes
+        .iter()
+        .position(|e| e.confidence.is_some_and(|c| !(0.0..=1.0).contains(&c)))
+    {
+        return Err(FormatError::invalid(
+            format!("axes[{i}].confidence"),
+            "a share of the joint's support, from 0 to 1".to_string(),
+        ));
+    }
     let diagnostics = file
         .axes
         .iter()

@@ -332,8 +332,10 @@ const SIGMAS: f64 = 4.0;
 /// position (the fit's covariance, the vertices' precision included), or 3 times its
 /// residual (over its radius for the angle) where larger, for a misfit that is systematic
 /// (an arc of another feature in the fit), which a covariance of independent errors does not
-/// see. Axes without circles (given by a manifest) have none. Returns a note for each joint
-/// whose bounds exceed the model's `floor` (rad, m): its rows are loosened, and it says so.
+/// see. Axes without circles (given by a manifest) have none, and neither have axes within
+/// the model's `floor` (rad, m), which its tolerance already allows. Returns a note for each
+/// joint given bounds: its rows are loosened, and it says so (the engine refuses bounds too
+/// loose to place a joint with, naming it).
 fn bound_by_fits(
     axes: &mut RobotAxes,
     diagnostics: &[dhx_formats::AxisDiagnostics],
@@ -350,8 +352,10 @@ fn bound_by_fits(
         let sigma = |s: Option<f64>| s.filter(|v| v.is_finite()).unwrap_or(0.0);
         let angular = (SIGMAS * sigma(d.sigma_direction)).max(3.0 * rms / radius);
         let linear = (SIGMAS * sigma(d.sigma_position)).max(3.0 * rms);
-        axis.tolerance = Some(dhx_extract::AxisTolerance { angular, linear });
+        // an axis within the meshes' precision is what the model's tolerance already
+        // allows: only a poorer one brings bounds of its own
         if angular > floor.0 || linear > floor.1 {
+            axis.tolerance = Some(dhx_extract::AxisTolerance { angular, linear });
             notes.push(Note::AxisPrecision {
                 joint: axis.name.clone(),
                 angular,
