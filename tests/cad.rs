@@ -115,10 +115,12 @@ fn cad_axes_state_an_honest_sigma() {
                 "{input} {}: {d:?}",
                 a.name
             );
-            let (e, te) = (to_robot(a.direction).normalize(), t.direction.normalize());
-            let angle = e.cross(&te).norm().atan2(e.dot(&te).abs());
-            let off = to_robot(a.point.unwrap().coords) - t.point.unwrap().coords;
-            let across = (off - te * off.dot(&te)).norm();
+            let (angle, across) = crate::harness::axis_error(
+                to_robot(a.direction),
+                to_robot(a.point.unwrap().coords),
+                t.direction,
+                t.point.unwrap().coords,
+            );
             assert!(
                 angle <= 4.0 * sd,
                 "{input} {}: {angle:e} rad against σ {sd:e}",

@@ -100,10 +100,12 @@ fn axes_from_the_meshes_give_the_urdfs_dh_table() {
         .zip(&found.diagnostics)
         .zip(&urdf.axes.axes)
     {
-        let (e, ue) = (m.direction.normalize(), u.direction.normalize());
-        let angle = e.cross(&ue).norm().atan2(e.dot(&ue).abs());
-        let off = m.point.unwrap() - u.point.unwrap();
-        let across = (off - ue * off.dot(&ue)).norm();
+        let (angle, across) = crate::harness::axis_error(
+            m.direction,
+            m.point.unwrap().coords,
+            u.direction,
+            u.point.unwrap().coords,
+        );
         let (sd, sp) = (d.sigma_direction.unwrap(), d.sigma_position.unwrap());
         assert!(angle <= 4.0 * sd, "{}: {angle:e} rad, σ {sd:e}", m.name);
         assert!(across <= 4.0 * sp, "{}: {across:e} m, σ {sp:e}", m.name);

@@ -63,3 +63,19 @@ pub fn fold_twist(a: f64) -> f64 {
     let a = a.rem_euclid(std::f64::consts::PI);
     a.min(std::f64::consts::PI - a)
 }
+
+/// How far a found axis (direction, point) is from a true one: the angle between the lines
+/// (rad, either sense) and the distance of the found point from the true line.
+pub fn axis_error(
+    e: nalgebra::Vector3<f64>,
+    p: nalgebra::Vector3<f64>,
+    truth_e: nalgebra::Vector3<f64>,
+    truth_p: nalgebra::Vector3<f64>,
+) -> (f64, f64) {
+    let (e, te) = (e.normalize(), truth_e.normalize());
+    let off = p - truth_p;
+    (
+        e.cross(&te).norm().atan2(e.dot(&te).abs()),
+        (off - te * off.dot(&te)).norm(),
+    )
+}
