@@ -4,7 +4,6 @@
 use dhx_geom::fit_circle;
 use dhx_mesh::{Mesh, WeldedMesh};
 use nalgebra::{Point3, Vector3};
-use std::collections::HashMap;
 
 /// Options of the circle-edge search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,50 +96,106 @@ pub fn sharp_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
 /// edge that turns least from its direction, if it turns less than `max_turn` (rad). So a
 /// circle's rim stays one chain where facet edges meet it (they turn 90°), and corners of
 /// squares and hexagons end chains. Closed loops repeat their first vertex at the end.
+///
+/// The walk reads a compressed adjacency (each vertex's neighbours in the order the edges
+/// come) and marks edges used in a flag per distinct edge: a fine mesh has a million sharp
+/// facet edges, and hashing every step of every walk was a third of `dhx axes`.
 pub fn chain_edges(m: &Mesh, edges: &[[u32; 2]], max_turn: f64) -> Vec<Vec<u32>> {
-    let mut adj: HashMap<u32, Vec<u32>> = HashMap::new();
-    for &[a, b] in edges {
-        adj.entry(a).or_default().push(b);
-        adj.entry(b).or_default().push(a);
-    }
     let key = |a: u32, b: u32| [a.min(b), a.max(b)];
-    let mut used: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
+    // distinct edges, lower vertex first: an edge's id is its place here. Sharp edges come
+    // from the mesh's edge index so, sorted and distinct, and are their own ids
+    let own_ids = edges.windows(2).all(|w| w[0] < w[1]) && edges.iter().all(|e| e[0] < e[1]);
+    let ids: Vec<[u32; 2]> = if own_ids {
+        Vec::new()
+    } else {
+        let mut ids: Vec<[u32; 2]> = edges.iter().map(|&[a, b]| key(a, b)).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids
+    };
+    let id_of = |i: usize, a: u32, b: u32| {
+        if own_ids {
+            i
+        } else {
+            ids.binary_search(&key(a, b)).unwrap_or(usize::MAX)
+        }
+    };
+    let edge_count = if own_ids { edges.len() } else { ids.len() };
+    // the edges' vertices numbered densely as they come, so that the adjacency's size is
+    // the edges', not the mesh's
+    let mut local_of = vec![u32::MAX; m.positions.len()];
+    let mut count = 0u32;
+    for &v in edges.iter().flatten() {
+        if local_of[v as usize] == u32::MAX {
+            local_of[v as usize] = count;
+            count += 1;
+        }
+    }
+    let local = |v: u32| local_of[v as usize] as usize;
+    let count = count as usize;
+    let mut start = vec![0u32; count + 1];
+    for &[a, b] in edges {
+        start[local(a) + 1] += 1;
+        start[local(b) + 1] += 1;
+    }
+    for i in 0..count {
+        start[i + 1] += start[i];
+    }
+    // (neighbour, edge id), per vertex in the order of `edges`, as the walk reads them
+    let mut adj = vec![(0u32, 0u32); start[count] as usize];
+    let mut fill = start.clone();
+    for (i, &[a, b]) in edges.iter().enumerate() {
+        let id = id_of(i, a, b) as u32;
+        let (la, lb) = (local(a), local(b));
+        adj[fill[la] as usize] = (b, id);
+        fill[la] += 1;
+        adj[fill[lb] as usize] = (a, id);
+        fill[lb] += 1;
+    }
+    let neighbours = |v: u32| {
+        let l = local(v);
+        &adj[start[l] as usize..start[l + 1] as usize]
+    };
+    let mut used = vec![false; edge_count];
     let pos = |i: u32| m.positions[i as usize];
     let cos_max = max_turn.cos();
     // one direction of a walk: from (prev, at) on, as long as a smooth unused edge follows
-    let extend =
-        |mut prev: u32, mut at: u32, stop: u32, used: &mut std::collections::HashSet<[u32; 2]>| {
-            let mut out = Vec::new();
-            loop {
-                let d = (pos(at) - pos(prev)).normalize();
-                let next = adj[&at]
-                    .iter()
-                    .copied()
-                    .filter(|&n| n != prev && (!used.contains(&key(at, n)) || n == stop))
-                    .map(|n| (n, (pos(n) - pos(at)).normalize().dot(&d)))
-                    .filter(|&(_, c)| c >= cos_max)
-                    .max_by(|x, y| x.1.total_cmp(&y.1));
-                let Some((n, _)) = next else { break };
-                if !used.insert(key(at, n)) {
-                    // only the closing edge back to the start may be taken twice
-                    if n == stop {
-                        out.push(n);
-                    }
-                    break;
-                }
-                out.push(n);
+    let extend = |mut prev: u32, mut at: u32, stop: u32, used: &mut [bool]| {
+        let mut out = Vec::new();
+        loop {
+            let d = (pos(at) - pos(prev)).normalize();
+            let next = neighbours(at)
+                .iter()
+                .copied()
+                .filter(|&(n, e)| n != prev && (!used[e as usize] || n == stop))
+                .map(|(n, e)| (n, e, (pos(n) - pos(at)).normalize().dot(&d)))
+                .filter(|&(_, _, c)| c >= cos_max)
+                .max_by(|x, y| x.2.total_cmp(&y.2));
+            let Some((n, e, _)) = next else { break };
+            if std::mem::replace(&mut used[e as usize], true) {
+                // only the closing edge back to the start may be taken twice
                 if n == stop {
-                    break;
+                    out.push(n);
                 }
-                (prev, at) = (at, n);
+                break;
             }
-            out
-        };
-    let mut sorted: Vec<[u32; 2]> = edges.to_vec();
-    sorted.sort_unstable();
+            out.push(n);
+            if n == stop {
+                break;
+            }
+            (prev, at) = (at, n);
+        }
+        out
+    };
+    // walks start from the edges in ascending order, as given (with their ids) or sorted
+    let mut order: Vec<(usize, [u32; 2])> = edges.iter().copied().enumerate().collect();
+    if !own_ids {
+        order.sort_unstable_by_key(|&(_, e)| e);
+    }
     let mut chains = Vec::new();
-    for [a, b] in sorted {
-        if !used.insert(key(a, b)) {
+    let mut seen = vec![u32::MAX; count];
+    for (i, [a, b]) in order {
+        if std::mem::replace(&mut used[id_of(i, a, b)], true) {
             continue;
         }
         let forward = extend(a, b, a, &mut used);
@@ -153,32 +208,48 @@ pub fn chain_edges(m: &Mesh, edges: &[[u32; 2]], max_turn: f64) -> Vec<Vec<u32>>
             back.extend(chain);
             chain = back;
         }
-        split_at_repeats(chain, &mut chains);
+        split_at_repeats(chain, &mut chains, &mut seen, &local);
     }
     chains
 }
 
 /// A chain that comes back to a vertex other than its start (a spur that ran onto a loop, a
-/// "lollipop") is split there: the loop closed on its own, the tails apart.
-fn split_at_repeats(chain: Vec<u32>, out: &mut Vec<Vec<u32>>) {
-    let mut seen: HashMap<u32, usize> = HashMap::new();
+/// "lollipop") is split there: the loop closed on its own, the tails apart. `seen` holds
+/// per local vertex its place in the chain, `u32::MAX` where unseen, and is left so.
+fn split_at_repeats(
+    chain: Vec<u32>,
+    out: &mut Vec<Vec<u32>>,
+    seen: &mut [u32],
+    local: &dyn Fn(u32) -> usize,
+) {
+    let mut repeat = None;
+    let mut scanned = chain.len();
     for (j, &v) in chain.iter().enumerate() {
-        if let Some(&i) = seen.get(&v) {
-            if i == 0 && j == chain.len() - 1 {
-                break; // a proper closed loop
+        let l = local(v);
+        if seen[l] != u32::MAX {
+            let i = seen[l] as usize;
+            if !(i == 0 && j == chain.len() - 1) {
+                repeat = Some((i, j)); // a proper closed loop goes out whole
             }
-            out.push(chain[i..=j].to_vec());
-            if i > 0 {
-                out.push(chain[..=i].to_vec());
-            }
-            if j + 1 < chain.len() {
-                split_at_repeats(chain[j..].to_vec(), out);
-            }
-            return;
+            scanned = j;
+            break;
         }
-        seen.insert(v, j);
+        seen[l] = j as u32;
     }
-    out.push(chain);
+    for &v in &chain[..scanned] {
+        seen[local(v)] = u32::MAX;
+    }
+    let Some((i, j)) = repeat else {
+        out.push(chain);
+        return;
+    };
+    out.push(chain[i..=j].to_vec());
+    if i > 0 {
+        out.push(chain[..=i].to_vec());
+    }
+    if j + 1 < chain.len() {
+        split_at_repeats(chain[j..].to_vec(), out, seen, local);
+    }
 }
 
 /// The circular edges of a welded mesh.
@@ -231,4 +302,131 @@ pub fn circle_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    // the walk as it was, by hash maps: the adjacency's order and the ties it breaks are
+    // what the compressed one must reproduce
+    fn chain_edges_by_maps(m: &Mesh, edges: &[[u32; 2]], max_turn: f64) -> Vec<Vec<u32>> {
+        let mut adj: std::collections::HashMap<u32, Vec<u32>> = std::collections::HashMap::new();
+        for &[a, b] in edges {
+            adj.entry(a).or_default().push(b);
+            adj.entry(b).or_default().push(a);
+        }
+        let key = |a: u32, b: u32| [a.min(b), a.max(b)];
+        let mut used: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
+        let pos = |i: u32| m.positions[i as usize];
+        let cos_max = max_turn.cos();
+        // one direction of a walk: from (prev, at) on, as long as a smooth unused edge follows
+        let extend = |mut prev: u32,
+                      mut at: u32,
+                      stop: u32,
+                      used: &mut std::collections::HashSet<[u32; 2]>| {
+            let mut out = Vec::new();
+            loop {
+                let d = (pos(at) - pos(prev)).normalize();
+                let next = adj[&at]
+                    .iter()
+                    .copied()
+                    .filter(|&n| n != prev && (!used.contains(&key(at, n)) || n == stop))
+                    .map(|n| (n, (pos(n) - pos(at)).normalize().dot(&d)))
+                    .filter(|&(_, c)| c >= cos_max)
+                    .max_by(|x, y| x.1.total_cmp(&y.1));
+                let Some((n, _)) = next else { break };
+                if !used.insert(key(at, n)) {
+                    // only the closing edge back to the start may be taken twice
+                    if n == stop {
+                        out.push(n);
+                    }
+                    break;
+                }
+                out.push(n);
+                if n == stop {
+                    break;
+                }
+                (prev, at) = (at, n);
+            }
+            out
+        };
+        let mut sorted: Vec<[u32; 2]> = edges.to_vec();
+        sorted.sort_unstable();
+        let mut chains = Vec::new();
+        for [a, b] in sorted {
+            if !used.insert(key(a, b)) {
+                continue;
+            }
+            let forward = extend(a, b, a, &mut used);
+            let mut chain = vec![a, b];
+            chain.extend(forward);
+            if chain.last() != Some(&a) {
+                // open so far: grow it backwards from a too
+                let mut back = extend(b, a, u32::MAX, &mut used);
+                back.reverse();
+                back.extend(chain);
+                chain = back;
+            }
+            split_by_map(chain, &mut chains);
+        }
+        chains
+    }
+
+    fn split_by_map(chain: Vec<u32>, out: &mut Vec<Vec<u32>>) {
+        let mut seen: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
+        for (j, &v) in chain.iter().enumerate() {
+            if let Some(&i) = seen.get(&v) {
+                if i == 0 && j == chain.len() - 1 {
+                    break; // a proper closed loop
+                }
+                out.push(chain[i..=j].to_vec());
+                if i > 0 {
+                    out.push(chain[..=i].to_vec());
+                }
+                if j + 1 < chain.len() {
+                    split_by_map(chain[j..].to_vec(), out);
+                }
+                return;
+            }
+            seen.insert(v, j);
+        }
+        out.push(chain);
+    }
+
+    proptest! {
+        // vertices on a coarse grid (many equal turns, so ties are broken as before), any
+        // edges among them, repeated and reversed ones among them
+        #[test]
+        fn the_walk_is_the_one_by_maps(
+            grid in proptest::collection::vec((0i32..4, 0i32..4, 0i32..2), 6..40),
+            picks in proptest::collection::vec((0usize..40, 0usize..40), 1..120),
+            turn in 0.3f64..2.0,
+        ) {
+            let m = Mesh {
+                positions: grid
+                    .iter()
+                    .map(|&(x, y, z)| Point3::new(f64::from(x), f64::from(y), f64::from(z)))
+                    .collect(),
+                triangles: vec![],
+            };
+            let n = grid.len();
+            let edges: Vec<[u32; 2]> = picks
+                .iter()
+                .map(|&(a, b)| [(a % n) as u32, (b % n) as u32])
+                .filter(|e| e[0] != e[1] && m.positions[e[0] as usize] != m.positions[e[1] as usize])
+                .collect();
+            prop_assert_eq!(chain_edges(&m, &edges, turn), chain_edges_by_maps(&m, &edges, turn));
+            // as the edge index gives them: lower vertex first, sorted, distinct
+            let mut indexed: Vec<[u32; 2]> =
+                edges.iter().map(|&[a, b]| [a.min(b), a.max(b)]).collect();
+            indexed.sort_unstable();
+            indexed.dedup();
+            prop_assert_eq!(
+                chain_edges(&m, &indexed, turn),
+                chain_edges_by_maps(&m, &indexed, turn)
+            );
+        }
+    }
 }

@@ -50,4 +50,4 @@ pub use inertia::RigidInertia;
 pub use line::Line;
 pub use line_pair::{LinePair, Relation, line_dot};
 pub use tolerance::Tolerance;
-pub use weld::weld_points;
+pub use weld::{PreMixed, mix, weld_points};

@@ -109,7 +109,7 @@ fn close_candidates(points: &[Point3<f64>], tol: f64) -> Option<Vec<bool>> {
     let mut at_faces: Vec<(u32, [i64; 3], FaceSides)> = Vec::new();
     for (i, p) in points.iter().enumerate() {
         let (k, near) = locate(p);
-        sorted.push((mix(k), i as u32));
+        sorted.push((mix(&k), i as u32));
         if near != [(0, 0); 3] {
             at_faces.push((i as u32, k, near));
         }
@@ -144,7 +144,7 @@ fn close_candidates(points: &[Point3<f64>], tol: f64) -> Option<Vec<bool>> {
                     if (dx, dy, dz) == (0, 0, 0) {
                         continue;
                     }
-                    let m = mix([
+                    let m = mix(&[
                         k[0].saturating_add(dx),
                         k[1].saturating_add(dy),
                         k[2].saturating_add(dz),
@@ -175,7 +175,7 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
     };
     // cells by a 64-bit mix of their indices; cells whose mixes collide share a chain, which
     // costs a comparison, never a wrong merge (every candidate's distance is checked)
-    let mut heads: HashMap<u64, u32, BuildHasherDefault<Mixed>> =
+    let mut heads: HashMap<u64, u32, BuildHasherDefault<PreMixed>> =
         HashMap::with_capacity_and_hasher(points.len(), BuildHasherDefault::default());
     let mut next: Vec<u32> = Vec::with_capacity(points.len());
     let mut kept: Vec<Point3<f64>> = Vec::with_capacity(points.len());
@@ -197,7 +197,7 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
             for dy in y0..=y1 {
                 for dz in z0..=z1 {
                     let mut at = heads
-                        .get(&mix([
+                        .get(&mix(&[
                             k[0].saturating_add(dx),
                             k[1].saturating_add(dy),
                             k[2].saturating_add(dz),
@@ -216,7 +216,7 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
         let idx = found.unwrap_or_else(|| {
             let i = kept.len() as u32;
             kept.push(*p);
-            let head = heads.entry(mix(k)).or_insert(u32::MAX);
+            let head = heads.entry(mix(&k)).or_insert(u32::MAX);
             next.push(*head);
             *head = i;
             i
@@ -226,9 +226,15 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
     (kept, remap)
 }
 
-/// A cell's indices mixed into 64 bits (the splitmix64 finaliser over a weighted sum), so
-/// the hash map can take them as they are.
-fn mix(k: [i64; 3]) -> u64 {
+/// Three words mixed into 64 bits (the splitmix64 finaliser over a weighted sum): a weld
+/// cell's indices, an STL corner's bits. With [`PreMixed`] a hash map takes them as they
+/// are, with none of SipHash's cost (keys that collide cost a comparison, never a wrong
+/// match: maps compare keys whole).
+///
+/// ```
+/// assert_ne!(dhx_geom::mix(&[1, 2, 3]), dhx_geom::mix(&[3, 2, 1]));
+/// ```
+pub fn mix(k: &[i64; 3]) -> u64 {
     let mut h = (k[0] as u64)
         .wrapping_mul(0x9e37_79b9_7f4a_7c15)
         .wrapping_add((k[1] as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f))
@@ -238,11 +244,11 @@ fn mix(k: [i64; 3]) -> u64 {
     h ^ (h >> 31)
 }
 
-/// The hasher of keys that are already mixed: it passes the `u64` through.
+/// The hasher of keys that are already mixed ([`mix`]): it passes the `u64` through.
 #[derive(Default)]
-struct Mixed(u64);
+pub struct PreMixed(u64);
 
-impl Hasher for Mixed {
+impl Hasher for PreMixed {
     fn finish(&self) -> u64 {
         self.0
     }

@@ -5,6 +5,8 @@
 use crate::MeshError;
 use crate::mesh::{Mesh, Part};
 use nalgebra::Point3;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::path::Path;
 
 /// Reads one part file (`.stl`, `.obj`, `.glb`/`.gltf`, `.dae`), scaling lengths by `scale` (metres per unit).
@@ -38,26 +40,18 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
             if !ascii {
                 binary_stl_complete(&bytes).map_err(read_err)?;
             }
-            let m = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| {
+            // a binary file's count is checked against its length: room for its triangles
+            // and their corners (a closed mesh has about half as many corners as triangles)
+            let count = if ascii { 0 } else { stl_triangle_count(&bytes) };
+            let mut cursor = std::io::Cursor::new(bytes);
+            let invalid = |e: std::io::Error| {
                 read_err(format!(
                     "not a valid {} STL file: {e}",
                     if ascii { "ASCII" } else { "binary" }
                 ))
-            })?;
-            vec![Mesh {
-                positions: m
-                    .vertices
-                    .iter()
-                    .map(|v| {
-                        Point3::new(f64::from(v.0[0]), f64::from(v.0[1]), f64::from(v.0[2])) * scale
-                    })
-                    .collect(),
-                triangles: m
-                    .faces
-                    .iter()
-                    .map(|f| f.vertices.map(|i| i as u32))
-                    .collect(),
-            }]
+            };
+            let triangles = stl_io::create_stl_reader(&mut cursor).map_err(invalid)?;
+            vec![index_stl(triangles, count, scale).map_err(invalid)?]
         }
         "obj" => {
             let opts = tobj::LoadOptions {
@@ -108,6 +102,50 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
     Ok(part)
 }
 
+/// An STL file's triangles as an indexed mesh in metres: corners with the same bits are one
+/// vertex, numbered as they first come (what `stl_io::read_stl` gives). Its map hashes
+/// with SipHash, a fifth of `dhx axes` on a million triangles; the bits of three `f32`s
+/// need no protection from chosen collisions (a colliding file costs time, never a wrong
+/// vertex: keys are compared whole), so they are mixed once by [`dhx_geom::mix`].
+fn index_stl(
+    triangles: impl Iterator<Item = std::io::Result<stl_io::Triangle>>,
+    count: usize,
+    scale: f64,
+) -> std::io::Result<Mesh> {
+    let mut index: HashMap<Corner, u32, BuildHasherDefault<dhx_geom::PreMixed>> =
+        HashMap::with_capacity_and_hasher(count / 2 + 1, BuildHasherDefault::default());
+    let mut mesh = Mesh {
+        positions: Vec::with_capacity(count / 2 + 1),
+        triangles: Vec::with_capacity(count),
+    };
+    for t in triangles {
+        let t = t?;
+        let corner = |v: &stl_io::Vector<f32>| Corner(v.0.map(f32::to_bits));
+        let mut face = [0u32; 3];
+        for (slot, v) in face.iter_mut().zip(&t.vertices) {
+            let next = mesh.positions.len() as u32;
+            *slot = *index.entry(corner(v)).or_insert(next);
+            if *slot == next {
+                mesh.positions.push(
+                    Point3::new(f64::from(v.0[0]), f64::from(v.0[1]), f64::from(v.0[2])) * scale,
+                );
+            }
+        }
+        mesh.triangles.push(face);
+    }
+    Ok(mesh)
+}
+
+/// An STL corner by its coordinates' bits, hashed by [`dhx_geom::mix`] once.
+#[derive(PartialEq, Eq)]
+struct Corner([u32; 3]);
+
+impl Hash for Corner {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        h.write_u64(dhx_geom::mix(&self.0.map(i64::from)));
+    }
+}
+
 /// Whether `bytes` are exactly as long as a binary STL of the triangle count at bytes
 /// 80..84 (an 80-byte header, the count, 50 bytes a triangle). An ASCII file's bytes there
 /// read as a count near 5e8 at least, so no ASCII file of a sane size passes.
@@ -121,6 +159,14 @@ fn binary_stl_sized(bytes: &[u8]) -> bool {
 
 /// A binary STL's size against its header: the reader would say only "failed to fill
 /// whole buffer" of a file cut short.
+/// The triangle count in a binary STL's header (bytes 80..84; 0 when the file is shorter),
+/// for files whose length [`binary_stl_complete`] has checked.
+fn stl_triangle_count(bytes: &[u8]) -> usize {
+    bytes
+        .get(80..84)
+        .map_or(0, |c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as usize)
+}
+
 fn binary_stl_complete(bytes: &[u8]) -> Result<(), String> {
     let Some(count) = bytes.get(80..84) else {
         return Err(format!(
@@ -172,6 +218,64 @@ pub fn validate(part: &Part) -> Result<(), MeshError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        // corners drawn from a small pool (so they repeat, -0.0 and 0.0 among them), written
+        // as binary and as ASCII STL: the index is the one `stl_io::read_stl` builds
+        #[test]
+        fn stl_corners_are_indexed_as_stl_io_indexes_them(
+            pool in proptest::collection::vec((-2i8..3, -2i8..3, -1i8..2), 1..12),
+            faces in proptest::collection::vec((0usize..12, 0usize..12, 0usize..12), 1..40),
+            ascii in proptest::bool::ANY,
+        ) {
+            let v = |i: usize| {
+                let (x, y, z) = pool[i % pool.len()];
+                let c = |a: i8| if a == -2 { -0.0 } else { f32::from(a) * 0.25 };
+                stl_io::Vector::new([c(x), c(y), c(z)])
+            };
+            let tris: Vec<stl_io::Triangle> = faces
+                .iter()
+                .map(|&(a, b, c)| stl_io::Triangle {
+                    normal: stl_io::Vector::new([0.0, 0.0, 1.0]),
+                    vertices: [v(a), v(b), v(c)],
+                })
+                .collect();
+            let mut bytes = Vec::new();
+            if ascii {
+                bytes.extend_from_slice(b"solid t\n");
+                for t in &tris {
+                    bytes.extend_from_slice(b"facet normal 0 0 1\nouter loop\n");
+                    for p in &t.vertices {
+                        bytes.extend_from_slice(
+                            format!("vertex {:?} {:?} {:?}\n", p.0[0], p.0[1], p.0[2]).as_bytes(),
+                        );
+                    }
+                    bytes.extend_from_slice(b"endloop\nendfacet\n");
+                }
+                bytes.extend_from_slice(b"endsolid t\n");
+            } else {
+                stl_io::write_stl(&mut bytes, tris.iter()).unwrap();
+            }
+            let theirs = stl_io::read_stl(&mut std::io::Cursor::new(bytes.clone())).unwrap();
+            let mut cursor = std::io::Cursor::new(bytes);
+            let ours = index_stl(stl_io::create_stl_reader(&mut cursor).unwrap(), faces.len(), 1.0)
+                .unwrap();
+            let their_points: Vec<[u64; 3]> = theirs
+                .vertices
+                .iter()
+                .map(|p| p.0.map(|c| f64::from(c).to_bits()))
+                .collect();
+            let our_points: Vec<[u64; 3]> = ours
+                .positions
+                .iter()
+                .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                .collect();
+            proptest::prop_assert_eq!(our_points, their_points);
+            let their_faces: Vec<[u32; 3]> =
+                theirs.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
+            proptest::prop_assert_eq!(ours.triangles, their_faces);
+        }
+    }
 
     #[test]
     fn binary_stl_whose_header_says_solid_is_read_as_binary() {
