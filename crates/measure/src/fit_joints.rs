@@ -163,8 +163,9 @@ fn robust_circle(
     };
     let mut keep = within(&seed, points, sigma, floor);
     let mut circle = seed;
+    let mut used = Vec::new();
     for _ in 0..5 {
-        let used = kept_on_circle(points, &keep)?;
+        kept_on_circle(points, &keep, &mut used)?;
         // a sample's circle only starts the full fit: a step of a thousandth of its
         // position uncertainty (σ / √n) is enough there
         let enough = if exact {
@@ -205,6 +206,7 @@ fn robust_circle_of_many(points: &[Point3<f64>], rng: &mut ChaCha8Rng) -> Result
     );
     let floor = 1e-12 * (1.0 + c.center.coords.norm() + c.radius);
     let mut keep: Vec<bool> = Vec::new();
+    let mut used = Vec::new();
     // the fit and the rows it keeps must agree: refit until the kept set is the one the
     // circle keeps (as fit_joint will flag the rows: σ from the distinct points' count)
     for _ in 0..4 {
@@ -213,7 +215,7 @@ fn robust_circle_of_many(points: &[Point3<f64>], rng: &mut ChaCha8Rng) -> Result
             break;
         }
         keep = next;
-        let used = kept_on_circle(points, &keep)?;
+        kept_on_circle(points, &keep, &mut used)?;
         let finest = sample_sigmas.0.min(sample_sigmas.1).min(sample_sigmas.2);
         // Gauss-Newton on a circle converges at about the residual-to-radius ratio a step
         // (1e-4 for 20 um on 0.2 m): after a step of 1% of the full fit's uncertainty what
@@ -240,8 +242,15 @@ fn within(circle: &Circle, points: &[Point3<f64>], sigma: f64, floor: f64) -> Ve
 }
 
 /// The points flagged `true` in `keep`, at least the three a circle needs.
-fn kept_on_circle(points: &[Point3<f64>], keep: &[bool]) -> Result<Vec<Point3<f64>>, String> {
-    let used = kept(points, keep);
+fn kept_on_circle(
+    points: &[Point3<f64>],
+    keep: &[bool],
+    used: &mut Vec<Point3<f64>>,
+) -> Result<(), String> {
+    // one vector for every refit of a joint: each fresh one faulted in its pages again
+    used.clear();
+    used.reserve(keep.iter().filter(|k| **k).count());
+    used.extend(points.iter().zip(keep).filter(|k| *k.1).map(|k| *k.0));
     if used.len() < 3 {
         return Err(format!(
             "only {} of {} points agree on one circle",
@@ -249,17 +258,20 @@ fn kept_on_circle(points: &[Point3<f64>], keep: &[bool]) -> Result<Vec<Point3<f6
             points.len()
         ));
     }
-    Ok(used)
+    Ok(())
 }
 
 /// The points flagged `true` in `keep`.
 fn kept(points: &[Point3<f64>], keep: &[bool]) -> Vec<Point3<f64>> {
-    points
-        .iter()
-        .zip(keep)
-        .filter(|k| *k.1)
-        .map(|k| *k.0)
-        .collect()
+    flagged(points, keep)
+}
+
+/// The items flagged `true` in `keep`, in a vector of exactly their number: a collected
+/// filter grows by doubling, and each step copied its millions of points into fresh pages.
+fn flagged<T: Copy>(items: &[T], keep: &[bool]) -> Vec<T> {
+    let mut out = Vec::with_capacity(keep.iter().filter(|k| **k).count());
+    out.extend(items.iter().zip(keep).filter(|k| *k.1).map(|k| *k.0));
+    out
 }
 
 /// Iterative rejection for lines (σ from the RMS of the kept points).
@@ -294,12 +306,7 @@ fn is_prismatic(cfg: &MeasureConfig, name: &str, index: usize) -> bool {
 /// The points in the order of increasing motion: by q when every point has one, else as
 /// the rows come.
 fn ordered(points: &[TracePoint], keep: &[bool]) -> Vec<TracePoint> {
-    let mut used: Vec<TracePoint> = points
-        .iter()
-        .zip(keep)
-        .filter(|p| *p.1)
-        .map(|p| *p.0)
-        .collect();
+    let mut used = flagged(points, keep);
     let by_q = |a: &TracePoint, b: &TracePoint| a.q.unwrap_or(0.0).total_cmp(&b.q.unwrap_or(0.0));
     if used.iter().all(|p| p.q.is_some()) && !used.is_sorted_by(|a, b| by_q(a, b).is_le()) {
         used.sort_by(by_q);

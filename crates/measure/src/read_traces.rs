@@ -148,9 +148,42 @@ impl Columns {
 /// Points gathered by joint name, in order of first appearance.
 #[derive(Default)]
 struct Gather {
-    joints: Vec<TraceJoint>,
+    joints: Vec<Gathered>,
     /// The joint of the previous row: rows come in runs of one joint.
     last: usize,
+}
+
+/// One joint's points as they are read: blocks that double up to [`BLOCK_MAX`] points and
+/// are never moved. A vector grown by doubling copied each of its millions of points into
+/// fresh pages at every step (most of a 10-million-row file's page faults); blocks waste
+/// at most one block a joint, however many joints a hostile file names.
+struct Gathered {
+    name: String,
+    blocks: Vec<Vec<TracePoint>>,
+}
+
+/// The first block's points.
+const BLOCK_FIRST: usize = 64;
+
+/// The largest block's points (3 MB).
+const BLOCK_MAX: usize = 1 << 16;
+
+impl Gathered {
+    fn len(&self) -> usize {
+        self.blocks.iter().map(Vec::len).sum()
+    }
+
+    fn push(&mut self, tp: TracePoint) {
+        match self.blocks.last_mut() {
+            Some(b) if b.len() < b.capacity() => b.push(tp),
+            last => {
+                let room = last.map_or(BLOCK_FIRST, |b| (2 * b.capacity()).min(BLOCK_MAX));
+                let mut b = Vec::with_capacity(room);
+                b.push(tp);
+                self.blocks.push(b);
+            }
+        }
+    }
 }
 
 impl Gather {
@@ -159,39 +192,41 @@ impl Gather {
             match self.joints.iter().position(|j| j.name == name) {
                 Some(k) => self.last = k,
                 None => {
-                    self.joints.push(TraceJoint {
+                    self.joints.push(Gathered {
                         name: name.to_string(),
-                        points: Vec::new(),
+                        blocks: Vec::new(),
                     });
                     self.last = self.joints.len() - 1;
                 }
             }
         }
-        self.joints[self.last].points.push(tp);
+        self.joints[self.last].push(tp);
     }
 
     /// The pieces' rows joined in order, each joint's points copied once into a vector of
     /// their total length, each piece's lines moved by the lines before it.
-    fn join(parts: Vec<(Gather, u64)>) -> Gather {
-        let mut all = Gather::default();
+    fn join(parts: Vec<(Gather, u64)>) -> Vec<TraceJoint> {
+        let mut all: Vec<TraceJoint> = Vec::new();
         for (g, _) in &parts {
             for j in &g.joints {
-                match all.joints.iter_mut().find(|k| k.name == j.name) {
-                    Some(k) => k.points.reserve(j.points.len()),
-                    None => all.joints.push(TraceJoint {
+                match all.iter_mut().find(|k| k.name == j.name) {
+                    Some(k) => k.points.reserve(j.len()),
+                    None => all.push(TraceJoint {
                         name: j.name.clone(),
-                        points: Vec::with_capacity(j.points.len()),
+                        points: Vec::with_capacity(j.len()),
                     }),
                 }
             }
         }
         for (g, base) in parts {
             for j in g.joints {
-                if let Some(k) = all.joints.iter_mut().find(|k| k.name == j.name) {
-                    k.points.extend(j.points.into_iter().map(|p| TracePoint {
-                        line: p.line + base,
-                        ..p
-                    }));
+                if let Some(k) = all.iter_mut().find(|k| k.name == j.name) {
+                    for b in j.blocks {
+                        k.points.extend(b.into_iter().map(|p| TracePoint {
+                            line: p.line + base,
+                            ..p
+                        }));
+                    }
                 }
             }
         }
@@ -273,7 +308,11 @@ fn pieces(body: &str, parts: usize) -> Vec<&str> {
 
 /// The rows of a quote-free body, read in pieces on every core: lines are counted per
 /// piece and the first error in file order is the one reported.
-fn gather_fast(body: &str, first_line: u64, cols: &Columns) -> Result<Gather, (u64, String)> {
+fn gather_fast(
+    body: &str,
+    first_line: u64,
+    cols: &Columns,
+) -> Result<Vec<TraceJoint>, (u64, String)> {
     let parts = if body.len() < PARALLEL_BYTES {
         vec![body]
     } else {
@@ -302,7 +341,7 @@ fn gather_csv(
     reader: &mut csv::Reader<&[u8]>,
     text: &str,
     cols: &Columns,
-) -> Result<Gather, MeasureError> {
+) -> Result<Vec<TraceJoint>, MeasureError> {
     let mut out = Gather::default();
     let mut lines = LineCounter::new(text);
     let mut record = csv::StringRecord::new();
@@ -323,7 +362,7 @@ fn gather_csv(
             Err((line, why)) => return Err(MeasureError::Csv { line, why }),
         }
     }
-    Ok(out)
+    Ok(Gather::join(vec![(out, 0)]))
 }
 
 fn csv_error(e: csv::Error) -> MeasureError {
@@ -461,7 +500,7 @@ pub fn read_traces(text: &str, units: Option<f64>) -> Result<Traces, MeasureErro
         }
         _ => gather_csv(&mut reader, text, &cols)?,
     };
-    let mut joints = gathered.joints;
+    let mut joints = gathered;
     if joints.is_empty() {
         return Err(MeasureError::Empty);
     }

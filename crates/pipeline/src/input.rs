@@ -162,6 +162,7 @@ pub fn read_text(path: &Path) -> Result<String, PipelineError> {
             },
         });
     }
+    let len = meta.as_ref().map_or(0, std::fs::Metadata::len);
     // a device or FIFO can block or never end (an endless zero device read until memory
     // was gone): only regular files are read
     if let Ok(meta) = meta
@@ -175,10 +176,64 @@ pub fn read_text(path: &Path) -> Result<String, PipelineError> {
             ),
         });
     }
-    std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
+    read_whole(path, len, PARALLEL_READ_FROM).map_err(|source| PipelineError::Read {
         file: path.display().to_string(),
         source,
     })
+}
+
+/// Files at least this large are read in pieces on every core.
+const PARALLEL_READ_FROM: u64 = 32 << 20;
+
+/// A file's text. A large one (a tracker's 10-million-row log, 806 MB) is read in as many
+/// pieces as there are cores, each thread copying its own from the page cache: one thread
+/// took 0.9 s of the 5.5 s such a file costs. Its size is taken from `len` (the file's
+/// metadata); a file that then turns out shorter or longer (written while read) is read
+/// again in one go, as small ones are.
+fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
+    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let Ok(size) = usize::try_from(len) else {
+        return std::fs::read_to_string(path);
+    };
+    if len < parallel_from || threads < 2 || cfg!(not(unix)) {
+        return std::fs::read_to_string(path);
+    }
+    read_in_pieces(path, len, size, threads)
+}
+
+#[cfg(not(unix))]
+fn read_in_pieces(path: &Path, _: u64, _: usize, _: usize) -> std::io::Result<String> {
+    std::fs::read_to_string(path)
+}
+
+#[cfg(unix)]
+fn read_in_pieces(path: &Path, len: u64, size: usize, threads: usize) -> std::io::Result<String> {
+    use std::os::unix::fs::FileExt;
+    let file = std::fs::File::open(path)?;
+    // zeroed memory comes from the system untouched, so each thread faults in its own pages
+    let mut bytes = vec![0u8; size];
+    let piece = size.div_ceil(threads);
+    let whole = std::thread::scope(|scope| {
+        let readers: Vec<_> = bytes
+            .chunks_mut(piece)
+            .enumerate()
+            .map(|(i, part)| {
+                let file = &file;
+                scope.spawn(move || file.read_exact_at(part, (i * piece) as u64))
+            })
+            .collect();
+        // the scope joins every reader; the first failure is enough to read again whole
+        readers.into_iter().try_for_each(|r| {
+            r.join()
+                .unwrap_or_else(|_| Err(std::io::ErrorKind::Other.into()))
+        })
+    });
+    let mut probe = [0u8; 1];
+    if whole.is_err() || file.read_at(&mut probe, len)? != 0 {
+        return std::fs::read_to_string(path);
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
 }
 
 fn file_stem(path: &Path) -> String {
@@ -641,5 +696,29 @@ fn found_of(l: Loaded) -> FoundAxes {
         diagnostics: l.diagnostics,
         tool: l.axes.tool,
         notes: l.notes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_read_in_pieces_is_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        // two-byte characters everywhere, so the pieces' ends fall inside characters
+        let text: String = (0..20_011).map(|i| format!("é{i},ü\n")).collect();
+        std::fs::write(&path, &text).unwrap();
+        let len = text.len() as u64;
+        assert_eq!(read_whole(&path, len, 0).unwrap(), text);
+        // a size that is no longer the file's (written while read): read again whole
+        assert_eq!(read_whole(&path, len - 7, 0).unwrap(), text);
+        assert_eq!(read_whole(&path, len + 7, 0).unwrap(), text);
+        let mut bad = text.into_bytes();
+        bad[30_001] = 0xff;
+        std::fs::write(&path, &bad).unwrap();
+        let e = read_whole(&path, bad.len() as u64, 0).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
     }
 }
