@@ -186,12 +186,12 @@ pub fn read_text(path: &Path) -> Result<String, PipelineError> {
 const PARALLEL_READ_FROM: u64 = 32 << 20;
 
 /// A file's text. A large one (a tracker's 10-million-row log, 806 MB) is read in as many
-/// pieces as there are cores, each thread copying its own from the page cache: one thread
+/// pieces as there are cores (at most 16), each thread copying its own from the page cache: one thread
 /// took 0.9 s of the 5.5 s such a file costs. Its size is taken from `len` (the file's
 /// metadata); a file that then turns out shorter or longer (written while read) is read
 /// again in one go, as small ones are.
 fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
     let Ok(size) = usize::try_from(len) else {
         return std::fs::read_to_string(path);
     };
@@ -199,6 +199,26 @@ fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<Stri
         return std::fs::read_to_string(path);
     }
     read_in_pieces(path, len, size, threads)
+}
+
+/// `size` zero bytes, or an out-of-memory error where the system has not got them (a
+/// sparse file of a terabyte). Zeroed memory comes from the system untouched, so each
+/// reading thread faults in its own pages; `vec![0; size]` would abort where this fails,
+/// and `Vec::try_reserve` then `resize` would write every page on one thread first.
+fn zeroed(size: usize) -> std::io::Result<Vec<u8>> {
+    let oom = || std::io::Error::from(std::io::ErrorKind::OutOfMemory);
+    let layout = std::alloc::Layout::array::<u8>(size).map_err(|_| oom())?;
+    if size == 0 {
+        return Ok(Vec::new());
+    }
+    // SAFETY: the layout has a non-zero size; a null result is handled as a failure
+    let block = unsafe { std::alloc::alloc_zeroed(layout) };
+    if block.is_null() {
+        return Err(oom());
+    }
+    // SAFETY: `block` comes from the global allocator with the layout of `size` bytes (a
+    // `Vec<u8>`'s of capacity `size`), and all of them are initialised (zero)
+    Ok(unsafe { Vec::from_raw_parts(block, size, size) })
 }
 
 #[cfg(not(unix))]
@@ -210,8 +230,7 @@ fn read_in_pieces(path: &Path, _: u64, _: usize, _: usize) -> std::io::Result<St
 fn read_in_pieces(path: &Path, len: u64, size: usize, threads: usize) -> std::io::Result<String> {
     use std::os::unix::fs::FileExt;
     let file = std::fs::File::open(path)?;
-    // zeroed memory comes from the system untouched, so each thread faults in its own pages
-    let mut bytes = vec![0u8; size];
+    let mut bytes = zeroed(size)?;
     let piece = size.div_ceil(threads);
     let whole = std::thread::scope(|scope| {
         let readers: Vec<_> = bytes
