@@ -4,6 +4,7 @@
 use dhx_geom::fit_circle;
 use dhx_mesh::{Mesh, WeldedMesh};
 use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
 
 /// Options of the circle-edge search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -255,53 +256,60 @@ fn split_at_repeats(
 /// The circular edges of a welded mesh.
 pub fn circle_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
     let m = &w.mesh;
-    let mut out = Vec::new();
-    for chain in chain_edges(m, &sharp_edges(w, cfg), cfg.max_turn) {
-        let closed = chain.len() > 2 && chain.first() == chain.last();
-        let ids = if closed {
-            &chain[..chain.len() - 1]
-        } else {
-            &chain[..]
-        };
-        let needed = if closed {
-            cfg.min_points
-        } else {
-            (cfg.min_points / 2).max(3)
-        };
-        if ids.len() < needed {
-            continue;
-        }
-        let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
-        let Ok(c) = fit_circle(&pts) else { continue };
-        if c.rms.is_nan() || c.rms > cfg.max_rms * c.radius {
-            continue;
-        }
-        let coverage = if closed {
-            2.0 * std::f64::consts::PI
-        } else {
-            // angle swept from the first to the last point, around the fitted centre
-            let mut sweep = 0.0;
-            for w in pts.windows(2) {
-                let (u, v) = (w[0] - c.center, w[1] - c.center);
-                sweep += u.cross(&v).dot(&c.normal).atan2(u.dot(&v));
+    // each chain is fitted on its own, on every core (in chain order: the same list on any
+    // number of threads); a part's fits are a tenth of `dhx axes` on a fine mesh, and a
+    // part of several on two cores was their tail
+    let chains = chain_edges(m, &sharp_edges(w, cfg), cfg.max_turn);
+    chains
+        .into_par_iter()
+        .filter_map(|chain| {
+            let closed = chain.len() > 2 && chain.first() == chain.last();
+            let ids = if closed {
+                &chain[..chain.len() - 1]
+            } else {
+                &chain[..]
+            };
+            let needed = if closed {
+                cfg.min_points
+            } else {
+                (cfg.min_points / 2).max(3)
+            };
+            if ids.len() < needed {
+                return None;
             }
-            sweep.abs()
-        };
-        if !closed && coverage < cfg.min_arc {
-            continue;
-        }
-        out.push(CircleEdge {
-            center: c.center,
-            normal: c.normal,
-            radius: c.radius,
-            rms: c.rms,
-            points: ids.len(),
-            coverage,
-            edge_points: pts,
-            kind: FeatureKind::Edge,
-        });
-    }
-    out
+            let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
+            let Ok(c) = fit_circle(&pts) else {
+                return None;
+            };
+            if c.rms.is_nan() || c.rms > cfg.max_rms * c.radius {
+                return None;
+            }
+            let coverage = if closed {
+                2.0 * std::f64::consts::PI
+            } else {
+                // angle swept from the first to the last point, around the fitted centre
+                let mut sweep = 0.0;
+                for w in pts.windows(2) {
+                    let (u, v) = (w[0] - c.center, w[1] - c.center);
+                    sweep += u.cross(&v).dot(&c.normal).atan2(u.dot(&v));
+                }
+                sweep.abs()
+            };
+            if !closed && coverage < cfg.min_arc {
+                return None;
+            }
+            Some(CircleEdge {
+                center: c.center,
+                normal: c.normal,
+                radius: c.radius,
+                rms: c.rms,
+                points: ids.len(),
+                coverage,
+                edge_points: pts,
+                kind: FeatureKind::Edge,
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]
