@@ -93,20 +93,9 @@ SHIFTED = [
 
 # joints the check finds on the URDF that the chain's meshes as one GLB do not give, pinned
 # with the reason (a change either way fails, so the pin follows the engine)
-GLB_MISSES = {
-    "tiago_no_hand.urdf": {
-        "arm_5_joint": "arm_3, arm_5 and arm_7 share one vertical line at home; arm_3 shows no evidence and the "
-        "arm_3/arm_4 tubes' Insert on that line is taken for arm_4 (whose horizontal axis only smooth housings show), "
-        "so arm_5's Insert, the next on the same line, is refused as the parts' shape",
-    },
-}
+GLB_MISSES: dict = {}
 # joints the GLB gives a wrong axis for (over 0.1 rad off the URDF's), pinned likewise
-GLB_WRONG = {
-    "tiago_no_hand.urdf": {
-        "arm_4_joint": "the arm_3/arm_4 tubes' Insert on arm_3's vertical line, where arm_4 turns about a horizontal "
-        "axis that only smooth housings show (ambiguous even to the check, which has the URDF's axis to look near)",
-    },
-}
+GLB_WRONG: dict = {}
 
 
 def robots_dir() -> pathlib.Path:

@@ -181,6 +181,7 @@ pub fn found_axes_from_assembly(
         angle: cfg.angle,
         distance: tol,
         radius: cfg.radius,
+        max_gap: EvidenceConfig::default().max_gap * if typical > 0.0 { typical } else { size },
     };
     // every joint's Insert pair, as the manifest leaves it (no hint): joints are independent
     let mut inserts: Vec<Option<JointAxisFit>> = (0..asm.parts.len() - 1)

@@ -14,6 +14,12 @@ pub struct CoaxialConfig {
     pub distance: f64,
     /// Largest relative radius difference of an "equal radius" pair (a shaft/bore clearance).
     pub radius: f64,
+    /// Largest gap (m) along the axis between the nearest parent and child circles of an
+    /// axis' pairs. An Insert is where the two parts meet: equal rims of both parts far
+    /// apart on one line are their shapes carrying on (TIAGo's upper arm and forearm tubes,
+    /// whose far ends share the shoulder's line at home), not a mate. The mesh evidence's
+    /// families obey the same limit ([`crate::EvidenceConfig::max_gap`]).
+    pub max_gap: f64,
 }
 
 /// The axis of one joint and its evidence.
@@ -104,6 +110,8 @@ fn coaxial(a: &CircleEdge, b: &CircleEdge, cfg: &CoaxialConfig) -> bool {
 struct Cluster {
     pairs: Vec<(usize, usize, bool)>,
     support: f64,
+    /// The smallest axial gap of its pairs (m).
+    gap: f64,
 }
 
 /// A circle agrees with its cluster when its relative residual is within this factor of the
@@ -135,7 +143,8 @@ pub fn joint_axis(
             if (a.radius - b.radius).abs() > cfg.radius * r + cfg.distance || !coaxial(a, b, cfg) {
                 continue;
             }
-            let flush = (b.center - a.center).dot(&a.normal).abs() <= cfg.distance;
+            let gap = (b.center - a.center).dot(&a.normal).abs();
+            let flush = gap <= cfg.distance;
             let weight = r * if flush { 2.0 } else { 1.0 };
             let home = clusters.iter_mut().find(|c| {
                 let (pi, _, _) = c.pairs[0];
@@ -145,14 +154,17 @@ pub fn joint_axis(
                 Some(c) => {
                     c.pairs.push((i, j, flush));
                     c.support += weight;
+                    c.gap = c.gap.min(gap);
                 }
                 None => clusters.push(Cluster {
                     pairs: vec![(i, j, flush)],
                     support: weight,
+                    gap,
                 }),
             }
         }
     }
+    clusters.retain(|c| c.gap <= cfg.max_gap);
     clusters.sort_by(|a, b| b.support.total_cmp(&a.support));
     let runner_up = clusters
         .get(1)
@@ -303,6 +315,30 @@ mod tests {
     /// beam (its points pushed out over a quarter turn): the axis is the clean rims', not
     /// pulled towards the cut one.
     #[test]
+    fn equal_rims_far_apart_on_one_line_are_no_insert() {
+        // two tubes of one radius whose far ends share a line (an arm straight at home):
+        // the parts do not meet there, so their rims are no mate; one rim of the child
+        // near the parent's is
+        let cfg = CoaxialConfig {
+            angle: 1e-3,
+            distance: 1e-6,
+            radius: 0.02,
+            max_gap: 0.1,
+        };
+        let parent = vec![rim(0.05, 0.0, |_| 0.0), rim(0.049, -0.001, |_| 0.0)];
+        let far = vec![rim(0.05, 0.42, |_| 0.0), rim(0.05, 0.35, |_| 0.0)];
+        assert!(joint_axis(&parent, &far, &cfg, None).is_none());
+        let mut near = far.clone();
+        near.push(rim(0.05, 0.099, |_| 0.0));
+        let fit = joint_axis(&parent, &near, &cfg, None).expect("the near rim makes a mate");
+        assert!(fit.direction.cross(&Vector3::z()).norm() < 1e-12);
+        // the limit is the gap of the nearest pair: just past it, no mate again
+        near.pop();
+        near.push(rim(0.05, 0.101, |_| 0.0));
+        assert!(joint_axis(&parent, &near, &cfg, None).is_none());
+    }
+
+    #[test]
     fn a_rim_cut_by_other_material_is_left_out_of_the_fit() {
         let cut = |a: f64| {
             if a < std::f64::consts::FRAC_PI_2 {
@@ -317,6 +353,7 @@ mod tests {
             angle: 1e-3,
             distance: 1e-3,
             radius: 0.02,
+            max_gap: 0.1,
         };
         let fit = joint_axis(&parent, &child, &cfg, None).unwrap();
         let off = (fit.point.coords - Vector3::z() * fit.point.z).norm();
