@@ -226,22 +226,33 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
     (kept, remap)
 }
 
-/// Three words mixed into 64 bits (the splitmix64 finaliser over a weighted sum): a weld
+/// Three words mixed into 64 bits, keyed by a random seed drawn once per process: a weld
 /// cell's indices, an STL corner's bits. With [`PreMixed`] a hash map takes them as they
 /// are, with none of SipHash's cost (keys that collide cost a comparison, never a wrong
-/// match: maps compare keys whole).
+/// match: maps compare keys whole). Each word goes through the splitmix64 finaliser in
+/// turn, after the seed: a fixed or linear mix lets a hostile file choose coordinates
+/// whose keys all collide, and every lookup then walks all of them (quadratic time). No
+/// result depends on the seed: maps are only looked up, never listed.
 ///
 /// ```
 /// assert_ne!(dhx_geom::mix(&[1, 2, 3]), dhx_geom::mix(&[3, 2, 1]));
+/// assert_eq!(dhx_geom::mix(&[1, 2, 3]), dhx_geom::mix(&[1, 2, 3]));
 /// ```
 pub fn mix(k: &[i64; 3]) -> u64 {
-    let mut h = (k[0] as u64)
-        .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-        .wrapping_add((k[1] as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f))
-        .wrapping_add((k[2] as u64).wrapping_mul(0x1656_67b1_9e37_79f9));
-    h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    h ^ (h >> 31)
+    static SEED: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    let seed = *SEED.get_or_init(|| {
+        use std::hash::BuildHasher;
+        std::collections::hash_map::RandomState::new().hash_one(0x5eed_u64)
+    });
+    let finalise = |mut h: u64| {
+        h = h.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        h ^ (h >> 31)
+    };
+    let h = finalise(seed ^ k[0] as u64);
+    let h = finalise(h ^ k[1] as u64);
+    finalise(h ^ k[2] as u64)
 }
 
 /// The hasher of keys that are already mixed ([`mix`]): it passes the `u64` through.
@@ -267,6 +278,29 @@ impl Hasher for PreMixed {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn keys_a_hostile_file_makes_collide_in_a_linear_mix_spread() {
+        // (i·B, −i·A, 0) all have the weighted sum A·B − B·A = 0 of the mix this replaced:
+        // one bucket for all of them, a walk over all at every lookup
+        let (a, b) = (
+            0x9e37_79b9_7f4a_7c15_u64 as i64,
+            0xc2b2_ae3d_27d4_eb4f_u64 as i64,
+        );
+        let keys: Vec<u64> = (1..=10_000i64)
+            .map(|i| mix(&[i.wrapping_mul(b), i.wrapping_mul(a).wrapping_neg(), 0]))
+            .collect();
+        let mut distinct = keys.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        assert_eq!(distinct.len(), keys.len());
+        // the low bits, which pick a hash map's bucket, spread too (a uniform hash fills
+        // about 3,530 of 4,096 buckets with 10,000 keys)
+        let mut buckets: Vec<u64> = keys.iter().map(|k| k & 4095).collect();
+        buckets.sort_unstable();
+        buckets.dedup();
+        assert!(buckets.len() > 3_300, "{} buckets", buckets.len());
+    }
 
     proptest! {
         /// Against the quadratic definition: every point lies within tol of what it merged
