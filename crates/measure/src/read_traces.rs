@@ -156,14 +156,15 @@ struct Gather {
 /// One joint's points as they are read: blocks that double up to [`BLOCK_MAX`] points and
 /// are never moved. A vector grown by doubling copied each of its millions of points into
 /// fresh pages at every step (most of a 10-million-row file's page faults); blocks waste
-/// at most one block a joint, however many joints a hostile file names.
+/// at most one block a joint, and a joint's first block is as small as a vector's first
+/// room, so a hostile file naming thousands of joints costs what it cost before.
 struct Gathered {
     name: String,
     blocks: Vec<Vec<TracePoint>>,
 }
 
-/// The first block's points.
-const BLOCK_FIRST: usize = 64;
+/// The first block's points (what a `Vec` of these first makes room for).
+const BLOCK_FIRST: usize = 4;
 
 /// The largest block's points (3 MB).
 const BLOCK_MAX: usize = 1 << 16;

@@ -198,9 +198,14 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, MeshError
             files
         }
     };
+    // every part read (on every core), then the first bad one in file order reported: a
+    // collect into `Result` stops at whichever error a thread meets first, so the part named
+    // changed from run to run
     let parts = files
         .par_iter()
         .map(|f| load_part(f, scale))
+        .collect::<Vec<_>>()
+        .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     if parts.len() < 2 {
         return Err(MeshError::TooFewParts { found: parts.len() });
@@ -238,4 +243,26 @@ pub fn load_gltf_assembly(path: &Path, units: Option<f64>) -> Result<Assembly, M
         manifest: Manifest::default(),
         scale,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn of_several_bad_parts_the_first_in_file_order_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        for k in 0..8 {
+            // each cut short in its own way, so the messages differ too
+            std::fs::write(dir.path().join(format!("{k:02}_p.stl")), vec![7u8; 90 + k]).unwrap();
+        }
+        let first = load_folder(dir.path(), None).unwrap_err().to_string();
+        assert!(first.contains("\"00_p\""), "{first}");
+        for _ in 0..30 {
+            assert_eq!(
+                load_folder(dir.path(), None).unwrap_err().to_string(),
+                first
+            );
+        }
+    }
 }

@@ -251,8 +251,13 @@ fn read_in_pieces(path: &Path, len: u64, size: usize, threads: usize) -> std::io
     if whole.is_err() || file.read_at(&mut probe, len)? != 0 {
         return std::fs::read_to_string(path);
     }
-    String::from_utf8(bytes)
-        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
+    // the words of `std::fs::read_to_string`, whatever the file's size
+    String::from_utf8(bytes).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
 }
 
 fn file_stem(path: &Path) -> String {
@@ -739,5 +744,11 @@ mod tests {
         std::fs::write(&path, &bad).unwrap();
         let e = read_whole(&path, bad.len() as u64, 0).unwrap_err();
         assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
+        let whole = std::fs::read_to_string(&path).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            whole.to_string(),
+            "the words of a whole read"
+        );
     }
 }
