@@ -91,6 +91,42 @@ fn check_assembly(truth: &DhTable, spec: &FixtureSpec, asm: &dhx_mesh::Assembly)
     } else {
         panic!("no tool point");
     }
+    // the last part's FK: the table extracted from the found axes moves points a fifth of
+    // the size around the flange as the true table does, at 25 joint positions (each
+    // joint's sense as the extracted frame has it against the true one)
+    let ext = dhx_extract::extract(&found.axes, &dhx_extract::Config::default()).unwrap();
+    let n = truth.rows.len();
+    let home = vec![0.0; n];
+    let senses: Vec<f64> = ext
+        .table
+        .joint_frames(&home)
+        .iter()
+        .zip(&frames)
+        .map(|(a, b)| {
+            (a.rotation * Vector3::z())
+                .dot(&(b.rotation * Vector3::z()))
+                .signum()
+        })
+        .collect();
+    let (home_true, home_found) = (truth.fk(&home), ext.table.fk(&home));
+    let flange = Point3::from(home_true.translation.vector);
+    for k in 0..25 {
+        let q: Vec<f64> = (0..n)
+            .map(|i| 2.5 * (0.7 * (7 * k + 13 * i + 1) as f64).sin())
+            .collect();
+        let qf: Vec<f64> = q.iter().zip(&senses).map(|(q, s)| q * s).collect();
+        let moved_true = truth.fk(&q) * home_true.inverse();
+        let moved_found = ext.table.fk(&qf) * home_found.inverse();
+        for d in [Vector3::x(), Vector3::y(), Vector3::z(), -Vector3::x()] {
+            let p = flange + d * 0.2 * size;
+            let err = (moved_true * p - moved_found * p).norm();
+            assert!(
+                err < 1e-5 * size,
+                "{} segments: the last part is {err:e} off at pose {k}",
+                spec.segments
+            );
+        }
+    }
 }
 
 #[test]
@@ -111,7 +147,7 @@ fn exact_tessellations_give_the_axes_to_1e_6() {
 
 /// Chamfered joints (rims where faces turn 45°), filleted ones (no rim at the far ends),
 /// hexagonal nuts (not circles) and bosses on other axes: the joints are still found, at
-/// every tessellation.
+/// every tessellation, as part folders and as one GLB.
 #[test]
 fn chamfers_fillets_and_distractors_do_not_win() {
     for truth in [puma(), kr5()] {
@@ -125,6 +161,11 @@ fn chamfers_fillets_and_distractors_do_not_win() {
                     ..FixtureSpec::default()
                 };
                 check(&truth, &spec, 1.0);
+                // and the same parts as one GLB
+                let dir = tempfile::tempdir().unwrap();
+                let path = dir.path().join("robot.glb");
+                std::fs::write(&path, to_glb(&robot_parts(&truth, &spec), false)).unwrap();
+                check_assembly(&truth, &spec, &load_gltf_assembly(&path, None).unwrap());
             }
         }
     }
