@@ -248,9 +248,7 @@ fn kept_on_circle(
     used: &mut Vec<Point3<f64>>,
 ) -> Result<(), String> {
     // one vector for every refit of a joint: each fresh one faulted in its pages again
-    used.clear();
-    used.reserve(keep.iter().filter(|k| **k).count());
-    used.extend(points.iter().zip(keep).filter(|k| *k.1).map(|k| *k.0));
+    flagged_into(points, keep, used);
     if used.len() < 3 {
         return Err(format!(
             "only {} of {} points agree on one circle",
@@ -261,17 +259,19 @@ fn kept_on_circle(
     Ok(())
 }
 
-/// The points flagged `true` in `keep`.
-fn kept(points: &[Point3<f64>], keep: &[bool]) -> Vec<Point3<f64>> {
-    flagged(points, keep)
-}
-
 /// The items flagged `true` in `keep`, in a vector of exactly their number: a collected
 /// filter grows by doubling, and each step copied its millions of points into fresh pages.
 fn flagged<T: Copy>(items: &[T], keep: &[bool]) -> Vec<T> {
-    let mut out = Vec::with_capacity(keep.iter().filter(|k| **k).count());
-    out.extend(items.iter().zip(keep).filter(|k| *k.1).map(|k| *k.0));
+    let mut out = Vec::new();
+    flagged_into(items, keep, &mut out);
     out
+}
+
+/// [`flagged`] into `out`, whose room is kept for the next call.
+fn flagged_into<T: Copy>(items: &[T], keep: &[bool], out: &mut Vec<T>) {
+    out.clear();
+    out.reserve(keep.iter().filter(|k| **k).count());
+    out.extend(items.iter().zip(keep).filter(|k| *k.1).map(|k| *k.0));
 }
 
 /// Iterative rejection for lines (σ from the RMS of the kept points).
@@ -291,7 +291,7 @@ fn robust_line(points: &[Point3<f64>]) -> Result<(FittedLine, Vec<bool>), String
             break;
         }
         keep = next;
-        let used = kept(points, &keep);
+        let used = flagged(points, &keep);
         line = fit_line(&used).map_err(|e| e.to_string())?;
     }
     Ok((line, keep))

@@ -42,7 +42,11 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
             }
             // a binary file's count is checked against its length: room for its triangles
             // and their corners (a closed mesh has about half as many corners as triangles)
-            let count = if ascii { 0 } else { stl_triangle_count(&bytes) };
+            let count = if ascii {
+                0
+            } else {
+                header_count(&bytes).map_or(0, |c| c as usize)
+            };
             let mut cursor = std::io::Cursor::new(bytes);
             let invalid = |e: std::io::Error| {
                 read_err(format!(
@@ -146,35 +150,29 @@ impl Hash for Corner {
     }
 }
 
+/// The triangle count at bytes 80..84 of a binary STL (after its 80-byte header), `None`
+/// for a file shorter than that.
+fn header_count(bytes: &[u8]) -> Option<u64> {
+    let c = bytes.get(80..84)?;
+    Some(u64::from(u32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+}
+
 /// Whether `bytes` are exactly as long as a binary STL of the triangle count at bytes
 /// 80..84 (an 80-byte header, the count, 50 bytes a triangle). An ASCII file's bytes there
 /// read as a count near 5e8 at least, so no ASCII file of a sane size passes.
 fn binary_stl_sized(bytes: &[u8]) -> bool {
-    let Some(count) = bytes.get(80..84) else {
-        return false;
-    };
-    let count = u32::from_le_bytes([count[0], count[1], count[2], count[3]]) as u64;
-    bytes.len() as u64 == 84 + 50 * count
+    header_count(bytes).is_some_and(|count| bytes.len() as u64 == 84 + 50 * count)
 }
 
 /// A binary STL's size against its header: the reader would say only "failed to fill
 /// whole buffer" of a file cut short.
-/// The triangle count in a binary STL's header (bytes 80..84; 0 when the file is shorter),
-/// for files whose length [`binary_stl_complete`] has checked.
-fn stl_triangle_count(bytes: &[u8]) -> usize {
-    bytes
-        .get(80..84)
-        .map_or(0, |c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as usize)
-}
-
 fn binary_stl_complete(bytes: &[u8]) -> Result<(), String> {
-    let Some(count) = bytes.get(80..84) else {
+    let Some(count) = header_count(bytes) else {
         return Err(format!(
             "not a valid binary STL file: it has {} bytes, under the 84 of a binary STL's header (and it does not begin with \"solid\", as an ASCII one does)",
             bytes.len()
         ));
     };
-    let count = u32::from_le_bytes([count[0], count[1], count[2], count[3]]) as u64;
     let needed = 84 + 50 * count;
     if (bytes.len() as u64) < needed {
         return Err(format!(

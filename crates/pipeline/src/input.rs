@@ -195,7 +195,7 @@ fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<Stri
     let Ok(size) = usize::try_from(len) else {
         return std::fs::read_to_string(path);
     };
-    if len < parallel_from || threads < 2 || cfg!(not(unix)) {
+    if len < parallel_from || threads < 2 {
         return std::fs::read_to_string(path);
     }
     read_in_pieces(path, len, size, threads)
