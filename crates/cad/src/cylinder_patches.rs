@@ -36,19 +36,26 @@ pub fn cylinder_patches(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
         }
     }
     let mut out = Vec::new();
+    let mut seen = vec![false; m.positions.len()];
     for faces in regions
         .groups()
         .into_iter()
         .filter(|f| f.len() >= MIN_FACES)
     {
         let faces: Vec<u32> = faces.into_iter().map(|f| f as u32).collect();
-        out.extend(patch(m, &normals, &faces, cfg));
+        out.extend(patch(m, &normals, &faces, &mut seen, cfg));
     }
     out
 }
 
 /// One smooth region fitted as a cylinder, or nothing when it is not one.
-fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) -> Vec<CircleEdge> {
+fn patch(
+    m: &Mesh,
+    normals: &[Vector3<f64>],
+    faces: &[u32],
+    seen: &mut [bool],
+    cfg: &EdgeConfig,
+) -> Vec<CircleEdge> {
     // the axis is the direction all face normals are perpendicular to: the least eigenvector
     // of their area-weighted scatter; a cylinder's normals span one plane, a plane's one line
     let mut scatter = Matrix3::zeros();
@@ -64,12 +71,16 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
     let Some(axis) = perpendicular_of(scatter, 1e-3) else {
         return Vec::new();
     };
-    let mut ids: Vec<u32> = faces
+    // its vertices, each once, in the order its faces first reach them (the marks are
+    // cleared again: regions share the vertices of the sharp edges between them)
+    let ids: Vec<u32> = faces
         .iter()
         .flat_map(|&f| m.triangles[f as usize])
+        .filter(|&v| !std::mem::replace(&mut seen[v as usize], true))
         .collect();
-    ids.sort_unstable();
-    ids.dedup();
+    for &v in &ids {
+        seen[v as usize] = false;
+    }
     let pts: Vec<Point3<f64>> = ids.iter().map(|&i| m.positions[i as usize]).collect();
     let o = pts[0];
     let Some((section, coverage)) = section(&pts, &axis, cfg) else {
@@ -79,7 +90,7 @@ fn patch(m: &Mesh, normals: &[Vector3<f64>], faces: &[u32], cfg: &EdgeConfig) ->
     let tol = 1e-3 * section.radius;
     let mut by_height: Vec<(f64, Point3<f64>)> =
         pts.iter().map(|p| ((p - o).dot(&axis), *p)).collect();
-    by_height.sort_by(|a, b| a.0.total_cmp(&b.0));
+    by_height.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = Vec::new();
     for ring in by_height.chunk_by(|a, b| b.0 - a.0 <= tol) {
         // a ring of a few stray vertices fixes no circle: as many as a circle edge needs
@@ -129,6 +140,9 @@ fn perpendicular_of(scatter: Matrix3<f64>, off_plane: f64) -> Option<Vector3<f64
         .try_normalize(0.0)
 }
 
+/// The most points a section's circle is fitted to (see [`section`]).
+const SECTION_SAMPLE: usize = 2048;
+
 /// The section of points about an axis: their projections onto one plane across it, fitted
 /// as a circle, and the arc they cover (2π less the widest gap between their angles, or 2π
 /// when that gap is no wider than the others); none when it is no circle.
@@ -139,7 +153,26 @@ pub(crate) fn section(
 ) -> Option<(dhx_geom::Circle, f64)> {
     let o = *pts.first()?;
     let flat: Vec<Point3<f64>> = pts.iter().map(|p| p - axis * (p - o).dot(axis)).collect();
-    let section = fit_circle(&flat).ok()?;
+    let section = if flat.len() > SECTION_SAMPLE {
+        // a fine export's cylinder has tens of thousands of vertices: the circle through an
+        // even spread of them is the same circle, its residual then measured over all
+        let step = flat.len().div_ceil(SECTION_SAMPLE);
+        let sample: Vec<Point3<f64>> = flat.iter().step_by(step).copied().collect();
+        let mut c = fit_circle(&sample).ok()?;
+        let sum: f64 = flat
+            .iter()
+            .map(|p| {
+                let v = p - c.center;
+                let h = v.dot(&c.normal);
+                let rho = (v - c.normal * h).norm();
+                h * h + (rho - c.radius).powi(2)
+            })
+            .sum();
+        c.rms = (sum / flat.len() as f64).sqrt();
+        c
+    } else {
+        fit_circle(&flat).ok()?
+    };
     if section.rms.is_nan()
         || section.rms > cfg.max_rms * section.radius
         || section.normal.dot(axis).abs() < 0.999
@@ -154,7 +187,7 @@ pub(crate) fn section(
             v.dot(&e2).atan2(v.dot(&e1))
         })
         .collect();
-    angles.sort_by(f64::total_cmp);
+    angles.sort_unstable_by(f64::total_cmp);
     // the rings of a patch repeat their angles: gaps between distinct angles only
     angles.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     if angles.len() < 3 {
