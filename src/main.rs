@@ -66,7 +66,10 @@ const INTERNAL_ERROR: u8 = 70;
 /// free and takes it again on the next robot: a 1,000-URDF batch made 1,820 `mprotect`
 /// calls, 7% of its system time. A 16 MB pad and a 64 MB trim threshold keep the heap
 /// (16 calls). mimalloc did the same, but its arena reservation cost 1 ms at every start
-/// (docs/PERFORMANCE.md).
+/// (docs/PERFORMANCE.md). Setting those turns off glibc's sliding mmap threshold, which
+/// would leave every block over 128 KB to its own `mmap`, faulted in afresh each time: a
+/// million-triangle assembly (a mesh's normals, welds and patches, one after another) took
+/// 54,000 page faults against 22,000 with the threshold at 32 MB, the most glibc allows.
 fn tune_allocator() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets glibc's malloc parameters; it is called before any thread
@@ -74,6 +77,7 @@ fn tune_allocator() {
     unsafe {
         libc::mallopt(libc::M_TOP_PAD, 16 << 20);
         libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
     }
 }
 
