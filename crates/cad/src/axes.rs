@@ -1,37 +1,35 @@
-//! Assemblies to ordered joint axes: circular edges per part, the Insert axis between each
-//! pair of consecutive parts, the axis sense, the tool point.
+//! Assemblies to ordered joint axes: each part's features, the one evidence engine
+//! ([`crate::chain_joints`]) over the chain with the manifest's axes pinned and its joint
+//! types, the axis sense, the tool point.
 
 use crate::CadError;
-use crate::circle_edges::{CircleEdge, EdgeConfig, circle_edges};
-use crate::mesh_joints::{EvidenceConfig, ExpectedAxis, Side, mesh_joints_avoiding};
+use crate::circle_edges::{CircleEdge, FeatureKind};
+use crate::joint_fit::JointAxisFit;
+use crate::mesh_joints::{EvidenceConfig, JointPrior, Side, body_features, chain_joints};
 use crate::note::CadNote;
-use crate::pair_coaxial::{CoaxialConfig, JointAxisFit, joint_axis};
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use dhx_mesh::{Assembly, JointSpec, ManifestJoint, Part};
-use nalgebra::Point3;
-use rayon::prelude::*;
+use nalgebra::{Point3, Vector3};
 
 /// Options of the axis search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AssemblyConfig {
-    /// Circle-edge search.
-    pub edges: EdgeConfig,
-    /// Distances below this fraction of the assembly size count as zero (weld, coaxial,
-    /// flush). Default 1e-4: f32 exports of exact geometry agree to ~1e-7 of their size.
+    /// The evidence engine's tolerances (feature search, coaxial families, contact).
+    pub evidence: EvidenceConfig,
+    /// Distances below this fraction of the median part size count as zero (flush mating
+    /// features, a flange circle on the last axis). Default 1e-4: f32 exports of exact
+    /// geometry agree to ~1e-7 of their size.
     pub relative: f64,
-    /// Largest angle (rad) between coaxial circles' normals. Default 1e-3.
+    /// Largest angle (rad) between the last axis and a flange circle's normal. Default 1e-3.
     pub angle: f64,
-    /// Largest relative radius difference of a mating pair. Default 0.02.
-    pub radius: f64,
 }
 
 impl Default for AssemblyConfig {
     fn default() -> Self {
         Self {
-            edges: EdgeConfig::default(),
+            evidence: EvidenceConfig::default(),
             relative: 1e-4,
             angle: 1e-3,
-            radius: 0.02,
         }
     }
 }
@@ -116,8 +114,8 @@ pub fn found_axes_from_assembly(
         });
     }
     let size = {
-        let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
-        let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
         for p in asm.parts.iter().flat_map(|p| p.points()) {
             lo = lo.inf(&p.coords);
             hi = hi.sup(&p.coords);
@@ -166,123 +164,20 @@ pub fn found_axes_from_assembly(
             });
         }
     }
-    // parts (and their meshes) are independent: in parallel
-    let circles: Vec<Vec<CircleEdge>> = asm
-        .parts
-        .par_iter()
-        .map(|p| {
-            p.meshes
-                .par_iter()
-                .flat_map_iter(|m| circle_edges(&m.weld(tol * 0.1), &cfg.edges))
-                .collect()
+    let n = asm.parts.len() - 1;
+    let priors: Vec<JointPrior> = (0..n)
+        .map(|k| JointPrior {
+            // a slide's line has no position: only its direction
+            expected: is_prismatic(asm, k)
+                .then(|| manifest_direction(asm, k).map(|d| (None, d)))
+                .flatten(),
+            pinned: manifest_hint(asm, k),
+            revolute: !is_prismatic(asm, k),
         })
         .collect();
-    let co = CoaxialConfig {
-        angle: cfg.angle,
-        distance: tol,
-        radius: cfg.radius,
-        max_gap: EvidenceConfig::default().max_gap * if typical > 0.0 { typical } else { size },
-    };
-    // every joint's Insert pair, as the manifest leaves it (no hint): joints are independent
-    let mut inserts: Vec<Option<JointAxisFit>> = (0..asm.parts.len() - 1)
-        .into_par_iter()
-        .map(|i| joint_axis(&circles[i], &circles[i + 1], &co, None))
-        .collect();
-    // two revolute joints on one line would turn the same part twice: an Insert on the
-    // previous joint's line is the parts' own shape carrying on (tubes end to end), not a joint
-    let on_line = |a: (Point3<f64>, nalgebra::Vector3<f64>),
-                   b: (Point3<f64>, nalgebra::Vector3<f64>)| {
-        let (ea, eb) = (a.1.normalize(), b.1.normalize());
-        let off = b.0 - a.0;
-        ea.cross(&eb).norm() <= cfg.angle && (off - ea * off.dot(&ea)).norm() <= tol
-    };
-    // a pair of consecutive Inserts on one line: the joint whose parts show another axis
-    // (off that line) takes it and the other keeps the line; where neither does, the first
-    // keeps it and the second has none (a Panda's elbow tubes carry on its J3's line)
-    let n = inserts.len();
-    let revolute = |k: usize| !is_prismatic(asm, k);
-    // the lines a joint's mesh evidence must not lie on: a revolute joint's revolute
-    // neighbours' (their Inserts or manifest axes) and the line of a pair in conflict
-    let mut avoid: Vec<Vec<(Point3<f64>, nalgebra::Vector3<f64>)>> = vec![Vec::new(); n];
-    // base to tip, the second of a pair gives the line up first, so a third Insert on the
-    // line meets no conflict with the one that gave it up (a Panda's J3, J4 and J5)
-    let mut conflicts = Vec::new();
-    let mut given_up: Vec<Option<JointAxisFit>> = vec![None; n];
-    for k in 1..n {
-        let (Some(prev), Some(this)) = (&inserts[k - 1], &inserts[k]) else {
-            continue;
-        };
-        if manifest_hint(asm, k).is_none()
-            && manifest_hint(asm, k - 1).is_none()
-            && revolute(k)
-            && revolute(k - 1)
-            && on_line((prev.point, prev.direction), (this.point, this.direction))
-        {
-            let line = (prev.point, prev.direction);
-            avoid[k - 1].push(line);
-            avoid[k].push(line);
-            conflicts.push(k);
-            given_up[k] = inserts[k].take();
-        }
-    }
-    for (k, lines) in avoid.iter_mut().enumerate() {
-        for j in [k.checked_sub(1), Some(k + 1)].into_iter().flatten() {
-            if j < n && revolute(k) && revolute(j) {
-                let line = manifest_hint(asm, j)
-                    .or_else(|| inserts[j].as_ref().map(|f| (f.point, f.direction)));
-                lines.extend(line);
-            }
-        }
-    }
-    let hints_of = |inserts: &[Option<JointAxisFit>]| -> Vec<Option<ExpectedAxis>> {
-        (0..inserts.len())
-            .map(|k| {
-                manifest_hint(asm, k)
-                    .or_else(|| inserts[k].as_ref().map(|f| (f.point, f.direction)))
-                    .map(|(p, d)| (Some(p), d))
-            })
-            .collect()
-    };
-    let mut mesh_evidence: Option<Vec<crate::MeshJoint>> = None;
-    if !conflicts.is_empty() {
-        let hints = hints_of(&inserts);
-        let mesh = mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid);
-        for &k in &conflicts {
-            // the joint that gives up the line takes its parts' other axis (or none): the
-            // first, where only its parts show another
-            let (yield_k, keep_k) = if mesh[k - 1].axis.is_some() && mesh[k].axis.is_none() {
-                inserts[k] = given_up[k].take();
-                inserts[k - 1] = None;
-                (k - 1, k)
-            } else {
-                (k, k - 1)
-            };
-            warnings.push(CadNote::InsertOnAnotherAxis {
-                joint: joint_name(asm, yield_k),
-                other: joint_name(asm, keep_k),
-                parent: asm.parts[yield_k].name.clone(),
-                child: asm.parts[yield_k + 1].name.clone(),
-            });
-        }
-        // a swap gives joint k its line back: a third Insert on it, at k+1, gives it up too
-        for k in 1..n {
-            if let (Some(prev), Some(this)) = (&inserts[k - 1], &inserts[k])
-                && manifest_hint(asm, k).is_none()
-                && revolute(k)
-                && revolute(k - 1)
-                && on_line((prev.point, prev.direction), (this.point, this.direction))
-            {
-                warnings.push(CadNote::InsertOnAnotherAxis {
-                    joint: joint_name(asm, k),
-                    other: joint_name(asm, k - 1),
-                    parent: asm.parts[k].name.clone(),
-                    child: asm.parts[k + 1].name.clone(),
-                });
-                inserts[k] = None;
-            }
-        }
-        mesh_evidence = Some(mesh);
-    }
+    let features = body_features(&asm.parts, &cfg.evidence);
+    let mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
+    let circles: Vec<Vec<CircleEdge>> = features.circles().to_vec();
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
     let mut missing: Vec<(usize, CadError)> = Vec::new();
@@ -299,7 +194,7 @@ pub fn found_axes_from_assembly(
                 name.clone().unwrap_or_else(|| format!("J{}", i + 1)),
                 kind.clone(),
                 point.map(|p| Point3::from(p) * asm.scale),
-                direction.map(nalgebra::Vector3::from),
+                direction.map(Vector3::from),
             ),
             None => (format!("J{}", i + 1), None, None, None),
         };
@@ -307,21 +202,7 @@ pub fn found_axes_from_assembly(
             file: "assembly manifest".into(),
             why: format!("joint {} ({name}): {why}", i + 1),
         };
-        let no_evidence = |point: Point3<f64>, direction: nalgebra::Vector3<f64>| JointAxisFit {
-            point,
-            direction,
-            pairs: 0,
-            flush: 0,
-            radius: 0.0,
-            rms: 0.0,
-            direction_sigma: f64::INFINITY,
-            position_sigma: f64::INFINITY,
-            runner_up: 0.0,
-            runner_up_axis: None,
-            circles: (Vec::new(), Vec::new()),
-            rejected: Vec::new(),
-            cleanest: 0.0,
-        };
+        let no_evidence = JointAxisFit::none;
         match kind.as_deref() {
             Some("prismatic") => {
                 // a slide shows no circles: the manifest gives its direction
@@ -359,13 +240,17 @@ pub fn found_axes_from_assembly(
         }
         let hint = hint_point.zip(hint_dir);
         let (pc, cc) = (&circles[i], &circles[i + 1]);
-        let insert = match hint {
-            None => inserts[i].clone(),
-            Some(_) => joint_axis(pc, cc, &co, hint),
-        };
-        let fit = match (insert, hint) {
-            (Some(f), _) => f,
-            (None, Some((p, d))) => {
+        let joint = &mesh[i];
+        if let Some(k) = joint.gave_up {
+            warnings.push(CadNote::InsertOnAnotherAxis {
+                joint: name.clone(),
+                other: joint_name(asm, k),
+                parent: asm.parts[i].name.clone(),
+                child: asm.parts[i + 1].name.clone(),
+            });
+        }
+        let (Some((point, d)), Some(contact)) = (joint.axis, joint.contact) else {
+            if let Some((p, d)) = hint {
                 warnings.push(CadNote::ManifestAxis {
                     joint: name.clone(),
                     parent: asm.parts[i].name.clone(),
@@ -376,116 +261,43 @@ pub fn found_axes_from_assembly(
                 evidence.push(no_evidence(p, d));
                 continue;
             }
-            (None, None) => {
-                // no equal-radius Insert: the evidence real exports carry (coaxial features of
-                // other radii, cylindrical surfaces, ranked by contact along the whole chain)
-                // the joints that have an Insert (or a manifest axis) are held to it, so their
-                // families cannot take the features of the joints that have none
-                let mesh = mesh_evidence.get_or_insert_with(|| {
-                    let hints = hints_of(&inserts);
-                    mesh_joints_avoiding(&asm.parts, &EvidenceConfig::default(), &hints, &avoid)
-                });
-                let previous = (i > 0
-                    && !missing.iter().any(|(m, _)| *m == i - 1)
-                    && axes[i - 1].kind == dhx_extract::JointKind::Revolute)
-                    .then(|| (axes[i - 1].point, axes[i - 1].direction));
-                let after_previous = |line| match previous {
-                    Some((Some(p), d)) => on_line((p, d), line),
-                    _ => false,
-                };
-                if let (Some((p, d)), Some(c)) = (mesh[i].axis, mesh[i].contact)
-                    && !after_previous((p, d))
-                {
-                    let mean = |side: Side| {
-                        let f: Vec<_> =
-                            mesh[i].features.iter().filter(|f| f.side == side).collect();
-                        f.iter().map(|f| (f.center - p).dot(&d)).sum::<f64>()
-                            / f.len().max(1) as f64
-                    };
-                    let mut step = mean(Side::Child) - mean(Side::Parent);
-                    if step.abs() <= tol {
-                        step = (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&d);
-                    }
-                    let direction = if step < 0.0 { -d } else { d };
-                    let parents = mesh[i]
-                        .features
-                        .iter()
-                        .filter(|f| f.side == Side::Parent)
-                        .count();
-                    warnings.push(CadNote::OtherRadii {
-                        joint: name.clone(),
-                        parent: asm.parts[i].name.clone(),
-                        child: asm.parts[i + 1].name.clone(),
-                        features: mesh[i].features.len(),
-                        gap: mesh[i].gap,
-                        confidence: mesh[i].confidence,
-                    });
-                    axes.push(JointAxis::revolute(name.clone(), c, direction));
-                    evidence.push(JointAxisFit {
-                        point: c,
-                        direction,
-                        pairs: parents * (mesh[i].features.len() - parents),
-                        flush: 0,
-                        radius: mesh[i]
-                            .features
-                            .iter()
-                            .map(|f| f.radius)
-                            .fold(0.0, f64::max),
-                        rms: mesh[i].rms,
-                        direction_sigma: mesh[i].direction_sigma,
-                        position_sigma: mesh[i].position_sigma,
-                        // the family's share of the support, as a runner-up's fraction
-                        runner_up: if mesh[i].confidence > 0.0 {
-                            (1.0 - mesh[i].confidence) / mesh[i].confidence
-                        } else {
-                            f64::INFINITY
-                        },
-                        runner_up_axis: None,
-                        circles: (Vec::new(), Vec::new()),
-                        rejected: Vec::new(),
-                        cleanest: 0.0,
-                    });
-                    continue;
-                }
-                missing.push((
-                    i,
-                    CadError::NoEvidence {
-                        joint: i + 1,
-                        parent: asm.parts[i].name.clone(),
-                        child: asm.parts[i + 1].name.clone(),
-                        parent_circles: pc.len(),
-                        child_circles: cc.len(),
-                    },
-                ));
-                // a placeholder, never returned: the joint is reported as missing
-                let z = nalgebra::Vector3::z();
-                axes.push(JointAxis::revolute(name.clone(), Point3::origin(), z));
-                evidence.push(no_evidence(Point3::origin(), z));
-                continue;
-            }
+            missing.push((
+                i,
+                CadError::NoEvidence {
+                    joint: i + 1,
+                    parent: asm.parts[i].name.clone(),
+                    child: asm.parts[i + 1].name.clone(),
+                    parent_circles: pc.len(),
+                    child_circles: cc.len(),
+                    apart: joint.apart,
+                    shared_with: joint.gave_up.map(|k| joint_name(asm, k)),
+                },
+            ));
+            // a placeholder, never returned: the joint is reported as missing
+            let z = Vector3::z();
+            axes.push(JointAxis::revolute(name.clone(), Point3::origin(), z));
+            evidence.push(no_evidence(Point3::origin(), z));
+            continue;
         };
-        let along = |ids: &[usize], cs: &[CircleEdge]| {
-            ids.iter()
-                .map(|&k| (cs[k].center - fit.point).dot(&fit.direction))
-                .sum::<f64>()
-                / ids.len() as f64
-        };
-        let step = along(&fit.circles.1, cc) - along(&fit.circles.0, pc);
-        let step = if step.abs() > tol {
-            step
-        } else {
-            (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&fit.direction)
-        };
-        // the manifest's direction, when given, fixes the sense
+        // the sense: from the parent's mating circles towards the child's along the axis,
+        // or the manifest's direction when given
         let step = match hint_dir {
-            Some(d) => d.dot(&fit.direction),
-            None => step,
+            Some(h) => h.dot(&d),
+            None => sense_step(joint, (pc, cc), (point, d), tol, cfg)
+                .unwrap_or_else(|| (asm.parts[i + 1].centroid() - asm.parts[i].centroid()).dot(&d)),
         };
-        let direction = if step < 0.0 {
-            -fit.direction
-        } else {
-            fit.direction
-        };
+        let direction = if step < 0.0 { -d } else { d };
+        let fit = JointAxisFit::of_mesh(joint, contact, direction);
+        if joint.equal_pairs == 0 {
+            warnings.push(CadNote::OtherRadii {
+                joint: name.clone(),
+                parent: asm.parts[i].name.clone(),
+                child: asm.parts[i + 1].name.clone(),
+                features: joint.features.len(),
+                gap: joint.gap,
+                confidence: joint.confidence,
+            });
+        }
         if fit.runner_up >= 0.8 && hint.is_none() {
             warnings.push(CadNote::RivalAxis {
                 joint: name.clone(),
@@ -496,22 +308,15 @@ pub fn found_axes_from_assembly(
                 support: fit.runner_up,
             });
         }
-        if !fit.rejected.is_empty() {
+        if !joint.rejected.is_empty() {
             warnings.push(CadNote::RejectedCircles {
                 joint: name.clone(),
-                circles: fit
+                circles: joint
                     .rejected
                     .iter()
-                    .map(|&(on_parent, k)| {
-                        let (part, c) = if on_parent {
-                            (i, &pc[k])
-                        } else {
-                            (i + 1, &cc[k])
-                        };
-                        (asm.parts[part].name.clone(), c.radius, c.rms)
-                    })
+                    .map(|f| (f.part.clone(), f.radius, f.rms))
                     .collect(),
-                cleanest: fit.cleanest,
+                cleanest: joint.cleanest,
             });
         }
         if fit.radius > 0.0 && fit.rms > crate::POOR_FIT * fit.radius {
@@ -519,11 +324,11 @@ pub fn found_axes_from_assembly(
                 joint: name.clone(),
                 rms: fit.rms,
                 radius: fit.radius,
-                rejected: fit.rejected.len(),
+                rejected: joint.rejected.len(),
             });
         }
         axes.push(JointAxis::revolute(name.clone(), fit.point, direction));
-        evidence.push(JointAxisFit { direction, ..fit });
+        evidence.push(fit);
     }
     let last_missing = missing
         .last()
@@ -553,6 +358,59 @@ pub fn found_axes_from_assembly(
     })
 }
 
+/// How far the child's mating circles lie beyond the parent's along the axis `(point, d)`
+/// (m), `None` where they are level within `tol`. The mating circles are every sharp circle
+/// of either part on the axis with an equal-radius partner on the other (the Insert's rims
+/// along the whole line, as deep as the bore and shaft go, not only the fit's near the
+/// contact, which are level when the parts are flush); without such pairs, the fit's
+/// features.
+fn sense_step(
+    joint: &crate::MeshJoint,
+    (pc, cc): (&[CircleEdge], &[CircleEdge]),
+    (point, d): (Point3<f64>, Vector3<f64>),
+    tol: f64,
+    cfg: &AssemblyConfig,
+) -> Option<f64> {
+    let along = |c: &Point3<f64>| (c - point).dot(&d);
+    let on_axis = |c: &&CircleEdge| {
+        let off = (c.center - point) - d * along(&c.center);
+        c.kind == FeatureKind::Edge
+            && c.normal.cross(&d).norm() <= cfg.angle.max(3.0 * c.rms / c.radius)
+            && off.norm() <= tol.max(3.0 * c.rms)
+    };
+    let (p_on, c_on): (Vec<&CircleEdge>, Vec<&CircleEdge>) = (
+        pc.iter().filter(on_axis).collect(),
+        cc.iter().filter(on_axis).collect(),
+    );
+    let equal = |a: &CircleEdge, b: &CircleEdge| {
+        (a.radius - b.radius).abs() <= cfg.evidence.equal_radius * a.radius.max(b.radius) + tol
+    };
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let parents: Vec<f64> = p_on
+        .iter()
+        .filter(|a| c_on.iter().any(|b| equal(a, b)))
+        .map(|a| along(&a.center))
+        .collect();
+    let children: Vec<f64> = c_on
+        .iter()
+        .filter(|b| p_on.iter().any(|a| equal(a, b)))
+        .map(|b| along(&b.center))
+        .collect();
+    let fitted = |side: Side| -> Vec<f64> {
+        joint
+            .features
+            .iter()
+            .filter(|f| f.side == side)
+            .map(|f| along(&f.center))
+            .collect()
+    };
+    let step = match (mean(&parents), mean(&children)) {
+        (Some(p), Some(c)) => c - p,
+        _ => mean(&fitted(Side::Child))? - mean(&fitted(Side::Parent))?,
+    };
+    (step.abs() > tol).then_some(step)
+}
+
 /// The tool point of an assembly without one: the flange centre, the centre of the largest
 /// circle coaxial with the last axis (normal within `angle`, centre within `tol` of the axis)
 /// on the last part's outermost face along it, not a mating circle of the last joint; a
@@ -573,7 +431,7 @@ fn flange_centre(
     let coaxial: Vec<(usize, &CircleEdge)> = circles
         .iter()
         .enumerate()
-        .filter(|(k, c)| !ev.circles.1.contains(k) && on_axis(c))
+        .filter(|(k, c)| c.kind == FeatureKind::Edge && !ev.circles.1.contains(k) && on_axis(c))
         .collect();
     if let Some(far) = coaxial
         .iter()
@@ -614,16 +472,27 @@ fn flange_centre(
 
 /// The axis the manifest gives joint `k` (point and direction), if it gives one; its
 /// errors are reported where the joint is read.
-fn manifest_hint(asm: &Assembly, k: usize) -> Option<(Point3<f64>, nalgebra::Vector3<f64>)> {
+fn manifest_hint(asm: &Assembly, k: usize) -> Option<(Point3<f64>, Vector3<f64>)> {
     match asm.manifest.joints.as_ref()?.get(k)? {
         ManifestJoint::Spec(JointSpec {
             point: Some(p),
             direction: Some(d),
             ..
-        }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => Some((
-            Point3::from(*p) * asm.scale,
-            nalgebra::Vector3::from(*d).normalize(),
-        )),
+        }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => {
+            Some((Point3::from(*p) * asm.scale, Vector3::from(*d).normalize()))
+        }
+        _ => None,
+    }
+}
+
+/// The direction the manifest gives joint `k`, if finite and not zero.
+fn manifest_direction(asm: &Assembly, k: usize) -> Option<Vector3<f64>> {
+    match asm.manifest.joints.as_ref()?.get(k)? {
+        ManifestJoint::Spec(JointSpec {
+            direction: Some(d), ..
+        }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => {
+            Some(Vector3::from(*d).normalize())
+        }
         _ => None,
     }
 }
@@ -679,7 +548,7 @@ mod tests {
             runner_up_axis: None,
             // circle 0 is the joint's own mating circle
             circles: (vec![0], vec![0]),
-            rejected: Vec::new(),
+            rejected: 0,
             cleanest: 1e-9 / 0.03,
         }
     }

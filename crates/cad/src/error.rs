@@ -21,7 +21,12 @@ pub enum CadError {
     },
     /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
     #[error(
-        "joint {joint} between parts {parent:?} and {child:?}: no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second); the joint axis cannot be seen"
+        "joint {joint} between parts {parent:?} and {child:?}: {}; the joint axis cannot be seen",
+        match (apart, shared_with) {
+            (Some((gap, limit)), _) => format!("their coaxial features lie {gap:.4e} m apart along their axis at the nearest, where the parts do not meet (a mate is within {limit:.4e} m, a quarter of the median part)"),
+            (None, Some(other)) => format!("the coaxial features they share lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice"),
+            (None, None) => format!("no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second)"),
+        }
     )]
     NoEvidence {
         /// The joint (1-based).
@@ -34,5 +39,10 @@ pub enum CadError {
         parent_circles: usize,
         /// Circles found on the child.
         child_circles: usize,
+        /// The smallest axial gap (m) of a coaxial family refused because the parts do not
+        /// meet there, and the limit (m).
+        apart: Option<(f64, f64)>,
+        /// The neighbouring joint whose line the parts' coaxial features lie on.
+        shared_with: Option<String>,
     },
 }

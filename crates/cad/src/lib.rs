@@ -3,11 +3,12 @@
 //!
 //! [`circle_edges`] finds each part's circular edges (sharp and boundary edges chained into
 //! loops and fitted as circles) and [`cylinder_patches`] its smooth cylindrical surfaces;
-//! [`joint_axis`] takes a joint's axis from the coaxial equal-radius circles of two parts
-//! (Inventor's "Insert"), and [`axes_from_assembly`] does so for every pair of consecutive
-//! parts of an assembly, with the axis sense and the tool point. [`mesh_joints`] is the
-//! evidence of real meshes (coaxial families of any radii, ranked by contact, assigned along
-//! a chain), which `dhx check` compares with a URDF's axes.
+//! [`chain_joints`] is the one joint-evidence engine: coaxial families of any radii shared by
+//! consecutive parts (equal radii, Inventor's "Insert", as a bonus), ranked by contact,
+//! assigned along the chain, each axis fitted to the features that agree at the data's
+//! precision. [`axes_from_assembly`] runs it on an assembly (with the manifest's axes and
+//! joint types) and adds the axis sense and the tool point; `dhx check` runs it on a URDF's
+//! visuals ([`mesh_joints_near`]) to compare with the URDF's axes.
 //!
 //! ```
 //! use dhx_mesh::Mesh;
@@ -31,9 +32,10 @@ mod axes;
 mod circle_edges;
 mod cylinder_patches;
 mod error;
+mod joint_fit;
 mod mesh_joints;
 mod note;
-mod pair_coaxial;
+mod precision;
 
 pub use axes::{
     AssemblyConfig, CadAxes, FoundCadAxes, axes_from_assembly, found_axes_from_assembly,
@@ -43,9 +45,10 @@ pub use circle_edges::{
 };
 pub use cylinder_patches::cylinder_patches;
 pub use error::CadError;
+pub use joint_fit::JointAxisFit;
 pub use mesh_joints::{
-    BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, MeshJoint, Side, Split, body_features,
-    joints_from_features, mesh_joints, mesh_joints_avoiding, mesh_joints_near,
+    BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, JointPrior, LineOf, MeshJoint, Side,
+    Split, body_features, chain_joints, joints_from_features, mesh_joints, mesh_joints_near,
 };
 pub use note::CadNote;
-pub use pair_coaxial::{CoaxialConfig, JointAxisFit, POOR_FIT, joint_axis};
+pub use precision::POOR_FIT;

@@ -10,6 +10,7 @@ use dhx_geom::{DisjointSets, fit_coaxial_circles_weighted};
 use dhx_mesh::{Part, WeldedMesh};
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// Tolerances of the family search, relative to the parts (scaled by the caller's sizes).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +64,27 @@ impl Default for EvidenceConfig {
 /// An expected axis: a point of its line (none for a slide, whose line has no position) and
 /// its direction.
 pub type ExpectedAxis = (Option<Point3<f64>>, Vector3<f64>);
+
+/// A line: a point of it and its direction.
+pub type LineOf = (Point3<f64>, Vector3<f64>);
+
+/// What the caller knows of one joint of a chain besides the meshes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct JointPrior {
+    /// The axis the joint is expected near (a URDF's; a slide's has no point): only families
+    /// within [`EvidenceConfig::hint_angle`] and [`EvidenceConfig::hint_distance`] of it are
+    /// its evidence.
+    pub expected: Option<ExpectedAxis>,
+    /// An axis given outright (an assembly manifest's, to choose among candidates): the
+    /// family nearest it is the joint's, whatever its size.
+    pub pinned: Option<LineOf>,
+    /// The joint turns. A revolute joint free to choose (neither expected nor pinned) never
+    /// takes the line of a revolute neighbour: two revolute joints on one line would turn the
+    /// part between them twice, so equal circles there are the parts' shape carrying on (tubes
+    /// end to end). Of two neighbours that both show one line, the one whose parts show
+    /// another axis gives it up.
+    pub revolute: bool,
+}
 
 /// Which side of a joint a feature is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,7 +172,9 @@ pub struct MeshJoint {
     pub confidence: f64,
     /// Pairs of equal radius (shaft and bore) in the family.
     pub equal_pairs: usize,
-    /// The features used, both sides.
+    /// The features near the mating point that agree at the data's precision, both sides:
+    /// the sharp edges fitted (see [`MeshJoint::circle_ids`]) and the surface rings beside
+    /// them (fitted only for a side without edges).
     pub features: Vec<Feature>,
     /// Other candidate families that were not taken.
     pub rivals: usize,
@@ -159,11 +183,31 @@ pub struct MeshJoint {
     /// Without a family: the parts' mating circles, when they face each other but are not
     /// coaxial (see [`Split`]).
     pub split: Option<Split>,
+    /// (parent, child) feature pairs of the fit that touch along the axis (within the
+    /// family's distance tolerance): an Insert's flush rims.
+    pub flush: usize,
+    /// The features fitted, as indices into the parent's and the child's circle lists
+    /// ([`BodyFeatures::circles`]); empty for housing cylinders, which are in neither.
+    pub circle_ids: (Vec<usize>, Vec<usize>),
+    /// Features of the chosen family near the mating point left out of the fit: their
+    /// residual over radius is far above the cleanest one's (see `precision::agrees`).
+    pub rejected: Vec<Feature>,
+    /// The residual over radius of the cleanest feature fitted.
+    pub cleanest: f64,
+    /// The runner-up family's first estimate of its axis (a point, a unit direction).
+    pub rival_axis: Option<LineOf>,
+    /// The neighbouring joint (its index) whose line this joint's families gave up: two
+    /// revolute joints on one line would turn the part between them twice.
+    pub gave_up: Option<usize>,
+    /// Without a family: the smallest axial gap (m) of a coaxial family refused because its
+    /// two parts' features lie farther apart than the parts meet, and that limit
+    /// ([`EvidenceConfig::max_gap`] of the median part size).
+    pub apart: Option<(f64, f64)>,
 }
 
 /// The best family of housing cylinders found around a proposed axis: the family, the
-/// parent's and the child's cylinders, the runner-up's score and the number of rivals.
-type Housing = (Family, Vec<CircleEdge>, Vec<CircleEdge>, f64, usize);
+/// parent's and the child's cylinders, and the candidates it was preferred to.
+type Housing = (Family, Vec<CircleEdge>, Vec<CircleEdge>, Rival);
 
 /// A candidate family of one joint.
 #[derive(Debug, Clone)]
@@ -306,27 +350,48 @@ pub fn mesh_joints_near(
 #[derive(Debug, Clone)]
 pub struct BodyFeatures {
     circles: Vec<Vec<CircleEdge>>,
-    /// Each part's meshes, welded once for every pass that reads them.
-    welded: Vec<Vec<WeldedMesh>>,
+    /// Each part's meshes welded, kept only once a pass needs them again (the housing
+    /// search of a joint without a family): a million welded triangles are twice the
+    /// memory of the features' whole search.
+    welded: Vec<OnceLock<Vec<WeldedMesh>>>,
+    /// The weld's tolerance (m).
+    weld: f64,
     size: f64,
+}
+
+impl BodyFeatures {
+    /// Each part's circle features (edge loops and surface rings), in part order: the lists
+    /// [`MeshJoint::circle_ids`] index.
+    pub fn circles(&self) -> &[Vec<CircleEdge>] {
+        &self.circles
+    }
+
+    /// Part `k`'s meshes welded (as [`body_features`] welded them), welded on first use.
+    fn welded(&self, parts: &[Part], k: usize) -> &[WeldedMesh] {
+        self.welded[k].get_or_init(|| {
+            parts[k]
+                .meshes
+                .par_iter()
+                .map(|m| m.weld(self.weld))
+                .collect()
+        })
+    }
 }
 
 /// Finds every part's features (welded by position first, 1e-5 of the median part size).
 pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
     let size = median_size(parts);
     let weld = 1e-5 * size;
-    let welded: Vec<Vec<WeldedMesh>> = parts
+    // each mesh welded, searched and let go: parts and meshes are independent
+    let circles = parts
         .par_iter()
-        .map(|p| p.meshes.par_iter().map(|m| m.weld(weld)).collect())
-        .collect();
-    let circles = welded
-        .par_iter()
-        .map(|meshes| {
-            meshes
+        .map(|p| {
+            p.meshes
                 .par_iter()
-                .flat_map_iter(|w| {
-                    let mut found = circle_edges(w, &cfg.edges);
-                    found.extend(cylinder_patches(w, &cfg.edges));
+                .flat_map_iter(|m| {
+                    let w = m.weld(weld);
+                    let mut found = circle_edges(&w, &cfg.edges);
+                    found.extend(cylinder_patches(&w, &cfg.edges));
                     found
                 })
                 .collect()
@@ -334,7 +399,8 @@ pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
         .collect();
     BodyFeatures {
         circles,
-        welded,
+        welded: parts.iter().map(|_| OnceLock::new()).collect(),
+        weld,
         size,
     }
 }
@@ -346,64 +412,96 @@ pub fn joints_from_features(
     cfg: &EvidenceConfig,
     hints: &[Option<ExpectedAxis>],
 ) -> Vec<MeshJoint> {
-    joints_from_features_avoiding(features, parts, cfg, hints, &[])
+    let priors: Vec<JointPrior> = hints
+        .iter()
+        .map(|&expected| JointPrior {
+            expected,
+            ..JointPrior::default()
+        })
+        .collect();
+    chain_joints(features, parts, cfg, &priors)
 }
-
-/// A line (a point, a direction).
-type LineOf = (Point3<f64>, Vector3<f64>);
 
 /// The most axes a joint without an expected one searches housings around: its parts'
 /// largest features' (a perforated plate's thousand holes would make as many passes).
 const PROPOSALS: usize = 8;
 
-/// [`mesh_joints_near`] where a joint may also come with lines its axis must not be: its
-/// revolute neighbours', which a revolute joint cannot share (within
-/// [`EvidenceConfig::hint_angle`] and [`EvidenceConfig::hint_distance`] of the line); the
-/// caller knows the joints' types.
-pub fn mesh_joints_avoiding(
-    parts: &[Part],
-    cfg: &EvidenceConfig,
-    hints: &[Option<ExpectedAxis>],
-    avoid: &[Vec<LineOf>],
-) -> Vec<MeshJoint> {
-    joints_from_features_avoiding(&body_features(parts, cfg), parts, cfg, hints, avoid)
-}
-
-/// Two lines within 1e-2 rad and 1e-2 of `size` of each other (unit directions).
+/// Two lines within 1e-2 rad and 1e-2 of `size` of each other (unit directions): one line
+/// as two fits of different features see it.
 fn same_line(a: &LineOf, b: &LineOf, size: f64) -> bool {
     let off = b.0 - a.0;
     a.1.cross(&b.1).norm() <= 1e-2 && (off - a.1 * off.dot(&a.1)).norm() <= 1e-2 * size
 }
 
-/// [`mesh_joints_avoiding`] on features already found.
-fn joints_from_features_avoiding(
+/// The one joint-evidence engine: the axis of each joint between consecutive `parts` (base
+/// to tip) from their features, with what the caller knows of each joint (`priors`, one per
+/// joint; missing ones know nothing). Every mesh source comes here: part folders and glTF
+/// assemblies (with the manifest's axes pinned and the joints' types), URDF visuals for
+/// `dhx check` (with the URDF's axes expected).
+///
+/// Each joint's candidates are the coaxial families its two parts share; the best-scoring
+/// (joint, family) is taken first, then its circles are taken from the neighbours that share
+/// a part with it, and its line from a free revolute neighbour (see [`JointPrior::revolute`]).
+pub fn chain_joints(
     features: &BodyFeatures,
     parts: &[Part],
     cfg: &EvidenceConfig,
-    hints: &[Option<ExpectedAxis>],
-    avoid: &[Vec<LineOf>],
+    priors: &[JointPrior],
 ) -> Vec<MeshJoint> {
-    // near a line to avoid is on it: within the hint's angle and distance, a family a
-    // sloppy fit tilts off the line is still that line
-    let avoided = |k: usize, (p, n): LineOf| {
-        avoid.get(k).is_some_and(|lines| {
-            lines.iter().any(|&(q, d)| {
-                let (d, n) = (d.normalize(), n.normalize());
-                let off = p - q;
-                d.cross(&n).norm() <= cfg.hint_angle.sin()
-                    && (off - d * off.dot(&d)).norm() <= cfg.hint_distance * features.size
+    let prior = |k: usize| priors.get(k).copied().unwrap_or_default();
+    let turns = |k: usize| prior(k).revolute;
+    // free to choose: a revolute joint that neither expects nor is given an axis
+    let free = |k: usize| {
+        let p = prior(k);
+        p.revolute && p.expected.is_none() && p.pinned.is_none()
+    };
+    // a known line of joint k before any choice: its pinned or expected axis
+    let known = |k: usize| -> Option<LineOf> {
+        let p = prior(k);
+        p.pinned
+            .or(match p.expected {
+                Some((Some(q), d)) => Some((q, d)),
+                _ => None,
             })
-        })
+            .map(|(q, d)| (q, d.normalize()))
     };
     let (circles, size) = (&features.circles, features.size);
     let distance = cfg.relative * size;
     let contact = cfg.contact * size;
     let n = parts.len().saturating_sub(1);
-    let mut candidates: Vec<Vec<Family>> = (0..n)
+    let neighbours = |k: usize| {
+        [k.checked_sub(1), Some(k + 1)]
+            .into_iter()
+            .flatten()
+            .filter(move |&j| j < n)
+    };
+    let limit = cfg.max_gap * size;
+    let (mut candidates, apart): (Vec<Vec<Family>>, Vec<Option<f64>>) = (0..n)
         .into_par_iter()
         .map(|k| {
             let mut f = families(&circles[k], &circles[k + 1], cfg, distance, contact);
-            f.retain(|f| f.gap <= cfg.max_gap * size);
+            // the nearest family refused for lying where the parts do not meet
+            let apart = f
+                .iter()
+                .filter(|f| f.gap > limit)
+                .map(|f| f.gap)
+                .min_by(f64::total_cmp);
+            f.retain(|f| f.gap <= limit);
+            if let Some((q, d)) = prior(k).pinned {
+                // the family nearest the given axis, in angle and in offsets of its radius
+                let d = d.normalize();
+                let far = |f: &Family| {
+                    let (p, e) = f.axis;
+                    let radius = f
+                        .parent
+                        .iter()
+                        .map(|&i| circles[k][i].radius)
+                        .fold(distance, f64::max);
+                    e.cross(&d).norm() + (p - q).cross(&d).norm() / radius
+                };
+                f.sort_by(|a, b| far(a).total_cmp(&far(b)));
+                return (f, apart);
+            }
             let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
             let largest = |ids: &[usize], cs: &[CircleEdge]| {
                 ids.iter().map(|&i| cs[i].radius).fold(0.0, f64::max)
@@ -412,8 +510,7 @@ fn joints_from_features_avoiding(
                 largest(&f.parent, &circles[k]) >= bearing
                     && largest(&f.child, &circles[k + 1]) >= bearing
             });
-            f.retain(|f| !avoided(k, f.axis));
-            if let Some(Some((point, direction))) = hints.get(k) {
+            if let Some((point, direction)) = prior(k).expected {
                 let d = direction.normalize();
                 f.retain(|f| {
                     let (p, n) = f.axis;
@@ -422,40 +519,114 @@ fn joints_from_features_avoiding(
                     n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle && near_line
                 });
             }
-            f
+            if free(k) {
+                for j in neighbours(k).filter(|&j| turns(j)) {
+                    if let Some(line) = known(j) {
+                        f.retain(|f| !same_line(&f.axis, &line, size));
+                    }
+                }
+            }
+            (f, apart)
         })
-        .collect();
-    // global assignment: the best-scoring (joint, family) first; its circles are then taken
-    // from the neighbouring joints that share a part with it
+        .unzip();
+    // global assignment: the best-scoring (joint, family) first, the nearer the base on a tie
     let mut chosen: Vec<Option<Family>> = vec![None; n];
     let mut rivals = vec![0usize; n];
     let mut runner_up = vec![0.0f64; n];
+    let mut rival_axis: Vec<Option<LineOf>> = vec![None; n];
+    let mut gave_up: Vec<Option<usize>> = vec![None; n];
     loop {
         let best = (0..n)
             .filter(|&k| chosen[k].is_none())
             .filter_map(|k| candidates[k].first().map(|f| (k, f.score)))
-            .max_by(|a, b| a.1.total_cmp(&b.1));
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         let Some((k, _)) = best else { break };
+        let line = candidates[k][0].axis;
+        // the free neighbours that would lose this line
+        let sharing: Vec<usize> = neighbours(k)
+            .filter(|&j| turns(k) && free(j) && chosen[j].is_none())
+            .collect();
+        if free(k) {
+            // a neighbour that shows only this line keeps it when this joint shows another
+            let other = candidates[k][1..]
+                .iter()
+                .any(|f| !same_line(&f.axis, &line, size));
+            let starved = sharing.iter().copied().find(|&j| {
+                turns(j)
+                    && !candidates[j].is_empty()
+                    && candidates[j]
+                        .iter()
+                        .all(|f| same_line(&f.axis, &line, size))
+            });
+            if let (true, Some(j)) = (other, starved) {
+                candidates[k].remove(0);
+                candidates[k].retain(|f| !same_line(&f.axis, &line, size));
+                gave_up[k] = Some(j);
+                continue;
+            }
+        }
         let family = candidates[k].remove(0);
         rivals[k] = candidates[k].len();
         runner_up[k] = candidates[k].first().map_or(0.0, |f| f.score);
-        // the child part's circles are the next joint's parent circles, and vice versa
-        if k + 1 < n {
-            candidates[k + 1].retain(|f| !f.parent.iter().any(|i| family.child.contains(i)));
-        }
-        if k > 0 {
-            candidates[k - 1].retain(|f| !f.child.iter().any(|i| family.parent.contains(i)));
+        rival_axis[k] = candidates[k].first().map(|f| f.axis);
+        // the child part's circles are the next joint's parent circles, and vice versa; a
+        // free revolute neighbour loses this line too. Either way, a neighbour's family on
+        // the line is the parts' shape carrying on, and it is said so
+        for j in neighbours(k) {
+            let shares = |f: &Family| {
+                if j > k {
+                    f.parent.iter().any(|i| family.child.contains(i))
+                } else {
+                    f.child.iter().any(|i| family.parent.contains(i))
+                }
+            };
+            let on_line =
+                |f: &Family| sharing.contains(&j) && same_line(&f.axis, &family.axis, size);
+            let lost_line = candidates[j].iter().any(|f| {
+                (shares(f) || on_line(f)) && turns(j) && same_line(&f.axis, &family.axis, size)
+            });
+            candidates[j].retain(|f| !shares(f) && !on_line(f));
+            if lost_line && turns(k) && chosen[j].is_none() {
+                gave_up[j] = Some(k);
+            }
         }
         chosen[k] = Some(family);
     }
+    // the lines a free joint without a family must still avoid: its revolute neighbours'
+    let lines: Vec<Vec<LineOf>> = (0..n)
+        .map(|k| {
+            if !free(k) {
+                return Vec::new();
+            }
+            neighbours(k)
+                .filter(|&j| turns(j))
+                .filter_map(|j| known(j).or(chosen[j].as_ref().map(|f| f.axis)))
+                .collect()
+        })
+        .collect();
+    let avoided = |k: usize, line: LineOf| {
+        let line = (line.0, line.1.normalize());
+        lines[k].iter().any(|l| same_line(l, &line, size))
+    };
     (0..n)
+        .into_par_iter()
         .map(|k| {
             let (pc, cc) = (&circles[k], &circles[k + 1]);
             let names = (parts[k].name.as_str(), parts[k + 1].name.as_str());
+            let rival = Rival {
+                score: runner_up[k],
+                count: rivals[k],
+                axis: rival_axis[k],
+            };
             if let Some(f) = &chosen[k] {
-                return joint_of(f, (pc, cc), names, contact, runner_up[k], rivals[k]);
+                let mut j = joint_of(f, (pc, cc), names, (distance, contact), rival, true);
+                j.gave_up = gave_up[k];
+                return j;
             }
-            let hint = hints.get(k).copied().flatten();
+            // a pinned axis is searched around as an expected one
+            let hint = prior(k)
+                .expected
+                .or(prior(k).pinned.map(|(q, d)| (Some(q), d)));
             // sharp circles that miss each other say more than smooth surfaces can
             let split = split_mate((pc, cc), (&parts[k], &parts[k + 1]), cfg, size, hint);
             // smooth housings show no sharp circle: their cylindrical surfaces around the
@@ -488,8 +659,8 @@ fn joints_from_features_avoiding(
             };
             let mut found: Option<Housing> = None;
             for (q, d) in proposals {
-                let hp = housing_cylinders(&features.welded[k], (q, d), cfg);
-                let hc = housing_cylinders(&features.welded[k + 1], (q, d), cfg);
+                let hp = housing_cylinders(features.welded(parts, k), (q, d), cfg);
+                let hc = housing_cylinders(features.welded(parts, k + 1), (q, d), cfg);
                 let mut f = families(&hp, &hc, cfg, distance, contact);
                 f.retain(|f| {
                     let (p, n) = f.axis;
@@ -503,14 +674,18 @@ fn joints_from_features_avoiding(
                 if let Some(best) = f.first()
                     && found.as_ref().is_none_or(|b| best.score > b.0.score)
                 {
-                    let runner = f.get(1).map_or(0.0, |r| r.score);
-                    let rivals = f.len() - 1;
-                    found = Some((best.clone(), hp, hc, runner, rivals));
+                    let rival = Rival {
+                        score: f.get(1).map_or(0.0, |r| r.score),
+                        count: f.len() - 1,
+                        axis: f.get(1).map(|r| r.axis),
+                    };
+                    found = Some((best.clone(), hp, hc, rival));
                 }
             }
-            if let Some((best, hp, hc, runner, rivals)) = found {
-                let mut j = joint_of(&best, (&hp, &hc), names, contact, runner, rivals);
+            if let Some((best, hp, hc, rival)) = found {
+                let mut j = joint_of(&best, (&hp, &hc), names, (distance, contact), rival, false);
                 j.circles = (pc.len(), cc.len());
+                j.gave_up = gave_up[k];
                 return j;
             }
             MeshJoint {
@@ -526,29 +701,47 @@ fn joints_from_features_avoiding(
                 rivals: 0,
                 circles: (pc.len(), cc.len()),
                 split,
+                flush: 0,
+                circle_ids: (Vec::new(), Vec::new()),
+                rejected: Vec::new(),
+                cleanest: f64::NAN,
+                rival_axis: None,
+                gave_up: gave_up[k],
+                apart: apart[k].map(|gap| (gap, limit)),
             }
         })
         .collect()
 }
 
-/// A joint from its chosen family: the axis fitted near the mating point, with its evidence.
+/// The candidates a joint's chosen family was preferred to: the runner-up's score and first
+/// estimate of its axis, and how many there were.
+#[derive(Debug, Clone, Copy)]
+struct Rival {
+    score: f64,
+    count: usize,
+    axis: Option<LineOf>,
+}
+
+/// A joint from its chosen family: the axis fitted near the mating point to the features
+/// that agree at the data's precision, with its evidence. `indexed`: the circles are the
+/// parts' own lists (not housing cylinders found for this joint), so their indices are kept.
 fn joint_of(
     f: &Family,
     (pc, cc): (&[CircleEdge], &[CircleEdge]),
     (parent, child): (&str, &str),
-    contact: f64,
-    runner_up: f64,
-    rivals: usize,
+    (distance, contact): (f64, f64),
+    rival: Rival,
+    indexed: bool,
 ) -> MeshJoint {
-    let all: Vec<(&CircleEdge, Side, &str)> = f
+    let all: Vec<Member> = f
         .parent
         .iter()
-        .map(|&i| (&pc[i], Side::Parent, parent))
-        .chain(f.child.iter().map(|&j| (&cc[j], Side::Child, child)))
+        .map(|&i| (&pc[i], Side::Parent, parent, i))
+        .chain(f.child.iter().map(|&j| (&cc[j], Side::Child, child, j)))
         .collect();
     // the mating point: between the two sides' features nearest each other along the
-    // family's axis
-    let (p0, d0, ..) = fit_family(&all);
+    // family's axis (its first estimate places them well within the contact window)
+    let (p0, d0) = f.axis;
     let along = |c: &CircleEdge| (c.center - p0).dot(&d0);
     let mut best = (f64::INFINITY, 0.0);
     for &i in &f.parent {
@@ -563,22 +756,63 @@ fn joint_of(
     // flange, the far end of a link) share the line only as well as the parts were
     // modelled, so the axis is fitted to the features near the contact
     let window = contact.max(best.0);
-    let near: Vec<(&CircleEdge, Side, &str)> = all
+    let both = |set: &[Member]| {
+        set.iter().any(|u| u.1 == Side::Parent) && set.iter().any(|u| u.1 == Side::Child)
+    };
+    let near: Vec<Member> = all
         .iter()
         .copied()
         .filter(|(c, ..)| (along(c) - best.1).abs() <= window)
         .collect();
-    let sides = |side| near.iter().filter(|u| u.1 == side).count();
-    let used = if sides(Side::Parent) > 0 && sides(Side::Child) > 0 {
-        near
+    let near = if both(&near) { near } else { all };
+    // of those, the ones that agree at the data's own precision: an arc chain of a rim cut
+    // by other material, fitted as one circle, is listed, not fitted (unless a side would
+    // be left without features)
+    let relative = |c: &CircleEdge| c.rms / c.radius;
+    let cleanest = near
+        .iter()
+        .map(|u| relative(u.0))
+        .fold(f64::INFINITY, f64::min);
+    let (used, rejected): (Vec<Member>, Vec<Member>) = near
+        .iter()
+        .partition(|u| crate::precision::agrees(relative(u.0), cleanest));
+    let (used, rejected) = if both(&used) {
+        (used, rejected)
     } else {
-        all
+        (near, Vec::new())
     };
-    let (point, direction, rms, (direction_sigma, position_sigma)) = fit_family(&used);
+    // fitted: the sharp edges where both sides have them. A surface ring is a patch's
+    // boundary, which follows its cylinder only as far as the patch runs unbroken (where
+    // other material crosses the face, its ends are arcs at other heights): rings support
+    // the family and stand in for edges a side lacks
+    let edges: Vec<Member> = used
+        .iter()
+        .copied()
+        .filter(|u| u.0.kind == FeatureKind::Edge)
+        .collect();
+    let fitted = if both(&edges) { edges } else { used.clone() };
+    let (point, direction, rms, (direction_sigma, position_sigma)) = fit_family(&fitted);
     let best = (best.0, (p0 + d0 * best.1 - point).dot(&direction));
     // the axis is written through the contact: its σ across the axis there is the fit
     // point's grown by the direction's over the distance between them
     let position_sigma = position_sigma.hypot(best.1 * direction_sigma);
+    let on_axis = |c: &CircleEdge| (c.center - point).dot(&direction);
+    let mut flush = 0;
+    for a in fitted.iter().filter(|u| u.1 == Side::Parent) {
+        for b in fitted.iter().filter(|u| u.1 == Side::Child) {
+            if (on_axis(a.0) - on_axis(b.0)).abs() <= distance {
+                flush += 1;
+            }
+        }
+    }
+    let ids = |side| {
+        if indexed {
+            fitted.iter().filter(|u| u.1 == side).map(|u| u.3).collect()
+        } else {
+            Vec::new()
+        }
+    };
+    let feature = |(c, side, part, _): &Member| Feature::of(c, *side, part);
     MeshJoint {
         axis: Some((point, direction)),
         contact: Some(point + direction * best.1),
@@ -586,17 +820,24 @@ fn joint_of(
         rms,
         direction_sigma,
         position_sigma,
-        confidence: f.score / (f.score + runner_up),
+        confidence: f.score / (f.score + rival.score),
         equal_pairs: f.equal_pairs,
-        features: used
-            .iter()
-            .map(|(c, side, part)| Feature::of(c, *side, part))
-            .collect(),
-        rivals,
+        features: used.iter().map(feature).collect(),
+        rivals: rival.count,
         circles: (pc.len(), cc.len()),
         split: None,
+        flush,
+        circle_ids: (ids(Side::Parent), ids(Side::Child)),
+        rejected: rejected.iter().map(feature).collect(),
+        cleanest,
+        rival_axis: rival.axis,
+        gave_up: None,
+        apart: None,
     }
 }
+
+/// A feature of a family: its circle, side, part and index in that part's list.
+type Member<'a> = (&'a CircleEdge, Side, &'a str, usize);
 
 /// A housing surface fitted: its axis direction, its section, the arc it covers, its vertices.
 type HousingFit = (Vector3<f64>, dhx_geom::Circle, f64, Vec<Point3<f64>>);
@@ -787,7 +1028,7 @@ fn split_mate(
 /// which only support, at half weight), started from their radius-weighted mean normal and
 /// centroid.
 /// The family's axis (point, direction), its residual and its 1σ (direction, position).
-fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>, f64, (f64, f64)) {
+fn fit_family(used: &[Member]) -> (Point3<f64>, Vector3<f64>, f64, (f64, f64)) {
     let feats: Vec<&CircleEdge> = used.iter().map(|u| u.0).collect();
     let n0 = feats[0].normal;
     let dir = feats
@@ -824,7 +1065,7 @@ fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>,
             } else {
                 f.direction
             };
-            let sigma = crate::pair_coaxial::with_vertex_precision(
+            let sigma = crate::precision::with_vertex_precision(
                 (f.direction_sigma, f.position_sigma),
                 &f.point,
                 feats.iter().map(|c| c.radius).fold(0.0, f64::max),
@@ -836,5 +1077,131 @@ fn fit_family(used: &[(&CircleEdge, Side, &str)]) -> (Point3<f64>, Vector3<f64>,
                 (feats.iter().map(|c| c.rms * c.rms).sum::<f64>() / feats.len() as f64).sqrt();
             (center, dir, rms, (f64::INFINITY, f64::INFINITY))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dhx_mesh::Mesh;
+
+    /// A circle of `radius` about the Z axis at height `z`, its edge points displaced
+    /// radially by `bump(angle)` (a clean rim for zero), as a fit of them would see it.
+    fn rim(radius: f64, z: f64, bump: impl Fn(f64) -> f64) -> CircleEdge {
+        let points: Vec<Point3<f64>> = (0..64)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::TAU / 64.0;
+                let r = radius + bump(a);
+                Point3::new(r * a.cos(), r * a.sin(), z)
+            })
+            .collect();
+        let shift = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / 64.0;
+        let rms = (points
+            .iter()
+            .map(|p| ((p.coords - shift).xy().norm() - radius).powi(2))
+            .sum::<f64>()
+            / 64.0)
+            .sqrt();
+        CircleEdge {
+            center: Point3::from(shift),
+            normal: Vector3::z(),
+            radius,
+            rms,
+            points: 64,
+            coverage: std::f64::consts::TAU,
+            edge_points: points,
+            kind: FeatureKind::Edge,
+        }
+    }
+
+    /// Two parts 0.4 m across (their size sets the tolerances) with the given circles, and
+    /// the engine's joint between them.
+    fn joint(parent: Vec<CircleEdge>, child: Vec<CircleEdge>) -> MeshJoint {
+        let part = |name: &str, z: f64| Part {
+            name: name.into(),
+            meshes: vec![Mesh {
+                positions: vec![Point3::new(-0.2, -0.2, z), Point3::new(0.2, 0.2, z)],
+                triangles: Vec::new(),
+            }],
+        };
+        let parts = [part("parent", -0.1), part("child", 0.1)];
+        let features = BodyFeatures {
+            circles: vec![parent, child],
+            welded: vec![OnceLock::new(), OnceLock::new()],
+            weld: 1e-6,
+            size: parts[0].size(),
+        };
+        let prior = JointPrior {
+            revolute: true,
+            ..JointPrior::default()
+        };
+        chain_joints(&features, &parts, &EvidenceConfig::default(), &[prior]).remove(0)
+    }
+
+    /// Equal rims of two tubes whose far ends share a line (an arm straight at home): the
+    /// parts do not meet there, so they are no mate; a rim of the child near the parent's
+    /// is. The limit is the gap of the nearest pair, a quarter of the median part size.
+    #[test]
+    fn equal_rims_far_apart_on_one_line_are_no_insert() {
+        let size = 0.4f64.hypot(0.4);
+        let limit = EvidenceConfig::default().max_gap * size;
+        let parent = || vec![rim(0.05, 0.0, |_| 0.0), rim(0.049, -0.001, |_| 0.0)];
+        let far = vec![
+            rim(0.05, limit + 0.08, |_| 0.0),
+            rim(0.05, limit + 0.01, |_| 0.0),
+        ];
+        assert!(joint(parent(), far.clone()).axis.is_none());
+        let mut near = far.clone();
+        near.push(rim(0.05, limit - 1e-3, |_| 0.0));
+        let (_, d) = joint(parent(), near.clone())
+            .axis
+            .expect("the near rim makes a mate");
+        assert!(d.cross(&Vector3::z()).norm() < 1e-12);
+        near.pop();
+        near.push(rim(0.05, limit + 1e-3, |_| 0.0));
+        let refused = joint(parent(), near);
+        assert!(refused.axis.is_none());
+        // and the refusal says how far apart they are, against the limit
+        let (gap, max) = refused.apart.expect("the refused family is named");
+        assert!((gap - (limit + 1e-3)).abs() < 1e-9 && (max - limit).abs() < 1e-12);
+    }
+
+    /// The rims of an Insert, clean on the child, on the parent one clean and one cut by a
+    /// beam (its points pushed out over a quarter turn): the axis is the clean rims', not
+    /// pulled towards the cut one, which is named as left out.
+    #[test]
+    fn a_rim_cut_by_other_material_is_left_out_of_the_fit() {
+        let cut = |a: f64| {
+            if a < std::f64::consts::FRAC_PI_2 {
+                2e-3
+            } else {
+                0.0
+            }
+        };
+        let j = joint(
+            vec![rim(0.05, 0.0, |_| 0.0), rim(0.05, -0.01, cut)],
+            vec![rim(0.05, 0.0, |_| 0.0)],
+        );
+        let (p, d) = j.axis.unwrap();
+        let off = (p.coords - Vector3::z() * p.z).norm();
+        assert!(off < 1e-12, "the axis is {off:e} off");
+        assert!(d.cross(&Vector3::z()).norm() < 1e-12);
+        assert_eq!(
+            j.circle_ids,
+            (vec![0], vec![0]),
+            "the cut rim is not in the fit"
+        );
+        assert_eq!(j.rejected.len(), 1, "and it is named as left out");
+        assert!(j.rejected[0].rms > 1e-4, "{:?}", j.rejected);
+        assert!(j.rms < 1e-12, "{}", j.rms);
+        assert!(j.direction_sigma < 1e-6 && j.position_sigma < 1e-6, "{j:?}");
+        assert_eq!(j.flush, 1);
+        // with every rim clean nothing is left out
+        let clean = joint(
+            vec![rim(0.05, 0.0, |_| 0.0), rim(0.05, -0.01, |_| 0.0)],
+            vec![rim(0.05, 0.0, |_| 0.0)],
+        );
+        assert!(clean.rejected.is_empty());
+        assert_eq!(clean.circle_ids, (vec![0, 1], vec![0]));
     }
 }

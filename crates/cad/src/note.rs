@@ -208,7 +208,7 @@ impl fmt::Display for CadNote {
                     "joint {joint}: {} circle(s) left out of the axis fit ({}): their residual over radius is over {:.0} times the cleanest circle's ({cleanest:.1e}); a rim cut into arcs by material crossing the mating face?",
                     circles.len(),
                     list.join("; "),
-                    crate::pair_coaxial::CLEAN_FACTOR
+                    crate::precision::CLEAN_FACTOR
                 )
             }
             CadNote::PoorFit {
