@@ -68,8 +68,10 @@ const INTERNAL_ERROR: u8 = 70;
 /// (16 calls). mimalloc did the same, but its arena reservation cost 1 ms at every start
 /// (docs/PERFORMANCE.md). Setting those turns off glibc's sliding mmap threshold, which
 /// would leave every block over 128 KB to its own `mmap`, faulted in afresh each time: a
-/// million-triangle assembly (a mesh's normals, welds and patches, one after another) took
-/// 54,000 page faults against 22,000 with the threshold at 32 MB, the most glibc allows.
+/// million triangles searched for edges and surface patches (a mesh's normals, weld and
+/// patches, one after another) took 54,465 page faults, 35,931 with the threshold at 2 MB.
+/// Not higher: at 4 MB a 10 M-row traces file's blocks stay in the heap once freed, and its
+/// peak grew from 2.0 to 2.3 times the file.
 fn tune_allocator() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets glibc's malloc parameters; it is called before any thread
@@ -77,7 +79,7 @@ fn tune_allocator() {
     unsafe {
         libc::mallopt(libc::M_TOP_PAD, 16 << 20);
         libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
-        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 2 << 20);
     }
 }
 

@@ -4,8 +4,11 @@
 
 use crate::CadError;
 use crate::circle_edges::{CircleEdge, FeatureKind};
+use crate::error::Refusal;
 use crate::joint_fit::JointAxisFit;
-use crate::mesh_joints::{EvidenceConfig, JointPrior, Side, body_features, chain_joints};
+use crate::mesh_joints::{
+    EvidenceConfig, JointPrior, Side, body_features, chain_joints, edge_features,
+};
 use crate::note::CadNote;
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use dhx_mesh::{Assembly, JointSpec, ManifestJoint, Part};
@@ -175,8 +178,14 @@ pub fn found_axes_from_assembly(
             revolute: !is_prismatic(asm, k),
         })
         .collect();
-    let features = body_features(&asm.parts, &cfg.evidence);
-    let mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
+    // sharp edges first; where a joint shows no family of them, the search again with the
+    // parts' smooth surfaces too (one engine either way, the patches found only if needed)
+    let mut features = edge_features(&asm.parts, &cfg.evidence);
+    let mut mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
+    if mesh.iter().any(|j| j.axis.is_none()) {
+        features = body_features(&asm.parts, &cfg.evidence);
+        mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
+    }
     let circles: Vec<Vec<CircleEdge>> = features.circles().to_vec();
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
@@ -269,8 +278,13 @@ pub fn found_axes_from_assembly(
                     child: asm.parts[i + 1].name.clone(),
                     parent_circles: pc.len(),
                     child_circles: cc.len(),
-                    apart: joint.apart,
-                    shared_with: joint.gave_up.map(|k| joint_name(asm, k)),
+                    refused: match (joint.apart, joint.gave_up) {
+                        (Some((gap, limit)), _) => Some(Box::new(Refusal::Apart { gap, limit })),
+                        (None, Some(k)) => Some(Box::new(Refusal::OnLine {
+                            other: joint_name(asm, k),
+                        })),
+                        (None, None) => None,
+                    },
                 },
             ));
             // a placeholder, never returned: the joint is reported as missing

@@ -77,13 +77,26 @@ fn face_normal(m: &Mesh, t: &[u32; 3]) -> Vector3<f64> {
 /// The sharp and boundary edges of a welded mesh: edges with one face, with more than two
 /// (non-manifold), or whose two faces turn by more than the sharp angle.
 pub fn sharp_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<[u32; 2]> {
-    let m = &w.mesh;
+    sharp_edges_of(w, &face_normals(&w.mesh), cfg)
+}
+
+/// Every face's normal, unnormalised (its length twice the face's area): computed once for
+/// the sharp-edge and the surface-patch passes of one mesh.
+pub(crate) fn face_normals(m: &Mesh) -> Vec<Vector3<f64>> {
+    m.triangles.iter().map(|t| face_normal(m, t)).collect()
+}
+
+/// [`sharp_edges`] with the mesh's [`face_normals`].
+pub(crate) fn sharp_edges_of(
+    w: &WeldedMesh,
+    normals: &[Vector3<f64>],
+    cfg: &EdgeConfig,
+) -> Vec<[u32; 2]> {
     let cos_sharp = cfg.sharp.cos();
     w.edges()
         .filter(|(_, faces)| match faces {
             [f, g] => {
-                let n1 = face_normal(m, &m.triangles[*f as usize]);
-                let n2 = face_normal(m, &m.triangles[*g as usize]);
+                let (n1, n2) = (normals[*f as usize], normals[*g as usize]);
                 let (l1, l2) = (n1.norm(), n2.norm());
                 l1 == 0.0 || l2 == 0.0 || n1.dot(&n2) / (l1 * l2) < cos_sharp
             }
@@ -255,11 +268,20 @@ fn split_at_repeats(
 
 /// The circular edges of a welded mesh.
 pub fn circle_edges(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    circle_edges_of(w, &face_normals(&w.mesh), cfg)
+}
+
+/// [`circle_edges`] with the mesh's [`face_normals`].
+pub(crate) fn circle_edges_of(
+    w: &WeldedMesh,
+    normals: &[Vector3<f64>],
+    cfg: &EdgeConfig,
+) -> Vec<CircleEdge> {
     let m = &w.mesh;
     // each chain is fitted on its own, on every core (in chain order: the same list on any
     // number of threads); a part's fits are a tenth of `dhx axes` on a fine mesh, and a
     // part of several on two cores was their tail
-    let chains = chain_edges(m, &sharp_edges(w, cfg), cfg.max_turn);
+    let chains = chain_edges(m, &sharp_edges_of(w, normals, cfg), cfg.max_turn);
     chains
         .into_par_iter()
         .filter_map(|chain| {

@@ -14,15 +14,17 @@ const MIN_FACES: usize = 8;
 
 /// The cylindrical patches of a welded mesh, as one circle feature per ring of vertices.
 pub fn cylinder_patches(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
+    cylinder_patches_of(w, &crate::circle_edges::face_normals(&w.mesh), cfg)
+}
+
+/// [`cylinder_patches`] with the mesh's face normals (unnormalised, as
+/// `circle_edges::face_normals` gives them).
+pub(crate) fn cylinder_patches_of(
+    w: &WeldedMesh,
+    normals: &[Vector3<f64>],
+    cfg: &EdgeConfig,
+) -> Vec<CircleEdge> {
     let m = &w.mesh;
-    let normals: Vec<Vector3<f64>> = m
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|i| m.positions[i as usize]);
-            (b - a).cross(&(c - a))
-        })
-        .collect();
     // faces joined across smooth manifold edges
     let mut regions = DisjointSets::new(m.triangles.len());
     let cos_sharp = cfg.sharp.cos();
@@ -43,7 +45,7 @@ pub fn cylinder_patches(w: &WeldedMesh, cfg: &EdgeConfig) -> Vec<CircleEdge> {
         .filter(|f| f.len() >= MIN_FACES)
     {
         let faces: Vec<u32> = faces.into_iter().map(|f| f as u32).collect();
-        out.extend(patch(m, &normals, &faces, &mut seen, cfg));
+        out.extend(patch(m, normals, &faces, &mut seen, cfg));
     }
     out
 }

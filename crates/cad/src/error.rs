@@ -22,10 +22,10 @@ pub enum CadError {
     /// Two consecutive parts share no coaxial circles: no joint axis can be seen.
     #[error(
         "joint {joint} between parts {parent:?} and {child:?}: {}; the joint axis cannot be seen",
-        match (apart, shared_with) {
-            (Some((gap, limit)), _) => format!("their coaxial features lie {gap:.4e} m apart along their axis at the nearest, where the parts do not meet (a mate is within {limit:.4e} m, a quarter of the median part)"),
-            (None, Some(other)) => format!("the coaxial features they share lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice"),
-            (None, None) => format!("no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second)"),
+        match refused.as_deref() {
+            Some(Refusal::Apart { gap, limit }) => format!("their coaxial features lie {gap:.4e} m apart along their axis at the nearest, where the parts do not meet (a mate is within {limit:.4e} m, a quarter of the median part)"),
+            Some(Refusal::OnLine { other }) => format!("the coaxial features they share lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice"),
+            None => format!("no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second)"),
         }
     )]
     NoEvidence {
@@ -39,10 +39,25 @@ pub enum CadError {
         parent_circles: usize,
         /// Circles found on the child.
         child_circles: usize,
-        /// The smallest axial gap (m) of a coaxial family refused because the parts do not
-        /// meet there, and the limit (m).
-        apart: Option<(f64, f64)>,
-        /// The neighbouring joint whose line the parts' coaxial features lie on.
-        shared_with: Option<String>,
+        /// Why the coaxial features the parts do share are no joint, if they share any.
+        refused: Option<Box<Refusal>>,
+    },
+}
+
+/// Why coaxial features two parts share are not their joint's evidence.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Refusal {
+    /// They lie farther apart along their axis than the parts meet.
+    Apart {
+        /// The smallest axial gap of such a family (m).
+        gap: f64,
+        /// The largest a mate has (m).
+        limit: f64,
+    },
+    /// They lie on a revolute neighbour's axis.
+    OnLine {
+        /// The neighbouring joint.
+        other: String,
     },
 }

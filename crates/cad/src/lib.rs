@@ -44,11 +44,12 @@ pub use circle_edges::{
     CircleEdge, EdgeConfig, FeatureKind, chain_edges, circle_edges, sharp_edges,
 };
 pub use cylinder_patches::cylinder_patches;
-pub use error::CadError;
+pub use error::{CadError, Refusal};
 pub use joint_fit::JointAxisFit;
 pub use mesh_joints::{
     BodyFeatures, EvidenceConfig, ExpectedAxis, Feature, JointPrior, LineOf, MeshJoint, Side,
-    Split, body_features, chain_joints, joints_from_features, mesh_joints, mesh_joints_near,
+    Split, body_features, chain_joints, edge_features, joints_from_features, mesh_joints,
+    mesh_joints_near,
 };
 pub use note::CadNote;
 pub use precision::POOR_FIT;

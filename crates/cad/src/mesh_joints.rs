@@ -4,8 +4,8 @@
 //! chain globally so that a family that explains one joint is not taken again by its
 //! neighbour. A joint without a family is reported as such, never guessed.
 
-use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges};
-use crate::cylinder_patches::cylinder_patches;
+use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges_of, face_normals};
+use crate::cylinder_patches::cylinder_patches_of;
 use dhx_geom::{DisjointSets, fit_coaxial_circles_weighted};
 use dhx_mesh::{Part, WeldedMesh};
 use nalgebra::{Point3, Vector3};
@@ -380,6 +380,17 @@ impl BodyFeatures {
 
 /// Finds every part's features (welded by position first, 1e-5 of the median part size).
 pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
+    features_of(parts, cfg, true)
+}
+
+/// [`body_features`] of sharp edges only, without smooth surface patches: an exact CAD
+/// export bounds every face with sharp edges, so the patches (the costlier half of the
+/// search on a fine mesh) are only worth finding where a joint shows no family of edges.
+pub fn edge_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
+    features_of(parts, cfg, false)
+}
+
+fn features_of(parts: &[Part], cfg: &EvidenceConfig, patches: bool) -> BodyFeatures {
     let size = median_size(parts);
     let weld = 1e-5 * size;
     // each mesh welded, searched and let go: parts and meshes are independent
@@ -390,8 +401,12 @@ pub fn body_features(parts: &[Part], cfg: &EvidenceConfig) -> BodyFeatures {
                 .par_iter()
                 .flat_map_iter(|m| {
                     let w = m.weld(weld);
-                    let mut found = circle_edges(&w, &cfg.edges);
-                    found.extend(cylinder_patches(&w, &cfg.edges));
+                    // the faces' normals once, for both passes
+                    let normals = face_normals(&w.mesh);
+                    let mut found = circle_edges_of(&w, &normals, &cfg.edges);
+                    if patches {
+                        found.extend(cylinder_patches_of(&w, &normals, &cfg.edges));
+                    }
                     found
                 })
                 .collect()

@@ -240,6 +240,9 @@ fn an_insert_on_the_previous_joints_line_is_no_joint() {
         "{:?}",
         found.joints[1]
     );
+    // and its error says why: the circles it shares lie on J1's line
+    let why = found.joints[1].as_ref().unwrap_err().to_string();
+    assert!(why.contains("lie on joint J1's axis"), "{why}");
     assert!(
         found
             .warnings

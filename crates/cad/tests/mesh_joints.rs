@@ -321,3 +321,32 @@ fn smooth_housings_show_their_axis_around_an_expected_one() {
         assert!(j.features.iter().all(|f| (f.radius - 0.04).abs() < 1e-9));
     }
 }
+
+/// The same filleted drums as an assembly: they share no sharp circle, and the assembly
+/// path, searching sharp edges first, finds the housings around the axis their rims propose
+/// as `dhx check` does (one engine).
+#[test]
+fn an_assembly_of_smooth_housings_gives_their_axis() {
+    use dhx_testkit::filleted_cylinder;
+    let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+    let drum = |name: &str, a: f64, b: f64| Part {
+        name: name.into(),
+        meshes: vec![filleted_cylinder(
+            p(0.0, 0.0, a),
+            p(0.0, 0.0, b),
+            0.04,
+            0.005,
+            64,
+        )],
+    };
+    let asm = dhx_mesh::Assembly {
+        parts: vec![drum("drum", 0.1, 0.0), drum("turret", 0.1, 0.2)],
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let found = dhx_cad::axes_from_assembly(&asm, &dhx_cad::AssemblyConfig::default()).unwrap();
+    let a = &found.axes.axes[0];
+    assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
+    assert!(a.point.unwrap().coords.xy().norm() < 1e-9, "{a:?}");
+    assert!(found.evidence[0].pairs > 0 && found.evidence[0].circles.0.is_empty());
+}
