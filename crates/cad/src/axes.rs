@@ -13,6 +13,7 @@ use crate::note::CadNote;
 use dhx_extract::{JointAxis, RobotAxes, Tool};
 use dhx_mesh::{Assembly, JointSpec, ManifestJoint, Part};
 use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
 
 /// Options of the axis search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -187,6 +188,34 @@ pub fn found_axes_from_assembly(
         mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
     }
     let circles: Vec<Vec<CircleEdge>> = features.circles().to_vec();
+    // do the parts meet where each joint's features put it? Flush features (a parent's and
+    // a child's touching along the axis, the Insert) say so themselves; otherwise their
+    // surfaces must come within the contact scale inside a ball reaching past the features'
+    // rims
+    let reach = cfg.evidence.contact * typical;
+    let flush = cfg.evidence.relative * typical;
+    let touch: Vec<Option<CadNote>> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let j = &mesh[k];
+            let (Some(c), false) = (j.contact, j.features.is_empty()) else {
+                return None;
+            };
+            if j.gap <= flush {
+                return None;
+            }
+            let radius = 1.5 * j.features.iter().map(|f| f.radius).fold(0.0, f64::max) + reach;
+            let gap = crate::contact::gap_near(&asm.parts[k], &asm.parts[k + 1], &c, radius, reach);
+            gap.is_none_or(|g| g > reach).then(|| CadNote::NoContact {
+                joint: joint_name(asm, k),
+                parent: asm.parts[k].name.clone(),
+                child: asm.parts[k + 1].name.clone(),
+                gap,
+                radius,
+                limit: reach,
+            })
+        })
+        .collect();
     let mut axes = Vec::new();
     let mut evidence = Vec::new();
     let mut missing: Vec<(usize, CadError)> = Vec::new();
@@ -302,6 +331,9 @@ pub fn found_axes_from_assembly(
         };
         let direction = if step < 0.0 { -d } else { d };
         let fit = JointAxisFit::of_mesh(joint, contact, direction);
+        if let Some(note) = touch[i].clone() {
+            warnings.push(note);
+        }
         if joint.equal_pairs == 0 {
             warnings.push(CadNote::OtherRadii {
                 joint: name.clone(),

@@ -30,6 +30,7 @@
 
 mod axes;
 mod circle_edges;
+mod contact;
 mod cylinder_patches;
 mod error;
 mod joint_fit;

@@ -111,6 +111,23 @@ pub enum CadNote {
         /// Its centre, the tool point.
         center: Point3<f64>,
     },
+    /// The two parts' surfaces do not meet at a joint's mating point: an Insert is where
+    /// parts touch, so its axis may be the parts' shapes lining up, not their joint.
+    NoContact {
+        /// The joint.
+        joint: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+        /// How far apart their surfaces are near the mating point (m); `None` when one of
+        /// them has no surface there at all.
+        gap: Option<f64>,
+        /// The radius around the mating point searched (m).
+        radius: f64,
+        /// The gap that still counts as touching (m).
+        limit: f64,
+    },
     /// No tool point given and no circle of the last part on the last axis: the point of
     /// that axis level with the part's farthest vertex along it is the tool point.
     FlangeOnAxis {
@@ -226,6 +243,23 @@ impl fmt::Display for CadNote {
                 "no tool point given: the flange centre is taken as the tool point, the centre of the largest circle on the last axis at the last part's outermost face (radius {radius:.4} m, at {:.4}, {:.4}, {:.4})",
                 c.x, c.y, c.z
             ),
+            CadNote::NoContact {
+                joint,
+                parent,
+                child,
+                gap,
+                radius,
+                limit,
+            } => {
+                let how = match gap {
+                    Some(g) => format!("their surfaces are {g:.3e} m apart"),
+                    None => "one of them has no surface".to_string(),
+                };
+                write!(
+                    f,
+                    "joint {joint}: within {radius:.3e} m of its mating point {how} (touching is within {limit:.3e} m): {parent:?} and {child:?} do not meet where their coaxial features put the joint; check the axis, or give it in the manifest"
+                )
+            }
             CadNote::FlangeOnAxis { center: c } => write!(
                 f,
                 "no tool point given and no circle of the last part on the last axis: the point of the axis level with the part's farthest extent along it ({:.4}, {:.4}, {:.4}) is taken as the tool point",

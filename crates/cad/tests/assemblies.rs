@@ -522,3 +522,61 @@ fn hand_built_assemblies_of_too_few_parts_are_errors() {
         assert_eq!(e, CadError::TooFewParts { found: n });
     }
 }
+
+/// Two tubes of one radius on one line, apart along it: their rims make a coaxial family
+/// (the gap is within what a mate may have), but the parts do not touch, and the joint is
+/// warned of; overlapping tubes whose rims are as far apart do touch (their surfaces
+/// coincide), and flush ones are the Insert: neither is warned of.
+#[test]
+fn parts_that_do_not_meet_at_the_mating_point_are_warned_of() {
+    let tube = |name: &str, a: f64, b: f64| dhx_mesh::Part {
+        name: name.into(),
+        meshes: vec![dhx_testkit::cylinder(
+            Point3::new(0.0, 0.0, a),
+            Point3::new(0.0, 0.0, b),
+            0.04,
+            64,
+        )],
+    };
+    let asm = |parts| dhx_mesh::Assembly {
+        parts,
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let no_contact = |found: &dhx_cad::CadAxes| {
+        found
+            .warnings
+            .iter()
+            .filter_map(|w| match w {
+                dhx_cad::CadNote::NoContact { gap, .. } => Some(*gap),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+    };
+    let cfg = AssemblyConfig::default();
+    let apart = axes_from_assembly(
+        &asm(vec![tube("base", 0.0, 0.1), tube("top", 0.13, 0.23)]),
+        &cfg,
+    )
+    .unwrap();
+    let gaps = no_contact(&apart);
+    assert_eq!(gaps.len(), 1, "{:?}", apart.warnings);
+    let gap = gaps[0].expect("both parts have surface near the mating point");
+    assert!((gap - 0.03).abs() < 1e-9, "{gap}");
+    let overlapping = axes_from_assembly(
+        &asm(vec![tube("base", 0.0, 0.1), tube("top", 0.07, 0.17)]),
+        &cfg,
+    )
+    .unwrap();
+    assert!(
+        no_contact(&overlapping).is_empty(),
+        "{:?}",
+        overlapping.warnings
+    );
+    let flush = axes_from_assembly(
+        &asm(vec![tube("base", 0.0, 0.1), tube("top", 0.1, 0.2)]),
+        &cfg,
+    )
+    .unwrap();
+    assert!(no_contact(&flush).is_empty(), "{:?}", flush.warnings);
+}
