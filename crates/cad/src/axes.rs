@@ -171,12 +171,12 @@ pub fn found_axes_from_assembly(
     let n = asm.parts.len() - 1;
     let priors: Vec<JointPrior> = (0..n)
         .map(|k| JointPrior {
-            // a slide's line has no position: only its direction
-            expected: is_prismatic(asm, k)
-                .then(|| manifest_direction(asm, k).map(|d| (None, d)))
-                .flatten(),
+            expected: None,
             pinned: manifest_hint(asm, k),
             revolute: !is_prismatic(asm, k),
+            // a slide is the manifest's: it needs no evidence and takes none of its
+            // neighbours' (a SCARA's quill is its roll joint's too)
+            given: is_prismatic(asm, k),
         })
         .collect();
     // sharp edges first; where a joint shows no family of them, the search again with the
@@ -307,12 +307,19 @@ pub fn found_axes_from_assembly(
                     child: asm.parts[i + 1].name.clone(),
                     parent_circles: pc.len(),
                     child_circles: cc.len(),
-                    refused: match (joint.apart, joint.gave_up) {
-                        (Some((gap, limit)), _) => Some(Box::new(Refusal::Apart { gap, limit })),
-                        (None, Some(k)) => Some(Box::new(Refusal::OnLine {
+                    // the neighbour's line, then features a neighbour took, then a mate
+                    // too far apart: the first reason that applies
+                    refused: match (joint.gave_up, joint.taken_by, joint.apart) {
+                        (Some(k), ..) => Some(Box::new(Refusal::OnLine {
                             other: joint_name(asm, k),
                         })),
-                        (None, None) => None,
+                        (None, Some(k), _) => Some(Box::new(Refusal::Taken {
+                            other: joint_name(asm, k),
+                        })),
+                        (None, None, Some((gap, limit))) => {
+                            Some(Box::new(Refusal::Apart { gap, limit }))
+                        }
+                        (None, None, None) => None,
                     },
                 },
             ));
@@ -386,7 +393,29 @@ pub fn found_axes_from_assembly(
         None => {
             let last = circles.len() - 1;
             let ev = &evidence[evidence.len() - 1];
-            let (tool, note) = flange_centre(&circles[last], &asm.parts[last], ev, tol, cfg.angle);
+            // the last joint's own mating circles on the last part: its fitted ones, and
+            // every circle there of a radius its parent-side features have (the Insert's
+            // rims along the whole hub, not only those near the contact)
+            let equal = cfg.evidence.equal_radius;
+            let parents: Vec<f64> = mesh[n - 1]
+                .features
+                .iter()
+                .filter(|f| f.side == Side::Parent)
+                .map(|f| f.radius)
+                .collect();
+            let own: Vec<usize> = circles[last]
+                .iter()
+                .enumerate()
+                .filter(|(k, c)| {
+                    ev.circles.1.contains(k)
+                        || parents
+                            .iter()
+                            .any(|&r| (c.radius - r).abs() <= equal * c.radius.max(r) + tol)
+                })
+                .map(|(k, _)| k)
+                .collect();
+            let (tool, note) =
+                flange_centre(&circles[last], &asm.parts[last], ev, &own, (tol, cfg.angle));
             warnings.extend(note);
             tool
         }
@@ -466,8 +495,8 @@ fn flange_centre(
     circles: &[CircleEdge],
     part: &Part,
     ev: &JointAxisFit,
-    tol: f64,
-    angle: f64,
+    own: &[usize],
+    (tol, angle): (f64, f64),
 ) -> (Tool, Option<CadNote>) {
     let along = |p: &Point3<f64>| (p - ev.point).dot(&ev.direction);
     let on_axis = |c: &CircleEdge| {
@@ -477,7 +506,7 @@ fn flange_centre(
     let coaxial: Vec<(usize, &CircleEdge)> = circles
         .iter()
         .enumerate()
-        .filter(|(k, c)| c.kind == FeatureKind::Edge && !ev.circles.1.contains(k) && on_axis(c))
+        .filter(|(k, c)| c.kind == FeatureKind::Edge && !own.contains(k) && on_axis(c))
         .collect();
     if let Some(far) = coaxial
         .iter()
@@ -526,18 +555,6 @@ fn manifest_hint(asm: &Assembly, k: usize) -> Option<(Point3<f64>, Vector3<f64>)
             ..
         }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => {
             Some((Point3::from(*p) * asm.scale, Vector3::from(*d).normalize()))
-        }
-        _ => None,
-    }
-}
-
-/// The direction the manifest gives joint `k`, if finite and not zero.
-fn manifest_direction(asm: &Assembly, k: usize) -> Option<Vector3<f64>> {
-    match asm.manifest.joints.as_ref()?.get(k)? {
-        ManifestJoint::Spec(JointSpec {
-            direction: Some(d), ..
-        }) if d.iter().all(|v| v.is_finite()) && d.iter().any(|v| *v != 0.0) => {
-            Some(Vector3::from(*d).normalize())
         }
         _ => None,
     }
@@ -630,7 +647,7 @@ mod tests {
         circles.push(circle([0.1, 0.2 + 2e-7, 0.5], 0.06));
         circles.push(circle([0.1, 0.2, 0.49999], 0.02));
         circles.push(circle([0.1, 0.2, 0.4], 0.08));
-        let (tool, note) = flange_centre(&circles, &part(0.5), &last_axis(), 1e-4, 1e-3);
+        let (tool, note) = flange_centre(&circles, &part(0.5), &last_axis(), &[0], (1e-4, 1e-3));
         let Tool::Point(p) = tool else {
             panic!("{tool:?}")
         };
@@ -646,7 +663,7 @@ mod tests {
             circle([0.1, 0.2, 0.0], 0.03),
             circle([0.145, 0.2, 0.5], 0.004),
         ];
-        let (tool, note) = flange_centre(&circles, &part(0.52), &last_axis(), 1e-4, 1e-3);
+        let (tool, note) = flange_centre(&circles, &part(0.52), &last_axis(), &[0], (1e-4, 1e-3));
         let Tool::Point(p) = tool else {
             panic!("{tool:?}")
         };

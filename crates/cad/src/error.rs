@@ -24,7 +24,8 @@ pub enum CadError {
         "joint {joint} between parts {parent:?} and {child:?}: {}; the joint axis cannot be seen",
         match refused.as_deref() {
             Some(Refusal::Apart { gap, limit }) => format!("their coaxial features lie {gap:.4e} m apart along their axis at the nearest, where the parts do not meet (a mate is within {limit:.4e} m, a quarter of the median part)"),
-            Some(Refusal::OnLine { other }) => format!("the coaxial features they share lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice"),
+            Some(Refusal::OnLine { other }) => format!("the coaxial features they share lie on joint {other}'s axis, and two revolute joints on one line would turn the same part twice (give both axes in the manifest if both joints are there)"),
+            Some(Refusal::Taken { other }) => format!("the coaxial features they share are joint {other}'s evidence, on the part the two joints share"),
             None => format!("no coaxial features (circular edges of any radius, cylindrical surfaces) were found on both parts ({parent_circles} circles on the first, {child_circles} on the second)"),
         }
     )]
@@ -57,6 +58,11 @@ pub enum Refusal {
     },
     /// They lie on a revolute neighbour's axis.
     OnLine {
+        /// The neighbouring joint.
+        other: String,
+    },
+    /// A neighbouring joint's chosen family holds them.
+    Taken {
         /// The neighbouring joint.
         other: String,
     },

@@ -84,6 +84,9 @@ pub struct JointPrior {
     /// end to end). Of two neighbours that both show one line, the one whose parts show
     /// another axis gives it up.
     pub revolute: bool,
+    /// The caller has the joint's axis and needs no evidence (a manifest's slide): it takes
+    /// no family, so none of its neighbours' features.
+    pub given: bool,
 }
 
 /// Which side of a joint a feature is on.
@@ -199,6 +202,9 @@ pub struct MeshJoint {
     /// The neighbouring joint (its index) whose line this joint's families gave up: two
     /// revolute joints on one line would turn the part between them twice.
     pub gave_up: Option<usize>,
+    /// The neighbouring joint (its index) whose chosen family took this joint's candidate
+    /// features (they are on the part the two share).
+    pub taken_by: Option<usize>,
     /// Without a family: the smallest axial gap (m) of a coaxial family refused because its
     /// two parts' features lie farther apart than the parts meet, and that limit
     /// ([`EvidenceConfig::max_gap`] of the median part size).
@@ -233,18 +239,27 @@ fn coaxial(a: &CircleEdge, b: &CircleEdge, angle: f64, distance: f64) -> bool {
 }
 
 /// The coaxial families between two parts' circles, each with circles on both sides.
+///
+/// Only pairs with a circle of radius `least` or more are compared: a family must have a
+/// bearing-sized circle on each side, and smaller ones only join one (a perforated plate's
+/// ten thousand holes would otherwise be compared with each other, 5e7 pairs).
 fn families(
     parent: &[CircleEdge],
     child: &[CircleEdge],
     cfg: &EvidenceConfig,
-    distance: f64,
-    contact: f64,
+    (distance, contact): (f64, f64),
+    least: f64,
 ) -> Vec<Family> {
-    // union-find over all circles of both parts, joined when coaxial
+    // union-find over the circles of both parts, joined when coaxial
     let all: Vec<&CircleEdge> = parent.iter().chain(child).collect();
     let mut sets = DisjointSets::new(all.len());
-    for i in 0..all.len() {
-        for j in i + 1..all.len() {
+    let big: Vec<bool> = all.iter().map(|c| c.radius >= least).collect();
+    for i in (0..all.len()).filter(|&i| big[i]) {
+        for j in 0..all.len() {
+            // each pair once: a big circle with every small one, big ones in order
+            if j == i || (big[j] && j < i) {
+                continue;
+            }
             if coaxial(all[i], all[j], cfg.angle, distance) {
                 sets.join(i, j);
             }
@@ -464,21 +479,10 @@ pub fn chain_joints(
     priors: &[JointPrior],
 ) -> Vec<MeshJoint> {
     let prior = |k: usize| priors.get(k).copied().unwrap_or_default();
-    let turns = |k: usize| prior(k).revolute;
     // free to choose: a revolute joint that neither expects nor is given an axis
     let free = |k: usize| {
         let p = prior(k);
-        p.revolute && p.expected.is_none() && p.pinned.is_none()
-    };
-    // a known line of joint k before any choice: its pinned or expected axis
-    let known = |k: usize| -> Option<LineOf> {
-        let p = prior(k);
-        p.pinned
-            .or(match p.expected {
-                Some((Some(q), d)) => Some((q, d)),
-                _ => None,
-            })
-            .map(|(q, d)| (q, d.normalize()))
+        p.revolute && p.expected.is_none() && p.pinned.is_none() && !p.given
     };
     let (circles, size) = (&features.circles, features.size);
     let distance = cfg.relative * size;
@@ -494,15 +498,24 @@ pub fn chain_joints(
     let (mut candidates, apart): (Vec<Vec<Family>>, Vec<Option<f64>>) = (0..n)
         .into_par_iter()
         .map(|k| {
-            let mut f = families(&circles[k], &circles[k + 1], cfg, distance, contact);
-            // the nearest family refused for lying where the parts do not meet
-            let apart = f
-                .iter()
-                .filter(|f| f.gap > limit)
-                .map(|f| f.gap)
-                .min_by(f64::total_cmp);
-            f.retain(|f| f.gap <= limit);
+            if prior(k).given {
+                return (Vec::new(), None);
+            }
+            let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
+            let least = if prior(k).pinned.is_some() {
+                0.0
+            } else {
+                bearing
+            };
+            let mut f = families(
+                &circles[k],
+                &circles[k + 1],
+                cfg,
+                (distance, contact),
+                least,
+            );
             if let Some((q, d)) = prior(k).pinned {
+                f.retain(|f| f.gap <= limit);
                 // the family nearest the given axis, in angle and in offsets of its radius
                 let d = d.normalize();
                 let far = |f: &Family| {
@@ -515,9 +528,8 @@ pub fn chain_joints(
                     e.cross(&d).norm() + (p - q).cross(&d).norm() / radius
                 };
                 f.sort_by(|a, b| far(a).total_cmp(&far(b)));
-                return (f, apart);
+                return (f, None);
             }
-            let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
             let largest = |ids: &[usize], cs: &[CircleEdge]| {
                 ids.iter().map(|&i| cs[i].radius).fold(0.0, f64::max)
             };
@@ -534,13 +546,13 @@ pub fn chain_joints(
                     n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle && near_line
                 });
             }
-            if free(k) {
-                for j in neighbours(k).filter(|&j| turns(j)) {
-                    if let Some(line) = known(j) {
-                        f.retain(|f| !same_line(&f.axis, &line, size));
-                    }
-                }
-            }
+            // the nearest family refused for lying where the parts do not meet
+            let apart = f
+                .iter()
+                .filter(|f| f.gap > limit)
+                .map(|f| f.gap)
+                .min_by(f64::total_cmp);
+            f.retain(|f| f.gap <= limit);
             (f, apart)
         })
         .unzip();
@@ -550,6 +562,13 @@ pub fn chain_joints(
     let mut runner_up = vec![0.0f64; n];
     let mut rival_axis: Vec<Option<LineOf>> = vec![None; n];
     let mut gave_up: Vec<Option<usize>> = vec![None; n];
+    let mut taken_by: Vec<Option<usize>> = vec![None; n];
+    // one line, as the families' own tolerances see it: two families closer than this would
+    // have been one (a real pair of parallel axes a millimetre apart is two lines)
+    let one_line = |a: &LineOf, b: &LineOf| {
+        let off = b.0 - a.0;
+        a.1.cross(&b.1).norm() <= cfg.angle.sin() && (off - a.1 * off.dot(&a.1)).norm() <= distance
+    };
     loop {
         let best = (0..n)
             .filter(|&k| chosen[k].is_none())
@@ -557,25 +576,24 @@ pub fn chain_joints(
             .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         let Some((k, _)) = best else { break };
         let line = candidates[k][0].axis;
-        // the free neighbours that would lose this line
-        let sharing: Vec<usize> = neighbours(k)
-            .filter(|&j| turns(k) && free(j) && chosen[j].is_none())
-            .collect();
+        // the free neighbours that would lose this line (between two free revolute joints
+        // only: a pinned or expected axis is the caller's word, a slide shares lines freely)
+        let sharing: Vec<usize> = if free(k) {
+            neighbours(k)
+                .filter(|&j| free(j) && chosen[j].is_none())
+                .collect()
+        } else {
+            Vec::new()
+        };
         if free(k) {
             // a neighbour that shows only this line keeps it when this joint shows another
-            let other = candidates[k][1..]
-                .iter()
-                .any(|f| !same_line(&f.axis, &line, size));
+            let other = candidates[k][1..].iter().any(|f| !one_line(&f.axis, &line));
             let starved = sharing.iter().copied().find(|&j| {
-                turns(j)
-                    && !candidates[j].is_empty()
-                    && candidates[j]
-                        .iter()
-                        .all(|f| same_line(&f.axis, &line, size))
+                !candidates[j].is_empty() && candidates[j].iter().all(|f| one_line(&f.axis, &line))
             });
             if let (true, Some(j)) = (other, starved) {
                 candidates[k].remove(0);
-                candidates[k].retain(|f| !same_line(&f.axis, &line, size));
+                candidates[k].retain(|f| !one_line(&f.axis, &line));
                 gave_up[k] = Some(j);
                 continue;
             }
@@ -584,44 +602,43 @@ pub fn chain_joints(
         rivals[k] = candidates[k].len();
         runner_up[k] = candidates[k].first().map_or(0.0, |f| f.score);
         rival_axis[k] = candidates[k].first().map(|f| f.axis);
-        // the child part's circles are the next joint's parent circles, and vice versa; a
-        // free revolute neighbour loses this line too. Either way, a neighbour's family on
-        // the line is the parts' shape carrying on, and it is said so
-        for j in neighbours(k) {
+        // the child part's circles are the next joint's parent circles, and vice versa (a
+        // pinned neighbour keeps its candidates: the caller placed it); a free revolute
+        // neighbour loses this line too, as the parts' shape carrying on, and it is said so
+        for j in neighbours(k).filter(|&j| chosen[j].is_none()) {
             let shares = |f: &Family| {
-                if j > k {
-                    f.parent.iter().any(|i| family.child.contains(i))
-                } else {
-                    f.child.iter().any(|i| family.parent.contains(i))
-                }
+                prior(j).pinned.is_none()
+                    && if j > k {
+                        f.parent.iter().any(|i| family.child.contains(i))
+                    } else {
+                        f.child.iter().any(|i| family.parent.contains(i))
+                    }
             };
-            let on_line =
-                |f: &Family| sharing.contains(&j) && same_line(&f.axis, &family.axis, size);
-            let lost_line = candidates[j].iter().any(|f| {
-                (shares(f) || on_line(f)) && turns(j) && same_line(&f.axis, &family.axis, size)
-            });
-            candidates[j].retain(|f| !shares(f) && !on_line(f));
-            if lost_line && turns(k) && chosen[j].is_none() {
+            let on_line = |f: &Family| sharing.contains(&j) && one_line(&f.axis, &family.axis);
+            if candidates[j].iter().any(on_line) {
                 gave_up[j] = Some(k);
+            } else if candidates[j].iter().any(shares) {
+                taken_by[j] = Some(k);
             }
+            candidates[j].retain(|f| !shares(f) && !on_line(f));
         }
         chosen[k] = Some(family);
     }
-    // the lines a free joint without a family must still avoid: its revolute neighbours'
+    // the lines a free joint without a family must still avoid: its free neighbours'
     let lines: Vec<Vec<LineOf>> = (0..n)
         .map(|k| {
             if !free(k) {
                 return Vec::new();
             }
             neighbours(k)
-                .filter(|&j| turns(j))
-                .filter_map(|j| known(j).or(chosen[j].as_ref().map(|f| f.axis)))
+                .filter(|&j| free(j))
+                .filter_map(|j| chosen[j].as_ref().map(|f| f.axis))
                 .collect()
         })
         .collect();
     let avoided = |k: usize, line: LineOf| {
         let line = (line.0, line.1.normalize());
-        lines[k].iter().any(|l| same_line(l, &line, size))
+        lines[k].iter().any(|l| one_line(l, &line))
     };
     (0..n)
         .into_par_iter()
@@ -676,7 +693,7 @@ pub fn chain_joints(
             for (q, d) in proposals {
                 let hp = housing_cylinders(features.welded(parts, k), (q, d), cfg);
                 let hc = housing_cylinders(features.welded(parts, k + 1), (q, d), cfg);
-                let mut f = families(&hp, &hc, cfg, distance, contact);
+                let mut f = families(&hp, &hc, cfg, (distance, contact), 0.0);
                 f.retain(|f| {
                     let (p, n) = f.axis;
                     !avoided(k, f.axis)
@@ -722,6 +739,7 @@ pub fn chain_joints(
                 cleanest: f64::NAN,
                 rival_axis: None,
                 gave_up: gave_up[k],
+                taken_by: taken_by[k],
                 apart: apart[k].map(|gap| (gap, limit)),
             }
         })
@@ -790,7 +808,7 @@ fn joint_of(
         .fold(f64::INFINITY, f64::min);
     let (used, rejected): (Vec<Member>, Vec<Member>) = near
         .iter()
-        .partition(|u| crate::precision::agrees(relative(u.0), cleanest));
+        .partition(|u| crate::precision::agrees(u.0.rms, u.0.radius, &u.0.center, cleanest));
     let (used, rejected) = if both(&used) {
         (used, rejected)
     } else {
@@ -847,6 +865,7 @@ fn joint_of(
         cleanest,
         rival_axis: rival.axis,
         gave_up: None,
+        taken_by: None,
         apart: None,
     }
 }

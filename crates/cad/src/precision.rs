@@ -32,10 +32,16 @@ pub(crate) const CLEAN_FACTOR: f64 = 10.0;
 /// Relative residuals below this always agree: ten times an f32 export's own precision.
 pub(crate) const CLEAN_FLOOR: f64 = 1e-6;
 
-/// Whether a feature of relative residual `relative` agrees with a family whose cleanest
-/// feature's is `cleanest`.
-pub(crate) fn agrees(relative: f64, cleanest: f64) -> bool {
-    relative <= (CLEAN_FACTOR * cleanest).max(CLEAN_FLOOR)
+/// Whether a circle of residual `rms` and `radius` centred at `center` agrees with a family
+/// whose cleanest feature's relative residual is `cleanest`: within [`CLEAN_FACTOR`] of it
+/// over its radius, under [`CLEAN_FLOOR`] of its radius, or within ten times what f32
+/// vertices allow at its coordinates (an absolute amount: a 2 mm hole half a metre from the
+/// origin has a residual of 1e-6 of its radius from rounding alone).
+pub(crate) fn agrees(rms: f64, radius: f64, center: &Point3<f64>, cleanest: f64) -> bool {
+    let rounding = 10.0 * VERTEX_PRECISION * (center.coords.norm() + radius.abs());
+    rms <= (CLEAN_FACTOR * cleanest * radius)
+        .max(CLEAN_FLOOR * radius)
+        .max(rounding)
 }
 
 /// A joint's fit whose residual over its largest radius exceeds this is far worse than its

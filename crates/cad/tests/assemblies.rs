@@ -580,3 +580,136 @@ fn parts_that_do_not_meet_at_the_mating_point_are_warned_of() {
     .unwrap();
     assert!(no_contact(&flush).is_empty(), "{:?}", flush.warnings);
 }
+
+/// A tube on the Z axis, as a part of its own or one mesh of several.
+fn z_tube(x: f64, a: f64, b: f64) -> dhx_mesh::Mesh {
+    dhx_testkit::cylinder(Point3::new(x, 0.0, a), Point3::new(x, 0.0, b), 0.04, 64)
+}
+
+/// Two revolute joints on parallel axes a millimetre apart are two lines, not one: both are
+/// found on their own axes (a review's case: the line rule once took 1e-2 of the part size
+/// for "one line" and refused the first joint).
+#[test]
+fn close_parallel_axes_are_two_joints() {
+    let part = |name: &str, meshes| dhx_mesh::Part {
+        name: name.into(),
+        meshes,
+    };
+    let asm = dhx_mesh::Assembly {
+        parts: vec![
+            part("base", vec![z_tube(0.0, 0.0, 0.1)]),
+            part(
+                "middle",
+                vec![z_tube(0.0, 0.1, 0.2), z_tube(0.001, 0.2, 0.3)],
+            ),
+            part("top", vec![z_tube(0.001, 0.3, 0.4)]),
+        ],
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    for (a, x) in found.axes.axes.iter().zip([0.0, 0.001]) {
+        let p = a.point.unwrap();
+        assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
+        assert!((p.x - x).abs() < 1e-9 && p.y.abs() < 1e-9, "{a:?}");
+    }
+}
+
+/// Two real roll joints on one line: unpinned, the second is refused and named (two revolute
+/// joints on one line would turn the middle part twice, unless the manifest says so); with
+/// either axis given in the manifest, as the refusal advises, both are found (a review's
+/// case: pinning one once lost the other).
+#[test]
+fn a_manifest_axis_lets_two_rolls_share_a_line() {
+    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
+    let parts = || {
+        vec![
+            dhx_mesh::Part {
+                name: "base".into(),
+                meshes: vec![z_tube(0.0, 0.0, 0.1)],
+            },
+            dhx_mesh::Part {
+                name: "middle".into(),
+                meshes: vec![z_tube(0.0, 0.1, 0.2)],
+            },
+            dhx_mesh::Part {
+                name: "top".into(),
+                meshes: vec![z_tube(0.0, 0.2, 0.3)],
+            },
+        ]
+    };
+    let pin = |z: f64| {
+        ManifestJoint::Spec(JointSpec {
+            name: None,
+            kind: None,
+            point: Some([0.0, 0.0, z]),
+            direction: Some([0.0, 0.0, 1.0]),
+        })
+    };
+    let free = || ManifestJoint::Name("J".into());
+    for joints in [
+        vec![free(), pin(0.2)],
+        vec![pin(0.1), free()],
+        vec![pin(0.1), pin(0.2)],
+    ] {
+        let asm = dhx_mesh::Assembly {
+            parts: parts(),
+            manifest: Manifest {
+                joints: Some(joints),
+                ..Manifest::default()
+            },
+            scale: 1.0,
+        };
+        let found = dhx_cad::found_axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+        for (k, j) in found.joints.iter().enumerate() {
+            let (a, _) = j
+                .as_ref()
+                .unwrap_or_else(|e| panic!("joint {}: {e}", k + 1));
+            assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
+            assert!(a.point.unwrap().coords.xy().norm() < 1e-9, "{a:?}");
+        }
+    }
+}
+
+/// The last joint's own hub is no flange: its far rim, of the radius it mates with, is left
+/// out, and without another circle on the axis the tool point is the axis level with the
+/// part's far end (a review's case: the hub's far rim was taken, 20 mm short).
+#[test]
+fn the_last_joints_own_hub_rim_is_no_flange() {
+    let asm = dhx_mesh::Assembly {
+        parts: vec![
+            dhx_mesh::Part {
+                name: "base".into(),
+                meshes: vec![z_tube(0.0, 0.0, 0.1)],
+            },
+            dhx_mesh::Part {
+                name: "tool".into(),
+                // the hub, and a can off the axis reaching farther
+                meshes: vec![
+                    z_tube(0.0, 0.1, 0.18),
+                    dhx_testkit::cylinder(
+                        Point3::new(0.15, 0.0, 0.17),
+                        Point3::new(0.15, 0.0, 0.2),
+                        0.02,
+                        32,
+                    ),
+                ],
+            },
+        ],
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    let dhx_extract::Tool::Point(p) = found.axes.tool else {
+        panic!("{:?}", found.axes.tool)
+    };
+    assert!((p - Point3::new(0.0, 0.0, 0.2)).norm() < 1e-9, "{p}");
+    assert!(
+        found
+            .warnings
+            .iter()
+            .any(|w| matches!(w, dhx_cad::CadNote::FlangeOnAxis { .. })),
+        "{:?}",
+        found.warnings
+    );
+}
