@@ -393,29 +393,13 @@ pub fn found_axes_from_assembly(
         None => {
             let last = circles.len() - 1;
             let ev = &evidence[evidence.len() - 1];
-            // the last joint's own mating circles on the last part: its fitted ones, and
-            // every circle there of a radius its parent-side features have (the Insert's
-            // rims along the whole hub, not only those near the contact)
-            let equal = cfg.evidence.equal_radius;
-            let parents: Vec<f64> = mesh[n - 1]
-                .features
-                .iter()
-                .filter(|f| f.side == Side::Parent)
-                .map(|f| f.radius)
-                .collect();
-            let own: Vec<usize> = circles[last]
-                .iter()
-                .enumerate()
-                .filter(|(k, c)| {
-                    ev.circles.1.contains(k)
-                        || parents
-                            .iter()
-                            .any(|&r| (c.radius - r).abs() <= equal * c.radius.max(r) + tol)
-                })
-                .map(|(k, _)| k)
-                .collect();
-            let (tool, note) =
-                flange_centre(&circles[last], &asm.parts[last], ev, &own, (tol, cfg.angle));
+            let (tool, note) = flange_centre(
+                &circles[last],
+                &asm.parts[last],
+                ev,
+                &ev.circles.1,
+                (tol, cfg.angle),
+            );
             warnings.extend(note);
             tool
         }
@@ -488,9 +472,11 @@ fn sense_step(
 
 /// The tool point of an assembly without one: the flange centre, the centre of the largest
 /// circle coaxial with the last axis (normal within `angle`, centre within `tol` of the axis)
-/// on the last part's outermost face along it, not a mating circle of the last joint; a
-/// recess or spigot on the axis beats any bolt hole off it. Without a coaxial circle, the
-/// point of the last axis level with the part's farthest vertex along it, said so.
+/// on the last part's outermost face along it (level with its farthest vertex along the
+/// axis, within `tol`, whatever its radius: a hub's far rim or a neck short of the end is no
+/// flange), not one the last joint's axis was fitted to (`own`); a recess or spigot on the
+/// axis beats any bolt hole off it. Without such a circle, the point of the last axis level
+/// with the part's farthest vertex along it, said so.
 fn flange_centre(
     circles: &[CircleEdge],
     part: &Part,
@@ -503,22 +489,29 @@ fn flange_centre(
         let off = (c.center - ev.point) - ev.direction * along(&c.center);
         c.normal.cross(&ev.direction).norm() <= angle && off.norm() <= tol
     };
-    let coaxial: Vec<(usize, &CircleEdge)> = circles
+    // the part's far end along the axis: a flange circle is on it (a hub's far rim or a
+    // neck short of it is not), whatever its radius
+    let far = part
+        .meshes
+        .iter()
+        .flat_map(|m| m.positions.iter())
+        .map(along)
+        .max_by(f64::total_cmp);
+    let Some(far) = far else {
+        return (Tool::None, None);
+    };
+    let on_face: Vec<&CircleEdge> = circles
         .iter()
         .enumerate()
-        .filter(|(k, c)| c.kind == FeatureKind::Edge && !own.contains(k) && on_axis(c))
+        .filter(|(k, c)| {
+            c.kind == FeatureKind::Edge
+                && !own.contains(k)
+                && on_axis(c)
+                && along(&c.center) >= far - tol
+        })
+        .map(|(_, c)| c)
         .collect();
-    if let Some(far) = coaxial
-        .iter()
-        .map(|(_, c)| along(&c.center))
-        .max_by(f64::total_cmp)
-    {
-        // on the outermost face (level with the farthest within the tolerance), the largest
-        let (_, c) = coaxial
-            .iter()
-            .filter(|(_, c)| along(&c.center) >= far - tol)
-            .max_by(|a, b| a.1.radius.total_cmp(&b.1.radius))
-            .expect("the farthest circle is among them");
+    if let Some(c) = on_face.iter().max_by(|a, b| a.radius.total_cmp(&b.radius)) {
         // its centre on the axis: the fit's own centre is off it by the fit's noise
         let centre = ev.point + ev.direction * along(&c.center);
         let note = CadNote::FlangeToolPoint {
@@ -527,22 +520,11 @@ fn flange_centre(
         };
         return (Tool::Point(centre), Some(note));
     }
-    let far = part
-        .meshes
-        .iter()
-        .flat_map(|m| m.positions.iter())
-        .map(along)
-        .max_by(f64::total_cmp);
-    match far {
-        Some(far) => {
-            let centre = ev.point + ev.direction * far;
-            (
-                Tool::Point(centre),
-                Some(CadNote::FlangeOnAxis { center: centre }),
-            )
-        }
-        None => (Tool::None, None),
-    }
+    let centre = ev.point + ev.direction * far;
+    (
+        Tool::Point(centre),
+        Some(CadNote::FlangeOnAxis { center: centre }),
+    )
 }
 
 /// The axis the manifest gives joint `k` (point and direction), if it gives one; its

@@ -13,7 +13,8 @@ use parry3d_f64::shape::TriMesh;
 /// tens of thousands, and an even spread of them finds where the surfaces meet as well.
 const PROBES: usize = 2048;
 
-/// The triangles of a part with a corner within a ball, as one vertex and index list.
+/// The triangles of a part that reach into a ball (their bounding boxes meet it), as one
+/// vertex and index list.
 struct Crop {
     vertices: Vec<Vector>,
     triangles: Vec<[u32; 3]>,
@@ -26,15 +27,18 @@ fn crop(part: &Part, centre: &Point3<f64>, radius: f64) -> Option<Crop> {
         triangles: Vec::new(),
     };
     for m in &part.meshes {
-        let near: Vec<bool> = m
-            .positions
-            .iter()
-            .map(|p| (p - centre).norm_squared() <= r2)
-            .collect();
         // each kept vertex's place in the crop, once
         let mut slot = vec![u32::MAX; m.positions.len()];
         for t in &m.triangles {
-            if !t.iter().any(|&v| near[v as usize]) {
+            // a triangle whose bounding box meets the ball: a CAD face of two triangles
+            // crosses it with every corner outside
+            let [a, b, c] = t.map(|v| m.positions[v as usize]);
+            let (lo, hi) = (
+                a.coords.inf(&b.coords).inf(&c.coords),
+                a.coords.sup(&b.coords).sup(&c.coords),
+            );
+            let nearest = centre.coords.sup(&lo).inf(&hi);
+            if (nearest - centre.coords).norm_squared() > r2 {
                 continue;
             }
             let mut tri = [0u32; 3];
@@ -134,10 +138,14 @@ mod tests {
     }
 
     /// Two parallel plates 0.25 apart are that far apart near the origin; a plate entirely
-    /// outside the ball has no surface there.
+    /// outside the ball has no surface there; a plate whose corners are all outside the
+    /// ball but whose face crosses it is there (a review's case: a CAD face of two triangles
+    /// resting on a hub was taken for no surface and warned of).
     #[test]
     fn the_gap_is_the_distance_between_the_surfaces_near_the_point() {
         let o = Point3::origin();
+        let resting = gap_near(&square(0.0, 0.0), &square(0.0, 0.0), &o, 0.5, 0.01).unwrap();
+        assert!(resting <= 0.01, "{resting}");
         let gap = gap_near(&square(0.0, 0.0), &square(0.25, 0.0), &o, 2.0, 0.1).unwrap();
         assert!((gap - 0.25).abs() < 1e-12, "{gap}");
         // coplanar, shifted by more than the touching distance: vertices apart, surfaces not

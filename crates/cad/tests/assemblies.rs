@@ -713,3 +713,44 @@ fn the_last_joints_own_hub_rim_is_no_flange() {
         found.warnings
     );
 }
+
+/// A flange of the hub's own radius beyond a narrower neck is the flange: the tool point is
+/// its centre at the part's far end, not the neck's rim short of it (a review's case, which
+/// the build before the one engine got wrong as well).
+#[test]
+fn a_flange_of_the_hubs_radius_beyond_a_neck_is_the_flange() {
+    let tube = |a: f64, b: f64, r: f64| {
+        dhx_testkit::cylinder(Point3::new(0.0, 0.0, a), Point3::new(0.0, 0.0, b), r, 64)
+    };
+    let asm = dhx_mesh::Assembly {
+        parts: vec![
+            dhx_mesh::Part {
+                name: "base".into(),
+                meshes: vec![tube(0.0, 0.1, 0.04)],
+            },
+            dhx_mesh::Part {
+                name: "tool".into(),
+                meshes: vec![
+                    tube(0.1, 0.14, 0.04),
+                    tube(0.14, 0.19, 0.025),
+                    tube(0.19, 0.2, 0.04),
+                ],
+            },
+        ],
+        manifest: Default::default(),
+        scale: 1.0,
+    };
+    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+    let dhx_extract::Tool::Point(p) = found.axes.tool else {
+        panic!("{:?}", found.axes.tool)
+    };
+    assert!((p - Point3::new(0.0, 0.0, 0.2)).norm() < 1e-9, "{p}");
+    assert!(
+        found.warnings.iter().any(|w| matches!(
+            w,
+            dhx_cad::CadNote::FlangeToolPoint { radius, .. } if (radius - 0.04).abs() < 1e-9
+        )),
+        "{:?}",
+        found.warnings
+    );
+}
