@@ -671,11 +671,9 @@ fn a_manifest_axis_lets_two_rolls_share_a_line() {
     }
 }
 
-/// The last joint's own hub is no flange: its far rim, of the radius it mates with, is left
-/// out, and without another circle on the axis the tool point is the axis level with the
-/// part's far end (a review's case: the hub's far rim was taken, 20 mm short).
-#[test]
-fn the_last_joints_own_hub_rim_is_no_flange() {
+/// A base tube and a last part of the given meshes: the tool point the assembly gives and
+/// its warnings.
+fn tool_of(last: Vec<dhx_mesh::Mesh>) -> (Point3<f64>, Vec<dhx_cad::CadNote>) {
     let asm = dhx_mesh::Assembly {
         parts: vec![
             dhx_mesh::Part {
@@ -684,16 +682,7 @@ fn the_last_joints_own_hub_rim_is_no_flange() {
             },
             dhx_mesh::Part {
                 name: "tool".into(),
-                // the hub, and a can off the axis reaching farther
-                meshes: vec![
-                    z_tube(0.0, 0.1, 0.18),
-                    dhx_testkit::cylinder(
-                        Point3::new(0.15, 0.0, 0.17),
-                        Point3::new(0.15, 0.0, 0.2),
-                        0.02,
-                        32,
-                    ),
-                ],
+                meshes: last,
             },
         ],
         manifest: Default::default(),
@@ -703,14 +692,28 @@ fn the_last_joints_own_hub_rim_is_no_flange() {
     let dhx_extract::Tool::Point(p) = found.axes.tool else {
         panic!("{:?}", found.axes.tool)
     };
+    (p, found.warnings)
+}
+
+/// The last joint's own hub is no flange: its far rim is short of the part's far end, and
+/// without a circle there the tool point is the axis level with that end (a review's case:
+/// the hub's far rim was taken, 20 mm short).
+#[test]
+fn the_last_joints_own_hub_rim_is_no_flange() {
+    // the hub, and a can off the axis reaching farther
+    let can = dhx_testkit::cylinder(
+        Point3::new(0.15, 0.0, 0.17),
+        Point3::new(0.15, 0.0, 0.2),
+        0.02,
+        32,
+    );
+    let (p, warnings) = tool_of(vec![z_tube(0.0, 0.1, 0.18), can]);
     assert!((p - Point3::new(0.0, 0.0, 0.2)).norm() < 1e-9, "{p}");
     assert!(
-        found
-            .warnings
+        warnings
             .iter()
             .any(|w| matches!(w, dhx_cad::CadNote::FlangeOnAxis { .. })),
-        "{:?}",
-        found.warnings
+        "{warnings:?}"
     );
 }
 
@@ -722,35 +725,17 @@ fn a_flange_of_the_hubs_radius_beyond_a_neck_is_the_flange() {
     let tube = |a: f64, b: f64, r: f64| {
         dhx_testkit::cylinder(Point3::new(0.0, 0.0, a), Point3::new(0.0, 0.0, b), r, 64)
     };
-    let asm = dhx_mesh::Assembly {
-        parts: vec![
-            dhx_mesh::Part {
-                name: "base".into(),
-                meshes: vec![tube(0.0, 0.1, 0.04)],
-            },
-            dhx_mesh::Part {
-                name: "tool".into(),
-                meshes: vec![
-                    tube(0.1, 0.14, 0.04),
-                    tube(0.14, 0.19, 0.025),
-                    tube(0.19, 0.2, 0.04),
-                ],
-            },
-        ],
-        manifest: Default::default(),
-        scale: 1.0,
-    };
-    let found = axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
-    let dhx_extract::Tool::Point(p) = found.axes.tool else {
-        panic!("{:?}", found.axes.tool)
-    };
+    let (p, warnings) = tool_of(vec![
+        tube(0.1, 0.14, 0.04),
+        tube(0.14, 0.19, 0.025),
+        tube(0.19, 0.2, 0.04),
+    ]);
     assert!((p - Point3::new(0.0, 0.0, 0.2)).norm() < 1e-9, "{p}");
     assert!(
-        found.warnings.iter().any(|w| matches!(
+        warnings.iter().any(|w| matches!(
             w,
             dhx_cad::CadNote::FlangeToolPoint { radius, .. } if (radius - 0.04).abs() < 1e-9
         )),
-        "{:?}",
-        found.warnings
+        "{warnings:?}"
     );
 }
