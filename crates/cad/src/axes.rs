@@ -187,7 +187,8 @@ pub fn found_axes_from_assembly(
         features = body_features(&asm.parts, &cfg.evidence);
         mesh = chain_joints(&features, &asm.parts, &cfg.evidence, &priors);
     }
-    let circles: Vec<Vec<CircleEdge>> = features.circles().to_vec();
+    // moved, not copied: a fine rim's circle carries its thousands of edge points
+    let circles: Vec<Vec<CircleEdge>> = features.into_circles();
     // do the parts meet where each joint's features put it? Flush features (a parent's and
     // a child's touching along the axis, the Insert) say so themselves; otherwise their
     // surfaces must come within the contact scale inside a ball reaching past the features'

@@ -381,6 +381,11 @@ impl BodyFeatures {
         &self.circles
     }
 
+    /// The circle lists themselves, once no search needs them any more.
+    pub fn into_circles(self) -> Vec<Vec<CircleEdge>> {
+        self.circles
+    }
+
     /// Part `k`'s meshes welded (as [`body_features`] welded them), welded on first use.
     fn welded(&self, parts: &[Part], k: usize) -> &[WeldedMesh] {
         self.welded[k].get_or_init(|| {

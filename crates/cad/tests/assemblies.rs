@@ -207,26 +207,36 @@ fn parts_without_shared_circles_are_a_named_error() {
     assert!(e.contains("04_link4"), "{e}");
 }
 
+/// A tube of radius 0.04 parallel to Z through (x, 0), from z = a to b: one mesh of a part.
+fn z_tube(x: f64, a: f64, b: f64) -> dhx_mesh::Mesh {
+    dhx_testkit::cylinder(Point3::new(x, 0.0, a), Point3::new(x, 0.0, b), 0.04, 64)
+}
+
+/// [`z_tube`] as a part of its own.
+fn z_tube_part(name: &str, x: f64, a: f64, b: f64) -> dhx_mesh::Part {
+    dhx_mesh::Part {
+        name: name.into(),
+        meshes: vec![z_tube(x, a, b)],
+    }
+}
+
+/// An assembly of `parts` built by hand: no manifest, metres.
+fn bare(parts: Vec<dhx_mesh::Part>) -> dhx_mesh::Assembly {
+    dhx_mesh::Assembly {
+        parts,
+        manifest: Default::default(),
+        scale: 1.0,
+    }
+}
+
 /// Three tubes end to end: the second Insert lies on the first joint's line, and two revolute
 /// joints on one line would turn the middle tube twice. It is taken as the tubes' shape and
 /// the joint is named as without evidence, never guessed (a Panda's elbow housings, read as
 /// one GLB, gave a vertical J4 on J3's line before).
 #[test]
 fn an_insert_on_the_previous_joints_line_is_no_joint() {
-    let tube = |name: &str, a: f64, b: f64, x: f64| dhx_mesh::Part {
-        name: name.into(),
-        meshes: vec![dhx_testkit::cylinder(
-            Point3::new(x, 0.0, a),
-            Point3::new(x, 0.0, b),
-            0.04,
-            64,
-        )],
-    };
-    let asm = |parts| dhx_mesh::Assembly {
-        parts,
-        manifest: Default::default(),
-        scale: 1.0,
-    };
+    let tube = |name: &str, a: f64, b: f64, x: f64| z_tube_part(name, x, a, b);
+    let asm = bare;
     let cfg = AssemblyConfig::default();
     let inline = asm(vec![
         tube("base", 0.0, 0.1, 0.0),
@@ -529,20 +539,8 @@ fn hand_built_assemblies_of_too_few_parts_are_errors() {
 /// coincide), and flush ones are the Insert: neither is warned of.
 #[test]
 fn parts_that_do_not_meet_at_the_mating_point_are_warned_of() {
-    let tube = |name: &str, a: f64, b: f64| dhx_mesh::Part {
-        name: name.into(),
-        meshes: vec![dhx_testkit::cylinder(
-            Point3::new(0.0, 0.0, a),
-            Point3::new(0.0, 0.0, b),
-            0.04,
-            64,
-        )],
-    };
-    let asm = |parts| dhx_mesh::Assembly {
-        parts,
-        manifest: Default::default(),
-        scale: 1.0,
-    };
+    let tube = |name: &str, a: f64, b: f64| z_tube_part(name, 0.0, a, b);
+    let asm = bare;
     let no_contact = |found: &dhx_cad::CadAxes| {
         found
             .warnings
@@ -579,11 +577,6 @@ fn parts_that_do_not_meet_at_the_mating_point_are_warned_of() {
     )
     .unwrap();
     assert!(no_contact(&flush).is_empty(), "{:?}", flush.warnings);
-}
-
-/// A tube on the Z axis, as a part of its own or one mesh of several.
-fn z_tube(x: f64, a: f64, b: f64) -> dhx_mesh::Mesh {
-    dhx_testkit::cylinder(Point3::new(x, 0.0, a), Point3::new(x, 0.0, b), 0.04, 64)
 }
 
 /// Two revolute joints on parallel axes a millimetre apart are two lines, not one: both are
