@@ -13,6 +13,7 @@
 
 use crate::axes::JointKind;
 use crate::pose::Pose;
+use crate::trig::{LANES, Lanes, sin_cos_lanes};
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
 /// A pose as plain columns: the form the hot loop composes without nalgebra's generic
@@ -152,6 +153,60 @@ pub trait Kinematics {
     /// The tip pose at joint positions `q`, given `sin_cos[i] = q[i].sin_cos()` for every
     /// revolute joint (a prismatic joint's entry is not read).
     fn fk_sin_cos(&self, q: &[f64], sin_cos: &[(f64, f64)]) -> Pose;
+
+    /// The tip poses of [`LANES`] joint positions at once: `q[i][l]` is joint i's position
+    /// in lane l, `sin_cos[i]` its sines and cosines lane by lane (as in
+    /// [`Kinematics::fk_sin_cos`]). The default evaluates the lanes one by one; a
+    /// [`ZChain`] takes each step for all lanes together, with the same operations in the
+    /// same order, so each lane's pose is bit for bit its `fk_sin_cos` (where every rate is
+    /// ±1: a turn at another rate takes its own sine, here from [`sin_cos_lanes`]).
+    fn fk_lanes(&self, q: &[Lanes], sin_cos: &[(Lanes, Lanes)]) -> PoseLanes {
+        let mut out = PoseLanes::default();
+        let mut one = vec![0.0; q.len()];
+        let mut one_sc = vec![(0.0, 1.0); q.len()];
+        for l in 0..LANES {
+            for ((o, sc), (qi, (s, c))) in
+                one.iter_mut().zip(&mut one_sc).zip(q.iter().zip(sin_cos))
+            {
+                (*o, *sc) = (qi[l], (s[l], c[l]));
+            }
+            out.set(l, &self.fk_sin_cos(&one, &one_sc));
+        }
+        out
+    }
+}
+
+/// [`LANES`] poses as plain columns, lane by lane: what [`Kinematics::fk_lanes`] gives.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PoseLanes {
+    /// The rotation's columns (the frame's x, y, z axes), each coordinate lane by lane.
+    pub r: [[Lanes; 3]; 3],
+    /// The position, each coordinate lane by lane.
+    pub p: [Lanes; 3],
+}
+
+impl PoseLanes {
+    /// Lane `l` as a [`Pose`].
+    pub fn get(&self, l: usize) -> Pose {
+        let frame = Frame {
+            r: self.r.map(|col| col.map(|v| v[l])),
+            p: self.p.map(|v| v[l]),
+        };
+        frame.to_pose()
+    }
+
+    /// Sets lane `l` to `pose`.
+    pub fn set(&mut self, l: usize, pose: &Pose) {
+        let f = Frame::from_pose(pose);
+        for (col, fcol) in self.r.iter_mut().zip(&f.r) {
+            for (v, fv) in col.iter_mut().zip(fcol) {
+                v[l] = *fv;
+            }
+        }
+        for (v, fv) in self.p.iter_mut().zip(&f.p) {
+            v[l] = *fv;
+        }
+    }
 }
 
 impl<F: Fn(&[f64]) -> Pose> Kinematics for F {
@@ -239,6 +294,91 @@ impl Kinematics for ZChain {
             );
         }
         Frame { r: [x, y, z], p }.to_pose()
+    }
+
+    /// # Panics
+    /// If `q` or `sin_cos` does not have one entry per joint (a programming error).
+    fn fk_lanes(&self, q: &[Lanes], sin_cos: &[(Lanes, Lanes)]) -> PoseLanes {
+        assert!(
+            q.len() == self.steps.len() && sin_cos.len() == q.len(),
+            "one joint position per joint"
+        );
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, detected just now
+            return unsafe { self.lanes_avx2(q, sin_cos) };
+        }
+        self.lanes(q, sin_cos)
+    }
+}
+
+impl ZChain {
+    /// [`ZChain::lanes`] compiled for AVX2: SSE2's two-operand form spends more
+    /// instructions copying registers than multiplying. No FMA: the products round as on
+    /// every other processor, so reports do not depend on the machine.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn lanes_avx2(&self, q: &[Lanes], sin_cos: &[(Lanes, Lanes)]) -> PoseLanes {
+        self.lanes(q, sin_cos)
+    }
+
+    /// The body of [`Kinematics::fk_lanes`] for a chain.
+    #[inline(always)]
+    fn lanes(&self, q: &[Lanes], sin_cos: &[(Lanes, Lanes)]) -> PoseLanes {
+        // the operations of `fk_sin_cos`, in its order, on every lane: the same bits
+        let splat = |col: [f64; 3]| col.map(|v| [v; LANES]);
+        let [mut x, mut y, mut z] = self.head.r.map(splat);
+        let mut p = splat(self.head.p);
+        let mix = |a: &[Lanes; 3], ka: f64, b: &[Lanes; 3], kb: f64, c: &[Lanes; 3], kc: f64| {
+            let mut out = [[0.0; LANES]; 3];
+            for (i, o) in out.iter_mut().enumerate() {
+                for l in 0..LANES {
+                    o[l] = a[i][l] * ka + b[i][l] * kb + c[i][l] * kc;
+                }
+            }
+            out
+        };
+        for ((step, qi), &(s, c)) in self.steps.iter().zip(q).zip(sin_cos) {
+            match step.kind {
+                JointKind::Revolute => {
+                    let (s, c) = if step.rate == 1.0 {
+                        (s, c)
+                    } else if step.rate == -1.0 {
+                        (s.map(|v| -v), c)
+                    } else {
+                        sin_cos_lanes(qi.map(|v| step.rate * v))
+                    };
+                    let (x0, y0) = (x, y);
+                    for i in 0..3 {
+                        for l in 0..LANES {
+                            x[i][l] = x0[i][l] * c[l] + y0[i][l] * s[l];
+                            y[i][l] = y0[i][l] * c[l] - x0[i][l] * s[l];
+                        }
+                    }
+                }
+                JointKind::Prismatic => {
+                    for (pi, zi) in p.iter_mut().zip(&z) {
+                        for l in 0..LANES {
+                            pi[l] += zi[l] * (step.rate * qi[l]);
+                        }
+                    }
+                }
+            }
+            let f = &step.after;
+            let t = mix(&x, f.p[0], &y, f.p[1], &z, f.p[2]);
+            for (pi, ti) in p.iter_mut().zip(&t) {
+                for l in 0..LANES {
+                    pi[l] += ti[l];
+                }
+            }
+            let [a, b, e] = &f.r;
+            (x, y, z) = (
+                mix(&x, a[0], &y, a[1], &z, a[2]),
+                mix(&x, b[0], &y, b[1], &z, b[2]),
+                mix(&x, e[0], &y, e[1], &z, e[2]),
+            );
+        }
+        PoseLanes { r: [x, y, z], p }
     }
 }
 

@@ -45,6 +45,7 @@ mod pose;
 mod sample;
 mod screw;
 mod table;
+pub mod trig;
 mod verify;
 mod warning;
 
@@ -55,7 +56,7 @@ pub use config::{Config, Convention, NearParallel, ToleranceConfig, XRule};
 pub use engine::{extract, model_size};
 pub use error::ExtractError;
 pub use extraction::Extraction;
-pub use kinematics::{Kinematics, ZChain};
+pub use kinematics::{Kinematics, PoseLanes, ZChain};
 pub use pose::Pose;
 pub use screw::poe_fk;
 pub use table::{DhRow, DhTable, RowRelation};

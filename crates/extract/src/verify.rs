@@ -14,7 +14,8 @@
 use crate::config::Config;
 use crate::pose::rotation_angle;
 use crate::sample::SplitMix64;
-use crate::{DhTable, JointKind, Kinematics, Pose, RobotAxes, Tool, poe_fk};
+use crate::trig::{LANES, sin_cos_lanes};
+use crate::{DhTable, JointKind, Kinematics, Pose, RobotAxes, Tool};
 use dhx_geom::{Line, Tolerance};
 use nalgebra::{Point3, Vector3};
 
@@ -164,34 +165,76 @@ pub fn compare_fk(
     samples: usize,
     scale: f64,
 ) -> SourceCheck {
-    let mut rng = SplitMix64::new(SEED ^ 0x5eed_50c3);
-    let mut q = vec![0.0; joints.len()];
-    // the sines and cosines of a pose, worked out once for both sides
-    let mut sin_cos = vec![(0.0, 1.0); joints.len()];
-    let (mut position, mut rotation): (f64, f64) = (0.0, 0.0);
-    for k in 0..=samples {
-        if k > 0 {
-            sample_joints(&mut rng, joints, scale, &mut q);
-            // every joint's, whatever kind the ranges say: a side whose joint turns must not
-            // read a stale entry
-            for (sc, qi) in sin_cos.iter_mut().zip(&q) {
-                *sc = qi.sin_cos();
+    let rng = SplitMix64::new(SEED ^ 0x5eed_50c3);
+    compare_poses(joints, a, b, rng, true, samples, scale)
+}
+
+/// [`compare_fk`] with its generator and with or without the home pose first: the poses
+/// go through both sides [`LANES`] at a time.
+pub(crate) fn compare_poses(
+    joints: &[JointRange],
+    a: &dyn Kinematics,
+    b: &dyn Kinematics,
+    mut rng: SplitMix64,
+    home: bool,
+    samples: usize,
+    scale: f64,
+) -> SourceCheck {
+    let n = joints.len();
+    let mut one = vec![0.0; n];
+    // the poses go through both sides `LANES` at a time, lane by lane in sampling order: the
+    // home pose first, then the seeded ones; a last block short of poses repeats its first
+    let mut q = vec![[0.0; LANES]; n];
+    let mut sin_cos = vec![([0.0; LANES], [1.0; LANES]); n];
+    // the squares of the largest tip distance and of the largest Frobenius distance of the
+    // rotations (‖Ra − Rb‖ = 2√2·sin(θ/2): monotone in the angle θ between them, and exact
+    // where they nearly agree, the case that matters)
+    let (mut distance2, mut frobenius2): (f64, f64) = (0.0, 0.0);
+    let total = samples + usize::from(home);
+    let mut done = 0;
+    while done < total {
+        let filled = (total - done).min(LANES);
+        for l in 0..filled {
+            if home && done + l == 0 {
+                one.fill(0.0);
+            } else {
+                sample_joints(&mut rng, joints, scale, &mut one);
+            }
+            for (qi, v) in q.iter_mut().zip(&one) {
+                qi[l] = *v;
             }
         }
-        let (x, y) = (a.fk_sin_cos(&q, &sin_cos), b.fk_sin_cos(&q, &sin_cos));
-        position = worst(
-            position,
-            (x.translation.vector - y.translation.vector).norm(),
-        );
-        rotation = worst(
-            rotation,
-            rotation_angle(&(x.rotation.inverse() * y.rotation)),
-        );
+        for qi in &mut q {
+            for l in filled..LANES {
+                qi[l] = qi[0];
+            }
+        }
+        // every joint's, whatever kind the ranges say: a side whose joint turns must not
+        // read a stale entry
+        for (sc, qi) in sin_cos.iter_mut().zip(&q) {
+            *sc = sin_cos_lanes(*qi);
+        }
+        let (x, y) = (a.fk_lanes(&q, &sin_cos), b.fk_lanes(&q, &sin_cos));
+        for l in 0..filled {
+            let d2: f64 = (0..3).map(|i| (x.p[i][l] - y.p[i][l]).powi(2)).sum();
+            let f2: f64 = (0..3)
+                .flat_map(|j| (0..3).map(move |i| (j, i)))
+                .map(|(j, i)| (x.r[j][i][l] - y.r[j][i][l]).powi(2))
+                .sum();
+            distance2 = worst(distance2, d2);
+            frobenius2 = worst(frobenius2, f2);
+        }
+        done += filled;
     }
     SourceCheck {
-        position,
-        rotation,
-        samples: samples + 1,
+        position: distance2.sqrt(),
+        // NaN stays NaN (`min` would drop it); past 2√2 (θ = π) is rounding
+        rotation: if frobenius2.is_nan() {
+            f64::NAN
+        } else {
+            2.0 * (frobenius2 / 8.0).sqrt().min(1.0).asin()
+        },
+        samples: total,
     }
 }
 
@@ -242,25 +285,21 @@ pub(crate) fn verify(
         .zip(lines)
         .map(|(a, l)| (a.kind, *l))
         .collect();
-    let mut rng = SplitMix64::new(SEED);
-    let mut q = home.clone();
-    let (mut fk_position, mut fk_angle): (f64, f64) = (0.0, 0.0);
     let samples = cfg.samples();
-    let joint_ranges = ranges(table);
-    let kinematics = table.kinematics();
-    for _ in 0..samples {
-        sample_joints(&mut rng, &joint_ranges, scale, &mut q);
-        let dh = kinematics.fk(&q);
-        let poe = poe_fk(&joints, &q, &tip_home);
-        fk_position = worst(
-            fk_position,
-            (dh.translation.vector - poe.translation.vector).norm(),
-        );
-        fk_angle = worst(
-            fk_angle,
-            rotation_angle(&(dh.rotation.inverse() * poe.rotation)),
-        );
-    }
+    // the axes' own kinematics, the product of exponentials of their lines (as
+    // [`crate::poe_fk`]), as a chain: both sides in blocks of poses
+    let poe = crate::screw::poe_chain(&joints, &tip_home);
+    let rng = SplitMix64::new(SEED);
+    let fk = compare_poses(
+        &ranges(table),
+        &table.kinematics(),
+        &poe,
+        rng,
+        false,
+        samples,
+        scale,
+    );
+    let (fk_position, fk_angle) = (fk.position, fk.rotation);
     // rounding grows with how far the frames reach (nearly parallel pairs put frames far
     // away): the floor scales with the largest frame distance, not only the model size
     let reach = table
@@ -284,5 +323,149 @@ pub(crate) fn verify(
         source: None,
         angle_tolerance: angular + terms * 1e-12,
         length_tolerance: linear + angular * reach + terms * 1e-12 * reach,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ZChain;
+    use nalgebra::{Rotation3, Translation3};
+    use proptest::prelude::*;
+
+    /// The comparison as it was before the poses went through in blocks: pose by pose,
+    /// libm's sines, the angle of `Raᵀ·Rb` by its axis and trace.
+    fn one_by_one(
+        joints: &[JointRange],
+        a: &dyn Kinematics,
+        b: &dyn Kinematics,
+        samples: usize,
+        scale: f64,
+    ) -> SourceCheck {
+        let mut rng = SplitMix64::new(SEED ^ 0x5eed_50c3);
+        let mut q = vec![0.0; joints.len()];
+        let mut sin_cos = vec![(0.0, 1.0); joints.len()];
+        let (mut position, mut rotation): (f64, f64) = (0.0, 0.0);
+        for k in 0..=samples {
+            if k > 0 {
+                sample_joints(&mut rng, joints, scale, &mut q);
+                for (sc, qi) in sin_cos.iter_mut().zip(&q) {
+                    *sc = qi.sin_cos();
+                }
+            }
+            let (x, y) = (a.fk_sin_cos(&q, &sin_cos), b.fk_sin_cos(&q, &sin_cos));
+            let d = (x.translation.vector - y.translation.vector).norm();
+            position = worst(position, d);
+            let r = rotation_angle(&(x.rotation.inverse() * y.rotation));
+            rotation = worst(rotation, r);
+        }
+        SourceCheck {
+            position,
+            rotation,
+            samples: samples + 1,
+        }
+    }
+
+    fn pose(v: &[f64]) -> Pose {
+        Pose::from_parts(
+            Translation3::new(v[0], v[1], v[2]),
+            Rotation3::from_euler_angles(v[3], v[4], v[5]),
+        )
+    }
+
+    /// A chain of `origins` with a joint about each `axes` entry, and the same chain with
+    /// every origin moved by `nudge` (metres and radians): the pair a check compares.
+    fn pair(
+        origins: &[[f64; 6]],
+        axes: &[[f64; 3]],
+        kinds: &[bool],
+        nudge: f64,
+    ) -> (ZChain, ZChain) {
+        let mut a = ZChain::new(Pose::identity());
+        let mut b = ZChain::new(Pose::identity());
+        for ((o, axis), prismatic) in origins.iter().zip(axes).zip(kinds) {
+            let kind = if *prismatic {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            };
+            let moved: Vec<f64> = o.iter().map(|v| v + nudge).collect();
+            let axis = Vector3::from(*axis) + Vector3::new(0.3, 0.0, 0.0);
+            a.fixed(&pose(o)).joint_about(kind, &axis);
+            b.fixed(&pose(&moved)).joint_about(kind, &axis);
+        }
+        (a, b)
+    }
+
+    proptest! {
+        /// The blocks compare the same poses as the pose-by-pose loop: the same largest
+        /// errors, to rounding (the sines differ from libm's by under an ulp, the angle comes
+        /// from the Frobenius distance), over agreeing, nearly agreeing and disagreeing pairs,
+        /// any number of samples (whole blocks and short ones).
+        #[test]
+        fn blocks_find_the_errors_pose_by_pose_finds(
+            origins in prop::collection::vec(prop::array::uniform6(-1.0..1.0f64), 1..8),
+            axes in prop::collection::vec(prop::array::uniform3(-1.0..1.0f64), 8),
+            kinds in prop::collection::vec(any::<bool>(), 8),
+            limits in prop::collection::vec(prop::option::of((-4.0..0.0f64, 0.1..4.0f64)), 8),
+            nudge in prop::sample::select(vec![0.0, 1e-12, 1e-7, 1e-3, 0.5]),
+            samples in 0usize..11,
+        ) {
+            let n = origins.len();
+            let (a, b) = pair(&origins, &axes[..n], &kinds[..n], nudge);
+            let joints: Vec<JointRange> = kinds[..n].iter().zip(&limits)
+                .map(|(p, l)| (if *p { JointKind::Prismatic } else { JointKind::Revolute }, *l))
+                .collect();
+            let got = compare_fk(&joints, &a, &b, samples, 2.0);
+            let want = one_by_one(&joints, &a, &b, samples, 2.0);
+            prop_assert_eq!(got.samples, want.samples);
+            let close = |g: f64, w: f64| (g - w).abs() <= 1e-14 + 1e-9 * w;
+            prop_assert!(close(got.position, want.position), "{:?} {:?}", got, want);
+            prop_assert!(close(got.rotation, want.rotation), "{:?} {:?}", got, want);
+            if nudge == 0.0 {
+                prop_assert!(got.position < 1e-14 && got.rotation < 1e-14);
+            } else {
+                prop_assert!(got.position > 0.0 || got.rotation > 0.0);
+            }
+        }
+
+        /// A chain's lanes are its poses one by one, bit for bit.
+        #[test]
+        fn a_chains_lanes_are_its_poses(
+            origins in prop::collection::vec(prop::array::uniform6(-1.0..1.0f64), 1..8),
+            axes in prop::collection::vec(prop::array::uniform3(-1.0..1.0f64), 8),
+            kinds in prop::collection::vec(any::<bool>(), 8),
+            q in prop::collection::vec(prop::array::uniform::<_, LANES>(-4.0..4.0f64), 8),
+        ) {
+            let n = origins.len();
+            let (a, _) = pair(&origins, &axes[..n], &kinds[..n], 0.0);
+            let sc: Vec<_> = q[..n].iter().map(|v| sin_cos_lanes(*v)).collect();
+            let lanes = a.fk_lanes(&q[..n], &sc);
+            // the trait's own lane-by-lane default, through a closure
+            let closure = |v: &[f64]| a.fk(v);
+            let by_default = closure.fk_lanes(&q[..n], &sc);
+            for l in 0..LANES {
+                let one: Vec<f64> = q[..n].iter().map(|v| v[l]).collect();
+                let one_sc: Vec<(f64, f64)> = sc.iter().map(|(s, c)| (s[l], c[l])).collect();
+                let want = a.fk_sin_cos(&one, &one_sc);
+                prop_assert_eq!(lanes.get(l), want);
+                // `fk` takes libm's sines: within rounding of the lanes
+                let d = (by_default.get(l).translation.vector - want.translation.vector).norm();
+                prop_assert!(d < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn a_nan_on_one_side_fails_the_comparison() {
+        let joints = [(JointKind::Revolute, None)];
+        let a = |q: &[f64]| Pose::rotation(Vector3::z() * q[0]);
+        let b = |q: &[f64]| Pose::translation(if q[0] > 3.0 { f64::NAN } else { 0.0 }, 0.0, 0.0);
+        let b2 = |q: &[f64]| Pose::rotation(Vector3::z() * q[0]) * b(q);
+        // 200 samples: some lands past 3 rad
+        let d = compare_fk(&joints, &a, &b2, 200, 1.0);
+        assert!(d.position.is_nan() && d.rotation.is_finite());
+        let d = compare_fk(&joints, &a, &a, 200, 1.0);
+        assert_eq!((d.position, d.rotation), (0.0, 0.0));
     }
 }
