@@ -191,11 +191,16 @@ const PARALLEL_READ_FROM: u64 = 32 << 20;
 /// metadata); a file that then turns out shorter or longer (written while read) is read
 /// again in one go, as small ones are.
 fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
     let Ok(size) = usize::try_from(len) else {
         return std::fs::read_to_string(path);
     };
-    if len < parallel_from || threads < 2 {
+    if len < parallel_from {
+        return std::fs::read_to_string(path);
+    }
+    // asked only now: it reads the cgroup's files (13 system calls), once for every robot
+    // of a batch when it came first
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
+    if threads < 2 {
         return std::fs::read_to_string(path);
     }
     read_in_pieces(path, len, size, threads)
