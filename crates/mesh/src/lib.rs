@@ -28,7 +28,7 @@ pub mod primitives;
 mod xml_depth;
 
 pub use assembly::{Assembly, JointSpec, Manifest, ManifestJoint, load_folder, load_gltf_assembly};
-pub use attribute_numbers::attribute_numbers;
+pub use attribute_numbers::{attribute_numbers, attribute_numbers_into};
 pub use error::MeshError;
 pub use gltf_buffers::decode_data_uri;
 pub use gltf_read::{FRAMES_NODE, is_frames_node, load_gltf, parse_gltf};

@@ -67,7 +67,10 @@ fn xacro(file: &str) -> UrdfError {
 }
 
 fn unexpanded(s: &str) -> bool {
-    s.contains("${") || s.contains("$(")
+    // every attribute is asked: one pass over its bytes, not a substring search set up twice
+    s.as_bytes()
+        .windows(2)
+        .any(|w| w[0] == b'$' && matches!(w[1], b'{' | b'('))
 }
 
 /// Why text is not XML, and where; a xacro file that is not XML either is called xacro.
@@ -185,12 +188,13 @@ impl<'input> Reader<'_, 'input> {
 
 /// Exactly `N` finite numbers separated by white space.
 fn numbers<const N: usize>(value: &str) -> Result<[f64; N], String> {
-    let all = dhx_mesh::attribute_numbers(value)?;
-    <[f64; N]>::try_from(all.as_slice()).map_err(|_| {
-        let count = all.len();
+    let mut out = [0.0; N];
+    let count = dhx_mesh::attribute_numbers_into(value, &mut out)?;
+    if count != N {
         let what = if count == 1 { "number" } else { "numbers" };
-        format!("is {value:?}: {count} {what} where URDF has {N}")
-    })
+        return Err(format!("is {value:?}: {count} {what} where URDF has {N}"));
+    }
+    Ok(out)
 }
 
 fn read_document(
