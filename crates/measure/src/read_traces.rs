@@ -246,7 +246,13 @@ fn gather_lines(
     let mut out = Gather::default();
     let mut line = first_line;
     let mut cells: Vec<&str> = Vec::with_capacity(cols.needed);
-    for row in body.split('\n') {
+    // rows found by a vector search for line feeds (`str::split` searched byte-word by
+    // byte-word: a seventh of a 1 M-row read)
+    let mut start = 0;
+    let ends = memchr::memchr_iter(b'\n', body.as_bytes()).chain(std::iter::once(body.len()));
+    for end in ends {
+        let row = &body[start..end];
+        start = end + 1;
         if !row.starts_with('#') {
             cells.clear();
             let bytes = row.as_bytes();
@@ -279,6 +285,16 @@ fn gather_lines(
 /// ASCII characters Unicode calls white space are `u8::is_ascii_whitespace`'s and the
 /// vertical tab (which a fuzzer found).
 fn trim(cell: &str) -> &str {
+    // the common cell, a number: its ends are ASCII and above the space, which is above
+    // every ASCII white-space byte
+    if let (Some(&a), Some(&b)) = (cell.as_bytes().first(), cell.as_bytes().last())
+        && a > b' '
+        && b > b' '
+        && a.is_ascii()
+        && b.is_ascii()
+    {
+        return cell;
+    }
     let space = |c: char| c.is_ascii_whitespace() || c == '\u{b}';
     let t = cell.trim_matches(space);
     match (t.as_bytes().first(), t.as_bytes().last()) {
@@ -422,10 +438,8 @@ impl<'a> LineCounter<'a> {
 /// line breaks) and no carriage return other than before a line feed.
 fn plain(body: &str) -> bool {
     let b = body.as_bytes();
-    !body.contains('"')
-        && body
-            .match_indices('\r')
-            .all(|(k, _)| b.get(k + 1) == Some(&b'\n'))
+    memchr::memchr(b'"', b).is_none()
+        && memchr::memchr_iter(b'\r', b).all(|k| b.get(k + 1) == Some(&b'\n'))
 }
 
 /// A last line without a line break: an error when it has fewer cells than the header (a
