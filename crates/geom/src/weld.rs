@@ -114,7 +114,7 @@ fn close_candidates(points: &[Point3<f64>], tol: f64) -> Option<Vec<bool>> {
             at_faces.push((i as u32, k, near));
         }
     }
-    sorted.sort_unstable();
+    radix_sort(&mut sorted);
     let mut candidate = vec![false; points.len()];
     let mut any = false;
     // the run of equal keys around position `at`
@@ -226,6 +226,43 @@ fn weld_greedy(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>)
     (kept, remap)
 }
 
+/// Sorts by key, ties in their given order: the order `sort_unstable` gives pairs whose
+/// second halves ascend (as the weld's indices do). Least significant digit first, 11 bits a
+/// pass: six passes over a million tracker rows cost a quarter of a comparison sort of them,
+/// a sixth of the whole weld.
+fn radix_sort(v: &mut Vec<(u64, u32)>) {
+    const BITS: u32 = 11;
+    const BUCKETS: usize = 1 << BITS;
+    if v.len() < 256 {
+        v.sort_unstable();
+        return;
+    }
+    let mut from = std::mem::take(v);
+    let mut to = vec![(0u64, 0u32); from.len()];
+    for shift in (0..64).step_by(BITS as usize) {
+        let digit = |e: &(u64, u32)| ((e.0 >> shift) as usize) & (BUCKETS - 1);
+        let mut count = [0usize; BUCKETS];
+        for e in &from {
+            count[digit(e)] += 1;
+        }
+        // a digit every key shares moves nothing
+        if count.contains(&from.len()) {
+            continue;
+        }
+        let mut at = 0;
+        for c in &mut count {
+            (*c, at) = (at, at + *c);
+        }
+        for e in &from {
+            let d = digit(e);
+            to[count[d]] = *e;
+            count[d] += 1;
+        }
+        std::mem::swap(&mut from, &mut to);
+    }
+    *v = from;
+}
+
 /// Three words mixed into 64 bits, keyed by a random seed drawn once per process: a weld
 /// cell's indices, an STL corner's bits. With [`PreMixed`] a hash map takes them as they
 /// are, with none of SipHash's cost (keys that collide cost a comparison, never a wrong
@@ -278,6 +315,25 @@ impl Hasher for PreMixed {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    proptest! {
+        /// The radix sort is `sort_unstable` of pairs whose indices ascend: keys from a few
+        /// values (long runs of ties) to any, lengths on both sides of the small-input cut.
+        #[test]
+        fn the_radix_sort_is_the_pairs_sort(
+            keys in prop::collection::vec(any::<u64>(), 0..3000),
+            few in 1u64..20,
+            spread in any::<bool>(),
+        ) {
+            let mut v: Vec<(u64, u32)> = keys.iter().enumerate()
+                .map(|(i, k)| (if spread { *k } else { ((k % few) << 40) | (k % 3) }, i as u32))
+                .collect();
+            let mut want = v.clone();
+            want.sort_unstable();
+            radix_sort(&mut v);
+            prop_assert_eq!(v, want);
+        }
+    }
 
     #[test]
     fn keys_a_hostile_file_makes_collide_in_a_linear_mix_spread() {
