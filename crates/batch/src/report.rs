@@ -72,10 +72,15 @@ impl BatchReport {
     /// (each several kilobytes, carrying its whole table) written on every core and joined.
     pub fn to_json(&self) -> String {
         use rayon::prelude::*;
+        // raw line breaks are the pretty printer's own (those in strings are escaped): each
+        // moves two levels in, as the robots list's items are; done on the workers, so the
+        // join below is a copy
         let robots: Vec<String> = self
             .robots
             .par_iter()
-            .map(|r| serde_json::to_string_pretty(r).expect("plain data serialises"))
+            .map(|r| {
+                two_levels_in(&serde_json::to_string_pretty(r).expect("plain data serialises"))
+            })
             .collect();
         // the report without its robots, whose `"robots": []` closes it
         let head = self.clone_without_robots();
@@ -85,18 +90,11 @@ impl BatchReport {
                 .rfind("[]")
                 .expect("the empty robots list ends the report");
             s.truncate(cut);
-            s.reserve(robots.iter().map(|r| r.len() + r.len() / 8 + 8).sum());
+            s.reserve(robots.iter().map(|r| r.len() + 8).sum());
             s.push('[');
             for (i, r) in robots.iter().enumerate() {
                 s.push_str(if i == 0 { "\n    " } else { ",\n    " });
-                // raw line breaks are the pretty printer's own (those in strings are escaped):
-                // each moves two levels in, as the robots list's items are
-                for (k, line) in r.split('\n').enumerate() {
-                    if k > 0 {
-                        s.push_str("\n    ");
-                    }
-                    s.push_str(line);
-                }
+                s.push_str(r);
             }
             s.push_str("\n  ]\n}");
         }
@@ -191,17 +189,27 @@ impl BatchReport {
     }
 }
 
+/// `text` with four spaces after each line break: a pretty-printed value moved two levels in.
+fn two_levels_in(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + text.len() / 4);
+    let mut from = 0;
+    for at in memchr::memchr_iter(b'\n', text.as_bytes()) {
+        out.push_str(&text[from..=at]);
+        out.push_str("    ");
+        from = at + 1;
+    }
+    out.push_str(&text[from..]);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::{BatchOptions, Tolerances, discover, run_batch};
     use std::path::PathBuf;
 
-    /// The report written robot by robot on every core is the pretty printer's text of the
-    /// whole report, byte for byte: with real tables, an error whose message has a line
-    /// break and quotes, one robot, and none.
-    #[test]
-    fn the_parallel_report_is_the_pretty_printers_text() {
+    /// The bundled robots' batch results, without expectations.
+    fn bundled_results() -> Vec<RobotResult> {
         let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots");
         let robots = discover(&[assets]);
         assert!(robots.len() >= 8, "{}", robots.len());
@@ -221,7 +229,15 @@ mod tests {
             xacro_args: Vec::new(),
             package_path: Vec::new(),
         };
-        let mut results = run_batch(&robots, &opts, &|_| {}).expect("threads");
+        run_batch(&robots, &opts, &|_| {}).expect("threads")
+    }
+
+    /// The report written robot by robot on every core is the pretty printer's text of the
+    /// whole report, byte for byte: with real tables, an error whose message has a line
+    /// break and quotes, one robot, and none.
+    #[test]
+    fn the_parallel_report_is_the_pretty_printers_text() {
+        let mut results = bundled_results();
         assert!(results.iter().any(|r| r.table.is_some()));
         let mut odd = results[0].clone();
         odd.status = Status::Error;
@@ -233,5 +249,34 @@ mod tests {
             let plain = serde_json::to_string_pretty(&report).unwrap() + "\n";
             assert_eq!(report.to_json(), plain);
         }
+    }
+
+    /// The expected tables a batch reads back (only the keys it compares) are the documents
+    /// it wrote, less the keys it does not compare.
+    #[test]
+    fn expected_tables_read_back_as_written() {
+        let results = bundled_results();
+        let mut read = 0;
+        for doc in results.iter().filter_map(|r| r.table.as_ref()) {
+            let text = serde_json::to_string_pretty(doc).unwrap();
+            let whole = dhx_formats::read_dh(&text).unwrap();
+            assert_eq!(&whole, doc);
+            let compared = dhx_formats::read_dh_compared(&text).unwrap();
+            assert!(!whole.choices.is_empty() && whole.verification.is_some());
+            assert_eq!(
+                compared,
+                dhx_formats::DhDocument {
+                    verification: None,
+                    choices: Vec::new(),
+                    snap: None,
+                    measurement: None,
+                    nominal: None,
+                    tolerance: None,
+                    ..whole
+                }
+            );
+            read += 1;
+        }
+        assert!(read >= 8, "{read}");
     }
 }

@@ -4,7 +4,7 @@ use crate::config::{BatchConfig, CONFIG_FILE, ChainPick, ChainUsed};
 use crate::diff::{Comparison, Tolerances, Verdict, compare};
 use crate::discover::Found;
 use dhx_extract::Config;
-use dhx_formats::{DhDocument, read_dh};
+use dhx_formats::{DhDocument, read_dh_compared};
 use dhx_pipeline::{InputKind, PipelineError, SourceOptions, extract_file, input_kind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -169,7 +169,7 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         expected_file.as_ref().filter(|p| p.exists()).map(|p| {
             std::fs::read_to_string(p)
                 .map_err(|e| e.to_string())
-                .and_then(|t| read_dh(&t).map_err(|e| e.to_string()))
+                .and_then(|t| read_dh_compared(&t).map_err(|e| e.to_string()))
                 .map_err(|e| format!("{}: {e}", p.display()))
         });
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());

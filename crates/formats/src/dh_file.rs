@@ -552,3 +552,62 @@ pub fn read_dh(text: &str) -> Result<DhDocument, FormatError> {
     check_version(&doc.dhx)?;
     Ok(doc)
 }
+
+/// The keys of a DH document a comparison with another reads: [`read_dh_compared`].
+#[derive(Deserialize)]
+struct ComparedKeys {
+    dhx: String,
+    robot: String,
+    source: String,
+    convention: String,
+    units: Units,
+    base: [[f64; 4]; 4],
+    tool: [[f64; 4]; 4],
+    joints: Vec<JointEntry>,
+    warnings: Vec<String>,
+    #[serde(default)]
+    chain: Option<ChainEntry>,
+}
+
+/// Reads a DH-table JSON document for comparison with another (an expected table): the
+/// keys [`read_dh`] requires and the chain, as it reads them; the other keys
+/// (`verification`, `choices`, `measurement`, …) are checked as JSON and left empty, which
+/// spares a batch the numbers and texts it never compares (a third of an expected file).
+///
+/// # Errors
+/// Those of [`read_dh`] for the keys it reads, and JSON syntax errors anywhere.
+///
+/// ```
+/// let text = r#"{"dhx": "1", "robot": "r", "source": "s", "convention": "standard",
+///   "units": {"length": "m", "angle": "rad"},
+///   "base": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+///   "tool": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+///   "joints": [], "warnings": [], "choices": ["not kept"]}"#;
+/// let doc = dhx_formats::read_dh_compared(text).unwrap();
+/// assert!(doc.choices.is_empty() && doc.verification.is_none());
+/// assert_eq!(doc.table().unwrap(), dhx_formats::read_dh(text).unwrap().table().unwrap());
+/// assert!(dhx_formats::read_dh_compared(&text.replace("\"joints\": [],", "")).is_err());
+/// ```
+pub fn read_dh_compared(text: &str) -> Result<DhDocument, FormatError> {
+    let k: ComparedKeys = serde_json::from_str(text).map_err(FormatError::from_json)?;
+    check_version(&k.dhx)?;
+    Ok(DhDocument {
+        dhx: k.dhx,
+        robot: k.robot,
+        source: k.source,
+        convention: k.convention,
+        units: k.units,
+        base: k.base,
+        tool: k.tool,
+        joints: k.joints,
+        warnings: k.warnings,
+        verification: None,
+        choices: Vec::new(),
+        snap: None,
+        chain: k.chain,
+        measurement: None,
+        nominal: None,
+        tolerance: None,
+        no_dynamics: None,
+    })
+}
