@@ -240,10 +240,10 @@ pub struct UrdfModel {
     links: Vec<String>,
     joints: Vec<UrdfJoint>,
     /// child link → index of the joint above it.
-    parent_joint: HashMap<String, usize>,
+    parent_joint: foldhash::HashMap<String, usize>,
     /// parent link → indices of the joints below it, in file order (a tree of 20,000
     /// siblings is walked in linear time, not by a scan of every joint per link).
-    child_joints: HashMap<String, Vec<usize>>,
+    child_joints: foldhash::HashMap<String, Vec<usize>>,
     visuals: Vec<UrdfVisual>,
     collisions: Vec<UrdfVisual>,
     inertials: Vec<UrdfInertial>,
@@ -269,7 +269,7 @@ impl UrdfModel {
         if links.is_empty() {
             return Err(UrdfError::NoLinks);
         }
-        let mut seen = HashMap::new();
+        let mut seen = foldhash::HashMap::default();
         for l in &links {
             if seen.insert(l.as_str(), ()).is_some() {
                 return Err(UrdfError::Duplicate {
@@ -279,8 +279,8 @@ impl UrdfModel {
                 });
             }
         }
-        let mut joint_names = HashMap::new();
-        let mut parent_joint: HashMap<String, usize> = HashMap::new();
+        let mut joint_names = foldhash::HashMap::default();
+        let mut parent_joint: foldhash::HashMap<String, usize> = foldhash::HashMap::default();
         for (i, j) in joints.iter().enumerate() {
             if joint_names.insert(j.name.as_str(), ()).is_some() {
                 return Err(UrdfError::Duplicate {
@@ -327,7 +327,7 @@ impl UrdfModel {
             }
             parent_joint.insert(j.child.clone(), i);
         }
-        let mut child_joints: HashMap<String, Vec<usize>> = HashMap::new();
+        let mut child_joints: foldhash::HashMap<String, Vec<usize>> = foldhash::HashMap::default();
         for (i, j) in joints.iter().enumerate() {
             child_joints.entry(j.parent.clone()).or_default().push(i);
         }
