@@ -416,3 +416,73 @@ fn a_batch_log_is_one_line_per_failure_in_a_stable_order() {
     );
     assert_eq!(verbose.stderr.lines().count(), 7, "{}", verbose.stderr);
 }
+
+/// An expectation that is not a usable table (wrong units, a base that is not a rigid
+/// motion, an unknown relation, a damaged key the comparison does not read) is an error
+/// naming the file and the key, never a pass; a different, valid axis relation with the same
+/// numbers is a difference of representation.
+#[test]
+fn damaged_expectations_are_errors_and_relations_are_compared() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(&robots).unwrap();
+    copy("robots/puma560.urdf", &robots);
+    let expect = dir.path().join("expect");
+    let (r, e) = (robots.to_str().unwrap(), expect.to_str().unwrap());
+    assert_eq!(run(&["batch", r, "--expect", e, "--update-expect"]).code, 0);
+    let exp = expect.join("puma560.urdf.dh.json");
+    let written = std::fs::read_to_string(&exp).unwrap();
+    let report = dir.path().join("report.json");
+    let outcome = |doc: &Value| -> Value {
+        std::fs::write(&exp, serde_json::to_string(doc).unwrap()).unwrap();
+        let res = run(&[
+            "batch",
+            r,
+            "--expect",
+            e,
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        let one = entry(&v, "puma560.urdf");
+        assert_eq!(res.code, 5, "{one}");
+        one
+    };
+    let original: Value = serde_json::from_str(&written).unwrap();
+    type Damage = fn(&mut Value);
+    let damages: [(&str, Damage); 5] = [
+        ("units", |d| d["units"]["length"] = "mm".into()),
+        ("base", |d| d["base"][0][0] = 2.0.into()),
+        ("tool", |d| d["tool"][3][3] = 7.0.into()),
+        ("relation", |d| d["joints"][1]["relation"] = "bogus".into()),
+        ("verification", |d| d["verification"] = "bogus".into()),
+    ];
+    for (key, damage) in damages {
+        let mut doc = original.clone();
+        damage(&mut doc);
+        let one = outcome(&doc);
+        let message = one["message"].as_str().unwrap();
+        assert_eq!(one["status"], "error", "{key}: {one}");
+        assert!(
+            message.contains("puma560.urdf.dh.json") && message.to_lowercase().contains(key),
+            "{key}: {message}"
+        );
+    }
+    // a valid relation other than the extraction's: the same robot, another description
+    let mut doc = original.clone();
+    let was = doc["joints"][1]["relation"].as_str().unwrap().to_string();
+    let other = if was == "skew" { "parallel" } else { "skew" };
+    doc["joints"][1]["relation"] = other.into();
+    let one = outcome(&doc);
+    assert_eq!(one["status"], "representation", "{one}");
+    let diffs = one["comparison"]["differences"].as_array().unwrap();
+    assert!(
+        diffs
+            .iter()
+            .any(|d| d["parameter"] == "relation" && d["expected"] == other && d["actual"] == was),
+        "{one}"
+    );
+    // and the file as written passes again
+    std::fs::write(&exp, &written).unwrap();
+    assert_eq!(run(&["batch", r, "--expect", e]).code, 0);
+}

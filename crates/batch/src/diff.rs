@@ -147,6 +147,14 @@ pub fn compare(expected: &DhDocument, actual: &DhDocument, tol: &Tolerances) -> 
         if e.sign != a.sign {
             push(&a.name, "sign", e.sign.into(), a.sign.into());
         }
+        if e.relation != a.relation {
+            push(
+                &a.name,
+                "relation",
+                e.relation.clone().into(),
+                a.relation.clone().into(),
+            );
+        }
         if e.limits != a.limits {
             push(
                 &a.name,

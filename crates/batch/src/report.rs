@@ -250,33 +250,4 @@ mod tests {
             assert_eq!(report.to_json(), plain);
         }
     }
-
-    /// The expected tables a batch reads back (only the keys it compares) are the documents
-    /// it wrote, less the keys it does not compare.
-    #[test]
-    fn expected_tables_read_back_as_written() {
-        let results = bundled_results();
-        let mut read = 0;
-        for doc in results.iter().filter_map(|r| r.table.as_ref()) {
-            let text = serde_json::to_string_pretty(doc).unwrap();
-            let whole = dhx_formats::read_dh(&text).unwrap();
-            assert_eq!(&whole, doc);
-            let compared = dhx_formats::read_dh_compared(&text).unwrap();
-            assert!(!whole.choices.is_empty() && whole.verification.is_some());
-            assert_eq!(
-                compared,
-                dhx_formats::DhDocument {
-                    verification: None,
-                    choices: Vec::new(),
-                    snap: None,
-                    measurement: None,
-                    nominal: None,
-                    tolerance: None,
-                    ..whole
-                }
-            );
-            read += 1;
-        }
-        assert!(read >= 8, "{read}");
-    }
 }

@@ -4,7 +4,7 @@ use crate::config::{BatchConfig, CONFIG_FILE, ChainPick, ChainUsed};
 use crate::diff::{Comparison, Tolerances, Verdict, compare};
 use crate::discover::Found;
 use dhx_extract::Config;
-use dhx_formats::{DhDocument, read_dh_compared};
+use dhx_formats::{DhDocument, read_dh};
 use dhx_pipeline::{InputKind, PipelineError, SourceOptions, extract_file, input_kind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -169,7 +169,10 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         expected_file.as_ref().filter(|p| p.exists()).map(|p| {
             std::fs::read_to_string(p)
                 .map_err(|e| e.to_string())
-                .and_then(|t| read_dh_compared(&t).map_err(|e| e.to_string()))
+                .and_then(|t| read_dh(&t).map_err(|e| e.to_string()))
+                // what is compared must be a table: SI units, rigid base and tool, known
+                // types and relations (a wrong one is the file's fault, not a difference)
+                .and_then(|d| d.table().map(|_| d).map_err(|e| e.to_string()))
                 .map_err(|e| format!("{}: {e}", p.display()))
         });
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());
@@ -261,7 +264,7 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         (None, _) => (Status::Pass, String::new(), None),
         (Some(_), Some(Err(e))) if !opts.update_expect => (
             Status::Error,
-            format!("the expected file is unreadable: {e}"),
+            format!("the expected file is unreadable or not a usable table: {e}"),
             None,
         ),
         (Some(path), exp) => {

@@ -26,7 +26,7 @@ pub use check_file::{
 };
 pub use dh_file::{
     ChainEntry, DeviationEntry, DhDocument, InertialEntry, JointEntry, MeasurementEntry,
-    NominalEntry, SnapEntry, ToleranceEntry, VerificationEntry, read_dh, read_dh_compared,
+    NominalEntry, SnapEntry, ToleranceEntry, VerificationEntry, read_dh,
 };
 pub use error::FormatError;
 pub use python::render_python;
