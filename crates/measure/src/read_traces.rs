@@ -493,6 +493,17 @@ fn check_last_line(text: &str, cols: &Columns) -> Result<Option<MeasureNote>, Me
 /// assert_eq!(t.joints[0].points[1].point.y, 0.1);
 /// ```
 pub fn read_traces(text: &str, units: Option<f64>) -> Result<Traces, MeasureError> {
+    // lines that end in bare carriage returns only (classic Mac OS exports): each is a line
+    // end, as the CSV reader takes one, which its comment skipping and the line numbers do
+    // not; read as line feeds, every line keeps its number
+    let converted;
+    let bytes = text.as_bytes();
+    let text = if memchr::memchr(b'\n', bytes).is_none() && memchr::memchr(b'\r', bytes).is_some() {
+        converted = text.replace('\r', "\n");
+        converted.as_str()
+    } else {
+        text
+    };
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
@@ -587,6 +598,28 @@ fn columns(headers: &csv::StringRecord, units: Option<f64>) -> Result<Columns, M
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file whose lines end in bare carriage returns reads as the same file with line
+    /// feeds: the same rows, and an error on the same line.
+    #[test]
+    fn bare_carriage_returns_end_lines() {
+        let text =
+            "# comment\njoint,x_mm,y_mm,z_mm,q\n\n1,500,0,700,0\n1,490,100,700,0.2\n2,1,2,3,0\n";
+        let cr = text.replace('\n', "\r");
+        assert_eq!(
+            read_traces(&cr, None).unwrap(),
+            read_traces(text, None).unwrap()
+        );
+        let bad = text.replace("490", "4x0");
+        let (lf, cr) = (
+            read_traces(&bad, None).unwrap_err().to_string(),
+            read_traces(&bad.replace('\n', "\r"), None)
+                .unwrap_err()
+                .to_string(),
+        );
+        assert_eq!(lf, cr);
+        assert!(lf.contains("line 5"), "{lf}");
+    }
 
     #[test]
     fn headers_units_comments_and_order() {
