@@ -115,7 +115,7 @@ fn vec3(v: &[f64], element: &str) -> Result<[f64; 3], FormatError> {
 /// assert_eq!(doc.axes.axes[0].point.unwrap().z, 0.1);
 /// ```
 pub fn read_axes(text: &str, units_override: Option<f64>) -> Result<AxesDocument, FormatError> {
-    let file: AxesFile = serde_json::from_str(text).map_err(FormatError::from_json)?;
+    let file: AxesFile = crate::error::parse_json(text)?;
     check_version(&file.dhx)?;
     let scale = match (units_override, &file.units) {
         (Some(s), _) => s,
@@ -365,6 +365,33 @@ mod tests {
             e.starts_with("tool_frame") && e.contains("orthonormal"),
             "{e}"
         );
+    }
+
+    /// A value of the wrong type is named by its JSON path, in the axes file and in a DH
+    /// document, as well as by its line and column.
+    #[test]
+    fn wrong_types_are_named_by_their_path() {
+        let e = err(
+            r#"{"dhx": "1", "axes": [{"point": [0,0,0], "direction": [0,0,1]},
+            {"point": [0,"x",0], "direction": [0,0,1]}]}"#,
+        );
+        assert!(
+            e.contains("line 2") && e.contains("axes[1].point[1]: invalid type"),
+            "{e}"
+        );
+        let dh = r#"{"dhx": "1", "robot": "r", "source": "s", "convention": "standard",
+            "units": {"length": "m", "angle": "rad"},
+            "base": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+            "tool": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+            "joints": [], "warnings": [], "verification": "bogus"}"#;
+        let e = crate::read_dh(dh).unwrap_err().to_string();
+        assert!(
+            e.contains("line 5") && e.contains("verification: invalid type"),
+            "{e}"
+        );
+        // a syntax error has no path to name
+        let e = crate::read_dh("{\"dhx\": ").unwrap_err().to_string();
+        assert!(e.starts_with("not a valid document (line 1"), "{e}");
     }
 
     #[test]

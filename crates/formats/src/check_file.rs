@@ -143,7 +143,7 @@ impl CheckDocument {
     /// # Errors
     /// Text that is not such a report; the message says where.
     pub fn from_json(text: &str) -> Result<Self, FormatError> {
-        serde_json::from_str(text).map_err(FormatError::from_json)
+        crate::error::parse_json(text)
     }
 
     /// The table people read: one row per joint (angles in mrad, lengths in mm) with the

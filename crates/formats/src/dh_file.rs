@@ -548,7 +548,7 @@ fn row(i: usize, j: &JointEntry) -> Result<DhRow, FormatError> {
 /// # Errors
 /// Syntax errors with their line and column, and a wrong major version.
 pub fn read_dh(text: &str) -> Result<DhDocument, FormatError> {
-    let doc: DhDocument = serde_json::from_str(text).map_err(FormatError::from_json)?;
+    let doc: DhDocument = crate::error::parse_json(text)?;
     check_version(&doc.dhx)?;
     Ok(doc)
 }

@@ -58,3 +58,24 @@ impl FormatError {
         }
     }
 }
+
+/// Reads `text` as a `T`. A document that is not one is named by the JSON path of the element
+/// at fault (`joints[1].relation: invalid type …`), found by a second, path-tracking read
+/// only after the first has failed, so a good document pays nothing for it.
+pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, FormatError> {
+    serde_json::from_str(text).map_err(|e| {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let path = match serde_path_to_error::deserialize::<_, T>(&mut de) {
+            Err(at) => at.path().to_string(),
+            Ok(_) => String::new(),
+        };
+        let mut err = FormatError::from_json(e);
+        if let FormatError::Syntax { message, .. } = &mut err
+            && !path.is_empty()
+            && path != "."
+        {
+            *message = format!("{path}: {message}");
+        }
+        err
+    })
+}
