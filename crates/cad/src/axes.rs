@@ -330,6 +330,22 @@ pub fn found_axes_from_assembly(
             evidence.push(no_evidence(Point3::origin(), z));
             continue;
         };
+        // a manifest's axis far from the features' is the manifest's mistake or the
+        // features' (another axis chosen): either way said
+        if let Some((hp, hd)) = hint {
+            let hd = hd.normalize();
+            let angle = d.cross(&hd).norm().atan2(d.dot(&hd).abs());
+            let offset = (hp - point).cross(&d).norm();
+            if angle > cfg.evidence.hint_angle || offset > cfg.evidence.hint_distance * typical {
+                warnings.push(CadNote::ManifestAxisAway {
+                    joint: name.clone(),
+                    parent: asm.parts[i].name.clone(),
+                    child: asm.parts[i + 1].name.clone(),
+                    angle,
+                    offset,
+                });
+            }
+        }
         // the sense: from the parent's mating circles towards the child's along the axis,
         // or the manifest's direction when given
         let step = match hint_dir {

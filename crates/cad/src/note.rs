@@ -39,6 +39,23 @@ pub enum CadNote {
         /// The child part.
         child: String,
     },
+    /// The manifest's axis (point and direction) and the one the parts' features show
+    /// disagree beyond [`crate::EvidenceConfig::hint_angle`] or
+    /// [`crate::EvidenceConfig::hint_distance`]: the features' axis is taken (the manifest
+    /// chose among candidates), with the manifest's direction's sense, which at right angles
+    /// fixes nothing.
+    ManifestAxisAway {
+        /// The joint.
+        joint: String,
+        /// The parent part.
+        parent: String,
+        /// The child part.
+        child: String,
+        /// Angle between the two lines' directions (rad, 0 to π/2).
+        angle: f64,
+        /// Distance of the manifest's point from the features' line (m).
+        offset: f64,
+    },
     /// Two consecutive joints' Inserts lie on one line: one of them (`joint`) gives it up, as
     /// the parts' own shape, and takes the other axis its parts show, or none.
     InsertOnAnotherAxis {
@@ -162,6 +179,17 @@ impl fmt::Display for CadNote {
             } => write!(
                 f,
                 "joint {joint}: no coaxial circles between {parent:?} and {child:?}; the manifest's axis is used as given"
+            ),
+            CadNote::ManifestAxisAway {
+                joint,
+                parent,
+                child,
+                angle,
+                offset,
+            } => write!(
+                f,
+                "joint {joint}: the manifest's axis is {:.2} deg and {offset:.3e} m from the one the features of {parent:?} and {child:?} show; the features' axis is taken (check the manifest's point and direction)",
+                angle.to_degrees()
             ),
             CadNote::InsertOnAnotherAxis {
                 joint,

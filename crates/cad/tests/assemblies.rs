@@ -732,3 +732,69 @@ fn a_flange_of_the_hubs_radius_beyond_a_neck_is_the_flange() {
         "{warnings:?}"
     );
 }
+
+/// A manifest's axis is the caller's choice among the features' axes: one that none of them
+/// is near (a direction at right angles, a point far off the line) is said, with the angle
+/// and the distance, and the features' axis is taken; one within the hint's limits is not.
+#[test]
+fn a_manifest_axis_far_from_the_features_is_said() {
+    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
+    let away = |point: [f64; 3], direction: [f64; 3]| {
+        let asm = dhx_mesh::Assembly {
+            parts: vec![
+                dhx_mesh::Part {
+                    name: "base".into(),
+                    meshes: vec![z_tube(0.0, 0.0, 0.1)],
+                },
+                dhx_mesh::Part {
+                    name: "top".into(),
+                    meshes: vec![z_tube(0.0, 0.1, 0.2)],
+                },
+            ],
+            manifest: Manifest {
+                joints: Some(vec![ManifestJoint::Spec(JointSpec {
+                    name: Some("roll".into()),
+                    kind: None,
+                    point: Some(point),
+                    direction: Some(direction),
+                })]),
+                ..Manifest::default()
+            },
+            scale: 1.0,
+        };
+        let found = dhx_cad::found_axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+        let (a, _) = found.joints[0].as_ref().unwrap();
+        assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
+        assert!(a.point.unwrap().coords.xy().norm() < 1e-9, "{a:?}");
+        let notes: Vec<(f64, f64, String)> = found
+            .warnings
+            .iter()
+            .filter_map(|w| match w {
+                dhx_cad::CadNote::ManifestAxisAway { angle, offset, .. } => {
+                    Some((*angle, *offset, w.to_string()))
+                }
+                _ => None,
+            })
+            .collect();
+        assert!(notes.len() <= 1, "{notes:?}");
+        notes.into_iter().next()
+    };
+    assert_eq!(away([0.0, 0.0, 0.1], [0.0, 0.0, 1.0]), None);
+    assert_eq!(away([0.0, 0.0, 0.1], [0.0, 0.05, -1.0]), None);
+    let (angle, offset, text) = away([0.0, 0.0, 0.1], [1.0, 0.0, 0.0]).unwrap();
+    assert!(
+        (angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
+        "{angle}"
+    );
+    assert!(offset < 1e-12, "{offset}");
+    assert!(
+        text.contains("roll") && text.contains("90.00 deg"),
+        "{text}"
+    );
+    // the tube's median size is about 0.1 m: a point 0.5 m off the line is far
+    let (angle, offset, _) = away([0.5, 0.0, 0.1], [0.0, 0.0, 1.0]).unwrap();
+    assert!(
+        angle < 1e-12 && (offset - 0.5).abs() < 1e-9,
+        "{angle} {offset}"
+    );
+}
