@@ -742,14 +742,8 @@ fn a_manifest_axis_far_from_the_features_is_said() {
     let away = |point: [f64; 3], direction: [f64; 3]| {
         let asm = dhx_mesh::Assembly {
             parts: vec![
-                dhx_mesh::Part {
-                    name: "base".into(),
-                    meshes: vec![z_tube(0.0, 0.0, 0.1)],
-                },
-                dhx_mesh::Part {
-                    name: "top".into(),
-                    meshes: vec![z_tube(0.0, 0.1, 0.2)],
-                },
+                z_tube_part("base", 0.0, 0.0, 0.1),
+                z_tube_part("top", 0.0, 0.1, 0.2),
             ],
             manifest: Manifest {
                 joints: Some(vec![ManifestJoint::Spec(JointSpec {
