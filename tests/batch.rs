@@ -433,8 +433,8 @@ fn damaged_expectations_are_errors_and_relations_are_compared() {
     let exp = expect.join("puma560.urdf.dh.json");
     let written = std::fs::read_to_string(&exp).unwrap();
     let report = dir.path().join("report.json");
-    let outcome = |doc: &Value| -> Value {
-        std::fs::write(&exp, serde_json::to_string(doc).unwrap()).unwrap();
+    // the robot's entry in the report of a batch that did not pass
+    let judged = || -> Value {
         let res = run(&[
             "batch",
             r,
@@ -447,6 +447,10 @@ fn damaged_expectations_are_errors_and_relations_are_compared() {
         let one = entry(&v, "puma560.urdf");
         assert_eq!(res.code, 5, "{one}");
         one
+    };
+    let outcome = |doc: &Value| -> Value {
+        std::fs::write(&exp, serde_json::to_string(doc).unwrap()).unwrap();
+        judged()
     };
     let original: Value = serde_json::from_str(&written).unwrap();
     type Damage = fn(&mut Value);
@@ -482,7 +486,24 @@ fn damaged_expectations_are_errors_and_relations_are_compared() {
             .any(|d| d["parameter"] == "relation" && d["expected"] == other && d["actual"] == was),
         "{one}"
     );
+    // a FIFO where the table should be: refused unread (a blocking open waited for ever)
+    std::fs::remove_file(&exp).unwrap();
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&exp)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let one = judged();
+    assert_eq!(one["status"], "error", "{one}");
+    let message = one["message"].as_str().unwrap();
+    assert!(
+        message.contains("puma560.urdf.dh.json") && message.contains("not a regular file"),
+        "{message}"
+    );
     // and the file as written passes again
+    std::fs::remove_file(&exp).unwrap();
     std::fs::write(&exp, &written).unwrap();
     assert_eq!(run(&["batch", r, "--expect", e]).code, 0);
 }

@@ -84,14 +84,26 @@ fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
-    let mut entries: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    // whether an entry is a folder comes with the listing (the entry's type, where the file
+    // system gives it); only a link is followed, with a `stat`, as `is_dir` would for all
+    let mut entries: Vec<(PathBuf, bool)> = entries
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let path = e.path();
+            let folder = match e.file_type() {
+                Ok(t) if !t.is_symlink() => t.is_dir(),
+                _ => path.is_dir(),
+            };
+            Some((path, folder))
+        })
+        .collect();
     entries.sort();
-    for path in entries {
+    for (path, folder) in entries {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        if path.is_dir() {
+        if folder {
             if name.starts_with('.') || SKIP.contains(&name.as_str()) {
                 continue;
             }

@@ -165,16 +165,22 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         milliseconds: 0.0,
     };
     let expected_file = opts.expect.as_ref().map(|d| expected_path(d, &found.id));
-    let expected: Option<Result<DhDocument, String>> =
-        expected_file.as_ref().filter(|p| p.exists()).map(|p| {
-            std::fs::read_to_string(p)
-                .map_err(|e| e.to_string())
+    // absent is an answer (no expectation yet): one open tells, where a `stat` first cost
+    // a system call a robot and let a FIFO in its place block the batch
+    let expected: Option<Result<DhDocument, String>> = expected_file.as_ref().and_then(|p| {
+        let text = match dhx_pipeline::read_regular(p) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
+            read => read,
+        };
+        Some(
+            text.map_err(|e| e.to_string())
                 .and_then(|t| read_dh(&t).map_err(|e| e.to_string()))
                 // what is compared must be a table: SI units, rigid base and tool, known
                 // types and relations (a wrong one is the file's fault, not a difference)
                 .and_then(|d| d.table().map(|_| d).map_err(|e| e.to_string()))
-                .map_err(|e| format!("{}: {e}", p.display()))
-        });
+                .map_err(|e| format!("{}: {e}", p.display())),
+        )
+    });
     result.expected = expected_file.as_ref().map(|p| p.display().to_string());
     let mut options = SourceOptions {
         written_angles: opts.written_angles,

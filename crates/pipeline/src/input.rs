@@ -3,6 +3,7 @@
 use crate::PipelineError;
 use crate::note::Note;
 use crate::outcome::{Loaded, Source};
+use crate::read_file::{Opened, open_text};
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
 use std::path::{Path, PathBuf};
@@ -144,125 +145,33 @@ pub fn expand_xacro(
 /// Reads a whole file, naming it in the error.
 ///
 /// # Errors
-/// [`PipelineError::Read`].
+/// [`PipelineError::Read`], or [`PipelineError::Options`] for a folder (naming the robot
+/// descriptions it holds).
 pub fn read_text(path: &Path) -> Result<String, PipelineError> {
-    // one look at the file for both questions (a batch asks it a thousand times)
-    let meta = std::fs::metadata(path);
-    if meta.as_ref().is_ok_and(std::fs::Metadata::is_dir) {
-        let urdfs = robot_files(path);
-        return Err(PipelineError::Options {
+    match open_text(path) {
+        Ok(Opened::Text(text)) => Ok(text),
+        Ok(Opened::Folder) => Err(folder_given(path)),
+        Err(source) => Err(PipelineError::Read {
             file: path.display().to_string(),
-            why: if urdfs.is_empty() {
-                "a folder, where a robot description file is wanted".into()
-            } else {
-                format!(
-                    "a folder, where a robot description file is wanted: it holds {}",
-                    urdfs.join(", ")
-                )
-            },
-        });
+            source,
+        }),
     }
-    let len = meta.as_ref().map_or(0, std::fs::Metadata::len);
-    // a device or FIFO can block or never end (an endless zero device read until memory
-    // was gone): only regular files are read
-    if let Ok(meta) = meta
-        && !meta.is_file()
-    {
-        return Err(PipelineError::Read {
-            file: path.display().to_string(),
-            source: std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "not a regular file (a device, FIFO or socket): dhx reads only files",
-            ),
-        });
-    }
-    read_whole(path, len, PARALLEL_READ_FROM).map_err(|source| PipelineError::Read {
+}
+
+/// The error for a folder given where a robot description file is wanted.
+fn folder_given(path: &Path) -> PipelineError {
+    let urdfs = robot_files(path);
+    PipelineError::Options {
         file: path.display().to_string(),
-        source,
-    })
-}
-
-/// Files at least this large are read in pieces on every core.
-const PARALLEL_READ_FROM: u64 = 32 << 20;
-
-/// A file's text. A large one (a tracker's 10-million-row log, 806 MB) is read in as many
-/// pieces as there are cores (at most 16), each thread copying its own from the page cache: one thread
-/// took 0.9 s of the 5.5 s such a file costs. Its size is taken from `len` (the file's
-/// metadata); a file that then turns out shorter or longer (written while read) is read
-/// again in one go, as small ones are.
-fn read_whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-    let Ok(size) = usize::try_from(len) else {
-        return std::fs::read_to_string(path);
-    };
-    if len < parallel_from {
-        return std::fs::read_to_string(path);
+        why: if urdfs.is_empty() {
+            "a folder, where a robot description file is wanted".into()
+        } else {
+            format!(
+                "a folder, where a robot description file is wanted: it holds {}",
+                urdfs.join(", ")
+            )
+        },
     }
-    // asked only now: it reads the cgroup's files (13 system calls), once for every robot
-    // of a batch when it came first
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
-    if threads < 2 {
-        return std::fs::read_to_string(path);
-    }
-    read_in_pieces(path, len, size, threads)
-}
-
-/// `size` zero bytes, or an out-of-memory error where the system has not got them (a
-/// sparse file of a terabyte). Zeroed memory comes from the system untouched, so each
-/// reading thread faults in its own pages; `vec![0; size]` would abort where this fails,
-/// and `Vec::try_reserve` then `resize` would write every page on one thread first.
-fn zeroed(size: usize) -> std::io::Result<Vec<u8>> {
-    let oom = || std::io::Error::from(std::io::ErrorKind::OutOfMemory);
-    let layout = std::alloc::Layout::array::<u8>(size).map_err(|_| oom())?;
-    if size == 0 {
-        return Ok(Vec::new());
-    }
-    // SAFETY: the layout has a non-zero size; a null result is handled as a failure
-    let block = unsafe { std::alloc::alloc_zeroed(layout) };
-    if block.is_null() {
-        return Err(oom());
-    }
-    // SAFETY: `block` comes from the global allocator with the layout of `size` bytes (a
-    // `Vec<u8>`'s of capacity `size`), and all of them are initialised (zero)
-    Ok(unsafe { Vec::from_raw_parts(block, size, size) })
-}
-
-#[cfg(not(unix))]
-fn read_in_pieces(path: &Path, _: u64, _: usize, _: usize) -> std::io::Result<String> {
-    std::fs::read_to_string(path)
-}
-
-#[cfg(unix)]
-fn read_in_pieces(path: &Path, len: u64, size: usize, threads: usize) -> std::io::Result<String> {
-    use std::os::unix::fs::FileExt;
-    let file = std::fs::File::open(path)?;
-    let mut bytes = zeroed(size)?;
-    let piece = size.div_ceil(threads);
-    let whole = std::thread::scope(|scope| {
-        let readers: Vec<_> = bytes
-            .chunks_mut(piece)
-            .enumerate()
-            .map(|(i, part)| {
-                let file = &file;
-                scope.spawn(move || file.read_exact_at(part, (i * piece) as u64))
-            })
-            .collect();
-        // the scope joins every reader; the first failure is enough to read again whole
-        readers.into_iter().try_for_each(|r| {
-            r.join()
-                .unwrap_or_else(|_| Err(std::io::ErrorKind::Other.into()))
-        })
-    });
-    let mut probe = [0u8; 1];
-    if whole.is_err() || file.read_at(&mut probe, len)? != 0 {
-        return std::fs::read_to_string(path);
-    }
-    // the words of `std::fs::read_to_string`, whatever the file's size
-    String::from_utf8(bytes).map_err(|_| {
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        )
-    })
 }
 
 fn file_stem(path: &Path) -> String {
@@ -458,13 +367,15 @@ fn bound_by_fits(
 /// file is bad (each error names the file and the element).
 pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
     let file = path.display().to_string();
-    if path.is_dir() {
-        return load_parts(path, o, file);
-    }
     if input_kind(path, "") == Some(InputKind::Gltf) {
         return load_parts(path, o, file);
     }
-    let text = read_text(path)?;
+    // one open tells a folder of parts from a file, and reads the file
+    let text = match open_text(path) {
+        Ok(Opened::Text(text)) => text,
+        Ok(Opened::Folder) => return load_parts(path, o, file),
+        Err(source) => return Err(PipelineError::Read { file, source }),
+    };
     let options = |why: &str| PipelineError::Options {
         file: file.clone(),
         why: why.to_string(),
@@ -725,35 +636,5 @@ fn found_of(l: Loaded) -> FoundAxes {
         diagnostics: l.diagnostics,
         tool: l.axes.tool,
         notes: l.notes,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_file_read_in_pieces_is_the_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("t.csv");
-        // two-byte characters everywhere, so the pieces' ends fall inside characters
-        let text: String = (0..20_011).map(|i| format!("é{i},ü\n")).collect();
-        std::fs::write(&path, &text).unwrap();
-        let len = text.len() as u64;
-        assert_eq!(read_whole(&path, len, 0).unwrap(), text);
-        // a size that is no longer the file's (written while read): read again whole
-        assert_eq!(read_whole(&path, len - 7, 0).unwrap(), text);
-        assert_eq!(read_whole(&path, len + 7, 0).unwrap(), text);
-        let mut bad = text.into_bytes();
-        bad[30_001] = 0xff;
-        std::fs::write(&path, &bad).unwrap();
-        let e = read_whole(&path, bad.len() as u64, 0).unwrap_err();
-        assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
-        let whole = std::fs::read_to_string(&path).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            whole.to_string(),
-            "the words of a whole read"
-        );
     }
 }

@@ -1,0 +1,257 @@
+//! Reading a file whole, in as few system calls as the checks it needs allow.
+//!
+//! A batch reads two small files a robot (the description and its expected table), and on a
+//! virtual machine every system call costs microseconds: a `stat` took 4.5 µs here, as long
+//! as parsing a third of a URDF. So a path is opened once and everything else is asked of the
+//! open file: what it is (`fstat`), then its bytes. Opening does not block on a FIFO and does
+//! not take a terminal as the process's controlling one, so a path that is not a regular file
+//! is refused before anything is read from it.
+
+use std::fs::File;
+use std::io::Read;
+use std::path::Path;
+
+/// What a path held, once opened.
+pub(crate) enum Opened {
+    /// A folder (a CAD assembly's, or a package given for its URDF).
+    Folder,
+    /// A regular file's whole text.
+    Text(String),
+}
+
+/// Files at least this large are read in pieces on every core.
+const PARALLEL_READ_FROM: u64 = 32 << 20;
+
+/// Opens `path` once and reads it whole if it is a regular file: open, `fstat`, the reads,
+/// close. A device, FIFO or socket is refused unread (an endless zero device was read until
+/// memory was gone).
+///
+/// # Errors
+/// The path cannot be opened or read, is not a regular file or folder, or its text is not
+/// UTF-8 (in the words of [`std::fs::read_to_string`]).
+pub(crate) fn open_text(path: &Path) -> std::io::Result<Opened> {
+    let file = open_unblocked(path)?;
+    let meta = file.metadata()?;
+    if meta.is_dir() {
+        return Ok(Opened::Folder);
+    }
+    if !meta.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a device, FIFO or socket): dhx reads only files",
+        ));
+    }
+    read_whole(file, path, meta.len(), PARALLEL_READ_FROM).map(Opened::Text)
+}
+
+/// A regular file's whole text, read in one open (its `fstat` refuses a device, FIFO or
+/// socket unread); a folder is an error
+/// ([`std::io::ErrorKind::IsADirectory`]). A missing file is
+/// [`std::io::ErrorKind::NotFound`], so a caller for which absence is an answer (an expected
+/// table not yet written) needs no `stat` first.
+///
+/// # Errors
+/// The path cannot be opened or read, is not a regular file, or its text is not UTF-8 (in
+/// the words of [`std::fs::read_to_string`]).
+pub fn read_regular(path: &Path) -> std::io::Result<String> {
+    match open_text(path)? {
+        Opened::Text(text) => Ok(text),
+        Opened::Folder => Err(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "a folder, where a file is wanted",
+        )),
+    }
+}
+
+#[cfg(unix)]
+fn open_unblocked(path: &Path) -> std::io::Result<File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY)
+        .open(path)
+}
+
+/// Elsewhere a FIFO's open can block: the path is asked first.
+#[cfg(not(unix))]
+fn open_unblocked(path: &Path) -> std::io::Result<File> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() && !meta.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a device, FIFO or socket): dhx reads only files",
+        ));
+    }
+    File::open(path)
+}
+
+/// The open file's text. Its size comes from the `fstat` already made (`len`): the buffer
+/// has one byte more, so one read fills it and a second finds the end, where
+/// `File::read_to_string` would ask the size again and the position (two more calls). A file
+/// that is longer than `len` (written while read) is read on to its end.
+///
+/// A large one (a tracker's 10-million-row log, 806 MB) is read in as many pieces as there
+/// are cores (at most 16), each thread copying its own from the page cache: one thread took
+/// 0.9 s of the 5.5 s such a file costs; one that is then shorter or longer than `len` is
+/// read again in one go.
+fn read_whole(file: File, path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
+    let Ok(size) = usize::try_from(len) else {
+        return std::fs::read_to_string(path);
+    };
+    if len >= parallel_from && size > 0 {
+        // asked only now: it reads the cgroup's files (13 system calls), once for every
+        // robot of a batch when it came first
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
+        if threads >= 2 {
+            return read_in_pieces(&file, path, len, size, threads);
+        }
+    }
+    let mut bytes = zeroed(size.saturating_add(1))?;
+    let mut filled = 0;
+    let mut file = file;
+    loop {
+        if filled == bytes.len() {
+            // longer than it was: on to the end, in doubling steps
+            bytes.resize(bytes.len().saturating_mul(2), 0);
+        }
+        match file.read(&mut bytes[filled..]) {
+            Ok(0) => break,
+            Ok(n) => filled += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    bytes.truncate(filled);
+    utf8(bytes)
+}
+
+/// The words of `std::fs::read_to_string` for text that is not UTF-8.
+fn utf8(bytes: Vec<u8>) -> std::io::Result<String> {
+    String::from_utf8(bytes).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
+}
+
+/// `size` zero bytes, or an out-of-memory error where the system has not got them (a
+/// sparse file of a terabyte). Zeroed memory comes from the system untouched, so each
+/// reading thread faults in its own pages; `vec![0; size]` would abort where this fails,
+/// and `Vec::try_reserve` then `resize` would write every page on one thread first.
+fn zeroed(size: usize) -> std::io::Result<Vec<u8>> {
+    let oom = || std::io::Error::from(std::io::ErrorKind::OutOfMemory);
+    let layout = std::alloc::Layout::array::<u8>(size).map_err(|_| oom())?;
+    if size == 0 {
+        return Ok(Vec::new());
+    }
+    // SAFETY: the layout has a non-zero size; a null result is handled as a failure
+    let block = unsafe { std::alloc::alloc_zeroed(layout) };
+    if block.is_null() {
+        return Err(oom());
+    }
+    // SAFETY: `block` comes from the global allocator with the layout of `size` bytes (a
+    // `Vec<u8>`'s of capacity `size`), and all of them are initialised (zero)
+    Ok(unsafe { Vec::from_raw_parts(block, size, size) })
+}
+
+#[cfg(not(unix))]
+fn read_in_pieces(_: &File, path: &Path, _: u64, _: usize, _: usize) -> std::io::Result<String> {
+    std::fs::read_to_string(path)
+}
+
+#[cfg(unix)]
+fn read_in_pieces(
+    file: &File,
+    path: &Path,
+    len: u64,
+    size: usize,
+    threads: usize,
+) -> std::io::Result<String> {
+    use std::os::unix::fs::FileExt;
+    let mut bytes = zeroed(size)?;
+    let piece = size.div_ceil(threads);
+    let whole = std::thread::scope(|scope| {
+        let readers: Vec<_> = bytes
+            .chunks_mut(piece)
+            .enumerate()
+            .map(|(i, part)| scope.spawn(move || file.read_exact_at(part, (i * piece) as u64)))
+            .collect();
+        // the scope joins every reader; the first failure is enough to read again whole
+        readers.into_iter().try_for_each(|r| {
+            r.join()
+                .unwrap_or_else(|_| Err(std::io::ErrorKind::Other.into()))
+        })
+    });
+    let mut probe = [0u8; 1];
+    if whole.is_err() || file.read_at(&mut probe, len)? != 0 {
+        return std::fs::read_to_string(path);
+    }
+    utf8(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
+        read_whole(File::open(path)?, path, len, parallel_from)
+    }
+
+    #[test]
+    fn a_file_read_in_pieces_or_at_once_is_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        // two-byte characters everywhere, so the pieces' ends fall inside characters
+        let text: String = (0..20_011).map(|i| format!("é{i},ü\n")).collect();
+        std::fs::write(&path, &text).unwrap();
+        let len = text.len() as u64;
+        for parallel_from in [0, u64::MAX] {
+            assert_eq!(whole(&path, len, parallel_from).unwrap(), text);
+            // a size that is no longer the file's (written while read): still all of it
+            assert_eq!(whole(&path, len - 7, parallel_from).unwrap(), text);
+            assert_eq!(whole(&path, len + 7, parallel_from).unwrap(), text);
+            assert_eq!(whole(&path, 0, parallel_from).unwrap(), text);
+        }
+        let mut bad = text.into_bytes();
+        bad[30_001] = 0xff;
+        std::fs::write(&path, &bad).unwrap();
+        let read_whole = std::fs::read_to_string(&path).unwrap_err();
+        for parallel_from in [0, u64::MAX] {
+            let e = whole(&path, bad.len() as u64, parallel_from).unwrap_err();
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
+            assert_eq!(
+                e.to_string(),
+                read_whole.to_string(),
+                "a whole read's words"
+            );
+        }
+    }
+
+    #[test]
+    fn folders_missing_files_and_fifos_are_told_apart_without_reading() {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(matches!(open_text(dir.path()), Ok(Opened::Folder)));
+        let e = read_regular(dir.path()).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::IsADirectory);
+        let e = read_regular(&dir.path().join("none.json")).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::NotFound);
+        let empty = dir.path().join("empty.urdf");
+        std::fs::write(&empty, "").unwrap();
+        assert_eq!(read_regular(&empty).unwrap(), "");
+        #[cfg(unix)]
+        {
+            // a FIFO nobody writes: a blocking open would wait here for ever
+            let fifo = dir.path().join("pipe.urdf");
+            use std::os::unix::ffi::OsStrExt;
+            let name = std::ffi::CString::new(fifo.as_os_str().as_bytes()).unwrap();
+            // SAFETY: a NUL-terminated path; mkfifo reads nothing else
+            assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
+            let e = read_regular(&fifo).unwrap_err();
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+            assert!(e.to_string().contains("not a regular file"), "{e}");
+            let e = read_regular(Path::new("/dev/null")).unwrap_err();
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        }
+    }
+}
