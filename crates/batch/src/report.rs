@@ -68,19 +68,16 @@ impl BatchReport {
         self.robots.iter().any(|r| r.status.fails())
     }
 
-    /// The JSON report: the text `serde_json::to_string_pretty` gives, with the robots
-    /// (each several kilobytes, carrying its whole table) written on every core and joined.
+    /// The JSON report: its head (format, summary, time) pretty-printed, then each robot on
+    /// a line of its own, written on every core and joined. A robot carries its whole
+    /// table: pretty-printed, the report of 1,000 robots was 6.5 MB and a tenth of the
+    /// batch's time; a line each is 3.8 MB, and `grep` or a line diff still finds a robot.
     pub fn to_json(&self) -> String {
         use rayon::prelude::*;
-        // raw line breaks are the pretty printer's own (those in strings are escaped): each
-        // moves two levels in, as the robots list's items are; done on the workers, so the
-        // join below is a copy
         let robots: Vec<String> = self
             .robots
             .par_iter()
-            .map(|r| {
-                two_levels_in(&serde_json::to_string_pretty(r).expect("plain data serialises"))
-            })
+            .map(|r| serde_json::to_string(r).expect("plain data serialises"))
             .collect();
         // the report without its robots, whose `"robots": []` closes it
         let head = self.clone_without_robots();
@@ -189,19 +186,6 @@ impl BatchReport {
     }
 }
 
-/// `text` with four spaces after each line break: a pretty-printed value moved two levels in.
-fn two_levels_in(text: &str) -> String {
-    let mut out = String::with_capacity(text.len() + text.len() / 4);
-    let mut from = 0;
-    for at in memchr::memchr_iter(b'\n', text.as_bytes()) {
-        out.push_str(&text[from..=at]);
-        out.push_str("    ");
-        from = at + 1;
-    }
-    out.push_str(&text[from..]);
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -236,7 +220,7 @@ mod tests {
     /// whole report, byte for byte: with real tables, an error whose message has a line
     /// break and quotes, one robot, and none.
     #[test]
-    fn the_parallel_report_is_the_pretty_printers_text() {
+    fn the_report_is_its_data_with_a_robot_a_line() {
         let mut results = bundled_results();
         assert!(results.iter().any(|r| r.table.is_some()));
         let mut odd = results[0].clone();
@@ -246,8 +230,27 @@ mod tests {
         results.push(odd);
         for list in [results.clone(), results[..1].to_vec(), Vec::new()] {
             let report = BatchReport::new(list, 0.25);
-            let plain = serde_json::to_string_pretty(&report).unwrap() + "\n";
-            assert_eq!(report.to_json(), plain);
+            let text = report.to_json();
+            // the same data as serde's whole value, the head as the pretty printer writes it
+            let read: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert_eq!(read, serde_json::to_value(&report).unwrap());
+            let pretty = serde_json::to_string_pretty(&report.clone_without_robots()).unwrap();
+            let head = pretty.trim_end_matches("[]\n}");
+            assert!(text.starts_with(head));
+            assert!(text.ends_with(if report.robots.is_empty() {
+                "[]\n}\n"
+            } else {
+                "\n  ]\n}\n"
+            }));
+            // then a robot a line, in order, each the robot's compact JSON
+            let lines: Vec<&str> = text[head.len()..].lines().collect();
+            // `[`, the robots, `  ]`, `}` (an empty list is `[]` then `}`)
+            let around = if report.robots.is_empty() { 2 } else { 3 };
+            assert_eq!(lines.len() - around, report.robots.len());
+            for (line, robot) in lines.iter().skip(1).zip(&report.robots) {
+                let one = serde_json::to_string(robot).unwrap();
+                assert_eq!(line.trim_start().trim_end_matches(','), one);
+            }
         }
     }
 }
