@@ -332,10 +332,8 @@ pub fn found_axes_from_assembly(
         };
         // a manifest's axis far from the features' is the manifest's mistake or the
         // features' (another axis chosen): either way said
-        if let Some((hp, hd)) = hint {
-            let hd = hd.normalize();
-            let angle = d.cross(&hd).norm().atan2(d.dot(&hd).abs());
-            let offset = (hp - point).cross(&d).norm();
+        if let Some(hint) = hint {
+            let (angle, offset) = crate::line_gap::apart(&(point, d), &hint);
             if angle > cfg.evidence.hint_angle || offset > cfg.evidence.hint_distance * typical {
                 warnings.push(CadNote::ManifestAxisAway {
                     joint: name.clone(),

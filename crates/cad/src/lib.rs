@@ -34,6 +34,7 @@ mod contact;
 mod cylinder_patches;
 mod error;
 mod joint_fit;
+mod line_gap;
 mod mesh_joints;
 mod note;
 mod precision;

@@ -6,6 +6,7 @@
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges_of, face_normals};
 use crate::cylinder_patches::cylinder_patches_of;
+use crate::line_gap::{apart, within};
 use dhx_geom::{DisjointSets, fit_coaxial_circles_weighted};
 use dhx_mesh::{Part, WeldedMesh};
 use nalgebra::{Point3, Vector3};
@@ -76,7 +77,9 @@ pub struct JointPrior {
     /// its evidence.
     pub expected: Option<ExpectedAxis>,
     /// An axis given outright (an assembly manifest's, to choose among candidates): the
-    /// family nearest it is the joint's, whatever its size.
+    /// family nearest it is the joint's. Circles within [`EvidenceConfig::hint_angle`] and
+    /// [`EvidenceConfig::hint_distance`] of it make families whatever their size (a bolt
+    /// pin); farther away only bearing-sized ones do, as for any joint.
     pub pinned: Option<LineOf>,
     /// The joint turns. A revolute joint free to choose (neither expected nor pinned) never
     /// takes the line of a revolute neighbour: two revolute joints on one line would turn the
@@ -240,20 +243,21 @@ fn coaxial(a: &CircleEdge, b: &CircleEdge, angle: f64, distance: f64) -> bool {
 
 /// The coaxial families between two parts' circles, each with circles on both sides.
 ///
-/// Only pairs with a circle of radius `least` or more are compared: a family must have a
-/// bearing-sized circle on each side, and smaller ones only join one (a perforated plate's
-/// ten thousand holes would otherwise be compared with each other, 5e7 pairs).
+/// Only pairs with an `anchor` circle are compared: a family must have a bearing-sized
+/// circle on each side (or lie on a given axis), and other circles only join one (a
+/// perforated plate's ten thousand holes would otherwise be compared with each other, 5e7
+/// pairs).
 fn families(
     parent: &[CircleEdge],
     child: &[CircleEdge],
     cfg: &EvidenceConfig,
     (distance, contact): (f64, f64),
-    least: f64,
+    anchor: impl Fn(&CircleEdge) -> bool,
 ) -> Vec<Family> {
     // union-find over the circles of both parts, joined when coaxial
     let all: Vec<&CircleEdge> = parent.iter().chain(child).collect();
     let mut sets = DisjointSets::new(all.len());
-    let big: Vec<bool> = all.iter().map(|c| c.radius >= least).collect();
+    let big: Vec<bool> = all.iter().map(|c| anchor(c)).collect();
     for i in (0..all.len()).filter(|&i| big[i]) {
         for j in 0..all.len() {
             // each pair once: a big circle with every small one, big ones in order
@@ -464,8 +468,7 @@ const PROPOSALS: usize = 8;
 /// Two lines within 1e-2 rad and 1e-2 of `size` of each other (unit directions): one line
 /// as two fits of different features see it.
 fn same_line(a: &LineOf, b: &LineOf, size: f64) -> bool {
-    let off = b.0 - a.0;
-    a.1.cross(&b.1).norm() <= 1e-2 && (off - a.1 * off.dot(&a.1)).norm() <= 1e-2 * size
+    within(a, b, 1e-2_f64.asin(), 1e-2 * size)
 }
 
 /// The one joint-evidence engine: the axis of each joint between consecutive `parts` (base
@@ -507,17 +510,27 @@ pub fn chain_joints(
                 return (Vec::new(), None);
             }
             let bearing = cfg.min_bearing * parts[k].size().min(parts[k + 1].size());
-            let least = if prior(k).pinned.is_some() {
-                0.0
-            } else {
-                bearing
+            // a given axis is confirmed by any circles on it, pins and screw holes too; away
+            // from it only bearings make families, as for every other joint (a pinned joint
+            // compared every pair: 152 ms where this takes 19 ms for two plates of 972 bolts)
+            let pinned = prior(k).pinned;
+            let anchor = |c: &CircleEdge| {
+                c.radius >= bearing
+                    || pinned.is_some_and(|line| {
+                        within(
+                            &line,
+                            &(c.center, c.normal),
+                            cfg.hint_angle,
+                            cfg.hint_distance * size,
+                        )
+                    })
             };
             let mut f = families(
                 &circles[k],
                 &circles[k + 1],
                 cfg,
                 (distance, contact),
-                least,
+                anchor,
             );
             if let Some((q, d)) = prior(k).pinned {
                 f.retain(|f| f.gap <= limit);
@@ -543,12 +556,10 @@ pub fn chain_joints(
                     && largest(&f.child, &circles[k + 1]) >= bearing
             });
             if let Some((point, direction)) = prior(k).expected {
-                let d = direction.normalize();
                 f.retain(|f| {
-                    let (p, n) = f.axis;
-                    let near_line =
-                        point.is_none_or(|q| (p - q).cross(&d).norm() <= cfg.hint_distance * size);
-                    n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle && near_line
+                    // a slide's expected line has no point: its direction alone
+                    let (angle, offset) = apart(&(point.unwrap_or(f.axis.0), direction), &f.axis);
+                    angle <= cfg.hint_angle && offset <= cfg.hint_distance * size
                 });
             }
             // the nearest family refused for lying where the parts do not meet
@@ -570,10 +581,7 @@ pub fn chain_joints(
     let mut taken_by: Vec<Option<usize>> = vec![None; n];
     // one line, as the families' own tolerances see it: two families closer than this would
     // have been one (a real pair of parallel axes a millimetre apart is two lines)
-    let one_line = |a: &LineOf, b: &LineOf| {
-        let off = b.0 - a.0;
-        a.1.cross(&b.1).norm() <= cfg.angle.sin() && (off - a.1 * off.dot(&a.1)).norm() <= distance
-    };
+    let one_line = |a: &LineOf, b: &LineOf| within(a, b, cfg.angle, distance);
     loop {
         let best = (0..n)
             .filter(|&k| chosen[k].is_none())
@@ -698,13 +706,12 @@ pub fn chain_joints(
             for (q, d) in proposals {
                 let hp = housing_cylinders(features.welded(parts, k), (q, d), cfg);
                 let hc = housing_cylinders(features.welded(parts, k + 1), (q, d), cfg);
-                let mut f = families(&hp, &hc, cfg, (distance, contact), 0.0);
+                // housings are the few cylinders around the proposed line: all compared
+                let mut f = families(&hp, &hc, cfg, (distance, contact), |_| true);
                 f.retain(|f| {
-                    let (p, n) = f.axis;
                     !avoided(k, f.axis)
                         && f.gap <= cfg.max_gap * size
-                        && n.cross(&d).norm().atan2(n.dot(&d).abs()) <= cfg.hint_angle
-                        && (p - q).cross(&d).norm() <= cfg.hint_distance * size
+                        && within(&(q, d), &f.axis, cfg.hint_angle, cfg.hint_distance * size)
                         && f.parent.iter().any(|&i| hp[i].radius >= bearing)
                         && f.child.iter().any(|&j| hc[j].radius >= bearing)
                 });
@@ -1007,11 +1014,12 @@ fn split_mate(
     }
     let min_radius = SPLIT_RADIUS * parent.size().min(child.size());
     let near_hint = |c: &CircleEdge| match hint {
-        Some((Some(q), d)) => {
-            let d = d.normalize();
-            c.normal.cross(&d).norm().atan2(c.normal.dot(&d).abs()) <= cfg.hint_angle
-                && (c.center - q).cross(&d).norm() <= cfg.hint_distance * size
-        }
+        Some((Some(q), d)) => within(
+            &(q, d),
+            &(c.center, c.normal),
+            cfg.hint_angle,
+            cfg.hint_distance * size,
+        ),
         _ => true,
     };
     let usable = |c: &&CircleEdge| {

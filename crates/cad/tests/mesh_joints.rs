@@ -350,3 +350,42 @@ fn an_assembly_of_smooth_housings_gives_their_axis() {
     assert!(a.point.unwrap().coords.xy().norm() < 1e-9, "{a:?}");
     assert!(found.evidence[0].pairs > 0 && found.evidence[0].circles.0.is_empty());
 }
+
+/// A joint pinned to one bolt of two perforated plates (a manifest's axis through it) takes
+/// that bolt's line; unpinned, the bearing. The bolts far from the pinned line are compared
+/// only with bearing-sized circles, as for every joint (all pairs of 972 bolts' 3,892 circles
+/// took 152 ms against 19 ms, growing with the square; `cargo bench -p dhx-cad --bench
+/// mesh_joints -- pinned`).
+#[test]
+fn a_joint_pinned_among_perforated_plates_takes_its_bolt() {
+    let (parts, bolts) = dhx_testkit::perforated_plates(12, 0.4);
+    assert!(bolts.len() > 100);
+    let cfg = EvidenceConfig::default();
+    let features = dhx_cad::edge_features(&parts, &cfg);
+    assert!(features.circles().iter().map(Vec::len).sum::<usize>() > 4 * bolts.len());
+    let z = Vector3::z();
+    for &(x, y) in [bolts[0], bolts[bolts.len() / 2], bolts[bolts.len() - 1]].iter() {
+        let prior = dhx_cad::JointPrior {
+            pinned: Some((Point3::new(x, y, 0.0), z)),
+            revolute: true,
+            ..Default::default()
+        };
+        let found = dhx_cad::chain_joints(&features, &parts, &cfg, &[prior]);
+        let (p, d) = found[0].axis.expect("the pinned bolt's axis");
+        assert!(d.cross(&z).norm() < 1e-9, "{d:?}");
+        assert!(
+            (p.coords.xy() - nalgebra::Vector2::new(x, y)).norm() < 1e-9,
+            "{p:?} {x} {y}"
+        );
+    }
+    let free = dhx_cad::JointPrior {
+        revolute: true,
+        ..Default::default()
+    };
+    let found = dhx_cad::chain_joints(&features, &parts, &cfg, &[free]);
+    let (p, d) = found[0].axis.expect("the bearing");
+    assert!(
+        d.cross(&z).norm() < 1e-9 && p.coords.xy().norm() < 1e-9,
+        "{p:?}"
+    );
+}

@@ -485,3 +485,44 @@ pub fn to_glb(parts: &[Part], nested: bool) -> Vec<u8> {
     };
     dhx_annotate::assembly_glb(&placed, "robot", &(y_up * root)).expect("plain parts serialise")
 }
+
+/// Two square plates of side `side` (m) stacked along z, bolted: each part is a central
+/// bearing shaft (radius `side`/10, its end meeting the other's at z = `side`/20) and a
+/// `grid` × `grid` pattern of bolt stubs (radius `side`/(8·`grid`)) outside it, whose ends
+/// meet across the plates too. Every bolt is a coaxial family of small circles on both
+/// parts: a flange's hole pattern, the part that gives a joint thousands of circles. Returns
+/// the parts and each bolt's (x, y).
+pub fn perforated_plates(grid: usize, side: f64) -> (Vec<Part>, Vec<(f64, f64)>) {
+    let t = side / 20.0;
+    let shaft = side / 10.0;
+    let pitch = side / grid.max(1) as f64;
+    let bolts: Vec<(f64, f64)> = (0..grid * grid)
+        .map(|i| {
+            let at = |k: usize| (k as f64 + 0.5) * pitch - side / 2.0;
+            (at(i % grid), at(i / grid))
+        })
+        .filter(|&(x, y)| x.hypot(y) > shaft + pitch)
+        .collect();
+    let plate = |name: &str, z0: f64, z1: f64| Part {
+        name: name.into(),
+        meshes: std::iter::once(cylinder(
+            Point3::new(0.0, 0.0, z0),
+            Point3::new(0.0, 0.0, z1),
+            shaft,
+            96,
+        ))
+        .chain(bolts.iter().map(|&(x, y)| {
+            cylinder(
+                Point3::new(x, y, z0),
+                Point3::new(x, y, z1),
+                pitch / 8.0,
+                24,
+            )
+        }))
+        .collect(),
+    };
+    (
+        vec![plate("lower", 0.0, t), plate("upper", t, 2.0 * t)],
+        bolts,
+    )
+}
