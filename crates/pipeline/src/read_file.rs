@@ -41,7 +41,7 @@ pub(crate) fn open_text(path: &Path) -> std::io::Result<Opened> {
             "not a regular file (a device, FIFO or socket): dhx reads only files",
         ));
     }
-    read_whole(file, path, meta.len(), PARALLEL_READ_FROM).map(Opened::Text)
+    read_whole(file, meta.len(), PARALLEL_READ_FROM).map(Opened::Text)
 }
 
 /// A regular file's whole text, read in one open (its `fstat` refuses a device, FIFO or
@@ -88,27 +88,35 @@ fn open_unblocked(path: &Path) -> std::io::Result<File> {
 /// The open file's text. Its size comes from the `fstat` already made (`len`): the buffer
 /// has one byte more, so one read fills it and a second finds the end, where
 /// `File::read_to_string` would ask the size again and the position (two more calls). A file
-/// that is longer than `len` (written while read) is read on to its end.
+/// that is longer than `len` (written while read) is read on to its end. Everything is read
+/// from the file already open: opening the path again could find another file there.
 ///
 /// A large one (a tracker's 10-million-row log, 806 MB) is read in as many pieces as there
 /// are cores (at most 16), each thread copying its own from the page cache: one thread took
 /// 0.9 s of the 5.5 s such a file costs; one that is then shorter or longer than `len` is
 /// read again in one go.
-fn read_whole(file: File, path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-    let Ok(size) = usize::try_from(len) else {
-        return std::fs::read_to_string(path);
-    };
+fn read_whole(file: File, len: u64, parallel_from: u64) -> std::io::Result<String> {
+    let oom = || std::io::Error::from(std::io::ErrorKind::OutOfMemory);
+    let size = usize::try_from(len).map_err(|_| oom())?;
     if len >= parallel_from && size > 0 {
         // asked only now: it reads the cgroup's files (13 system calls), once for every
         // robot of a batch when it came first
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(16));
         if threads >= 2 {
-            return read_in_pieces(&file, path, len, size, threads);
+            blocking(&file)?;
+            if let Some(bytes) = read_in_pieces(&file, len, size, threads)? {
+                return utf8(bytes);
+            }
         }
     }
-    let mut bytes = zeroed(size.saturating_add(1))?;
+    read_from_start(file, size.checked_add(1).ok_or_else(oom)?)
+}
+
+/// The file from its start (its position: it was just opened, and pieces are read at
+/// offsets) to its end, into `capacity` bytes first.
+fn read_from_start(mut file: File, capacity: usize) -> std::io::Result<String> {
+    let mut bytes = zeroed(capacity.max(1))?;
     let mut filled = 0;
-    let mut file = file;
     loop {
         if filled == bytes.len() {
             // longer than it was: on to the end, in doubling steps
@@ -118,11 +126,32 @@ fn read_whole(file: File, path: &Path, len: u64, parallel_from: u64) -> std::io:
             Ok(0) => break,
             Ok(n) => filled += n,
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            // a file system that honours the open's O_NONBLOCK on a regular file
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => blocking(&file)?,
             Err(e) => return Err(e),
         }
     }
     bytes.truncate(filled);
     utf8(bytes)
+}
+
+/// The open file without `O_NONBLOCK` (which kept its open from blocking on a FIFO).
+#[cfg(unix)]
+fn blocking(file: &File) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    let fd = file.as_raw_fd();
+    // SAFETY: fcntl on a descriptor this function's caller owns, with plain integer flags
+    let flags = unsafe { libc::fcntl(fd, libc::F_GETFL) };
+    // SAFETY: as above
+    if flags < 0 || unsafe { libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK) } < 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
+}
+
+#[cfg(not(unix))]
+fn blocking(_: &File) -> std::io::Result<()> {
+    Ok(())
 }
 
 /// The words of `std::fs::read_to_string` for text that is not UTF-8.
@@ -156,18 +185,19 @@ fn zeroed(size: usize) -> std::io::Result<Vec<u8>> {
 }
 
 #[cfg(not(unix))]
-fn read_in_pieces(_: &File, path: &Path, _: u64, _: usize, _: usize) -> std::io::Result<String> {
-    std::fs::read_to_string(path)
+fn read_in_pieces(_: &File, _: u64, _: usize, _: usize) -> std::io::Result<Option<Vec<u8>>> {
+    Ok(None)
 }
 
+/// The file's `size` bytes read in `threads` pieces at their offsets, or `None` where it
+/// turns out not to be `len` long any more (or a piece fails): then it is read again whole.
 #[cfg(unix)]
 fn read_in_pieces(
     file: &File,
-    path: &Path,
     len: u64,
     size: usize,
     threads: usize,
-) -> std::io::Result<String> {
+) -> std::io::Result<Option<Vec<u8>>> {
     use std::os::unix::fs::FileExt;
     let mut bytes = zeroed(size)?;
     let piece = size.div_ceil(threads);
@@ -185,9 +215,9 @@ fn read_in_pieces(
     });
     let mut probe = [0u8; 1];
     if whole.is_err() || file.read_at(&mut probe, len)? != 0 {
-        return std::fs::read_to_string(path);
+        return Ok(None);
     }
-    utf8(bytes)
+    Ok(Some(bytes))
 }
 
 #[cfg(test)]
@@ -195,7 +225,7 @@ mod tests {
     use super::*;
 
     fn whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-        read_whole(File::open(path)?, path, len, parallel_from)
+        read_whole(File::open(path)?, len, parallel_from)
     }
 
     #[test]
@@ -252,6 +282,14 @@ mod tests {
             assert!(e.to_string().contains("not a regular file"), "{e}");
             let e = read_regular(Path::new("/dev/null")).unwrap_err();
             assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+            // the open's O_NONBLOCK is taken off before a read could see it
+            use std::os::fd::AsRawFd;
+            let file = open_unblocked(&empty).unwrap();
+            // SAFETY: F_GETFL on a descriptor the test holds open
+            let flags = || unsafe { libc::fcntl(file.as_raw_fd(), libc::F_GETFL) };
+            assert_ne!(flags() & libc::O_NONBLOCK, 0);
+            blocking(&file).unwrap();
+            assert_eq!(flags() & libc::O_NONBLOCK, 0);
         }
     }
 }
