@@ -7,7 +7,10 @@
 //! other line. Near-parallel lines are the only ones compared, and for them the distance
 //! between the lines themselves is ill-conditioned where a point's distance is not.
 
-use crate::LineOf;
+use nalgebra::{Point3, Vector3};
+
+/// A line: a point of it and its direction.
+pub type LineOf = (Point3<f64>, Vector3<f64>);
 
 /// The angle (rad, 0 to π/2: either sense) between the lines' directions, and the distance of
 /// `b`'s point from `a`'s line. Directions need not be unit.
@@ -26,7 +29,6 @@ pub(crate) fn within(a: &LineOf, b: &LineOf, angle: f64, distance: f64) -> bool 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Point3, Vector3};
     use proptest::prelude::*;
 
     proptest! {

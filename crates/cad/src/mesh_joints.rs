@@ -6,6 +6,7 @@
 
 use crate::circle_edges::{CircleEdge, EdgeConfig, FeatureKind, circle_edges_of, face_normals};
 use crate::cylinder_patches::cylinder_patches_of;
+pub use crate::line_gap::LineOf;
 use crate::line_gap::{apart, within};
 use dhx_geom::{DisjointSets, fit_coaxial_circles_weighted};
 use dhx_mesh::{Part, WeldedMesh};
@@ -65,9 +66,6 @@ impl Default for EvidenceConfig {
 /// An expected axis: a point of its line (none for a slide, whose line has no position) and
 /// its direction.
 pub type ExpectedAxis = (Option<Point3<f64>>, Vector3<f64>);
-
-/// A line: a point of it and its direction.
-pub type LineOf = (Point3<f64>, Vector3<f64>);
 
 /// What the caller knows of one joint of a chain besides the meshes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
