@@ -12,12 +12,14 @@ tables once (`dhx batch --update-expect`), then, RUNS times (default 5) in turn:
 - iDynTree: one Python process already running, each file loaded with `ModelLoader` and its
   chain extracted with `ExtractDHChainFromModel` (timed inside the process, so Python's
   start-up is not counted against it);
+- iDynTree, whole process: the same loop in a fresh Python process (its start-up and the
+  `import idyntree` counted, as dhx's start-up is), the way the issue first measured it;
 - dhx: the whole `dhx batch DIR --expect EXP --report R.json -j J` process (start-up, reading,
   extraction, verification against each URDF's own FK at 101 poses, comparison with the
   expected table, the report), for J = 1 and 2.
 
-and prints each side's median and fastest time and the ratio of the medians. The machine is
-shared: only the ratio, within one run, means anything.
+and prints each side's median and fastest time and the ratios of the medians to both of
+iDynTree's. The machine is shared: only the ratio, within one run, means anything.
 """
 
 import math
@@ -78,7 +80,12 @@ def idyntree_loop(files: list[tuple[Path, int]]) -> float:
     return time.perf_counter() - start
 
 
-def dhx_run(cmd: list[str]) -> float:
+def peer_process(folder: Path) -> float:
+    """The iDynTree loop over `folder`'s URDFs in a Python process of its own."""
+    return timed_run([sys.executable, __file__, "--peer-loop", str(folder)])
+
+
+def timed_run(cmd: list[str]) -> float:
     start = time.perf_counter()
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     took = time.perf_counter() - start
@@ -88,28 +95,42 @@ def dhx_run(cmd: list[str]) -> float:
 
 
 def main() -> None:
+    if sys.argv[1] == "--peer-loop":
+        found = sorted(Path(sys.argv[2]).glob("r*.urdf"))
+        idyntree_loop([(p, 6 + int(p.stem[1:]) % 2) for p in found])
+        return
     dhx = sys.argv[1]
     count = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
     runs = int(sys.argv[3]) if len(sys.argv) > 3 else 5
     root = Path("target/bench-urdfs")
     files = generate(root / "robots", count)
     expect, report = root / "expect", root / "report.json"
-    dhx_run([dhx, "batch", str(root / "robots"), "--expect", str(expect), "--update-expect"])
-    times: dict[str, list[float]] = {"idyntree": [], "dhx -j 1": [], "dhx -j 2": []}
+    timed_run([dhx, "batch", str(root / "robots"), "--expect", str(expect), "--update-expect"])
+    times: dict[str, list[float]] = {
+        "idyntree": [],
+        "idyntree, whole process": [],
+        "dhx -j 1": [],
+        "dhx -j 2": [],
+    }
     for _ in range(runs):
         times["idyntree"].append(idyntree_loop(files))
+        times["idyntree, whole process"].append(peer_process(root / "robots"))
         for j in (1, 2):
             times[f"dhx -j {j}"].append(
-                dhx_run([dhx, "batch", str(root / "robots"), "--expect", str(expect),
+                timed_run([dhx, "batch", str(root / "robots"), "--expect", str(expect),
                          "--report", str(report), "-j", str(j)])
             )
     print(f"{count} URDFs of 6 and 7 revolute joints, {runs} runs, {os.cpu_count()} cores")
     peer = statistics.median(times["idyntree"])
+    whole = statistics.median(times["idyntree, whole process"])
     for name, t in times.items():
         med = statistics.median(t)
-        line = f"{name:10} median {med * 1e3:8.1f} ms  fastest {min(t) * 1e3:8.1f} ms"
-        if name != "idyntree":
-            line += f"  {peer / med:5.2f}x iDynTree  ({med / count * 1e3:.3f} ms a robot)"
+        line = f"{name:24} median {med * 1e3:8.1f} ms  fastest {min(t) * 1e3:8.1f} ms"
+        if name.startswith("dhx"):
+            line += (
+                f"  {peer / med:5.2f}x iDynTree's loop, {whole / med:5.2f}x its whole process"
+                f"  ({med / count * 1e3:.3f} ms a robot)"
+            )
         print(line)
 
 
