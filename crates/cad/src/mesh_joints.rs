@@ -75,9 +75,10 @@ pub struct JointPrior {
     /// its evidence.
     pub expected: Option<ExpectedAxis>,
     /// An axis given outright (an assembly manifest's, to choose among candidates): the
-    /// family nearest it is the joint's. Circles within [`EvidenceConfig::hint_angle`] and
-    /// [`EvidenceConfig::hint_distance`] of it make families whatever their size (a bolt
-    /// pin); farther away only bearing-sized ones do, as for any joint.
+    /// family nearest it is the joint's, whatever its size. Circles within
+    /// [`EvidenceConfig::hint_angle`] and [`EvidenceConfig::hint_distance`] of it make
+    /// families whatever their size (a bolt pin), farther ones only with a bearing-sized
+    /// circle; only when no family lies near it are all pairs compared.
     pub pinned: Option<LineOf>,
     /// The joint turns. A revolute joint free to choose (neither expected nor pinned) never
     /// takes the line of a revolute neighbour: two revolute joints on one line would turn the
@@ -512,26 +513,32 @@ pub fn chain_joints(
             // from it only bearings make families, as for every other joint (a pinned joint
             // compared every pair: 152 ms where this takes 19 ms for two plates of 972 bolts)
             let pinned = prior(k).pinned;
-            let anchor = |c: &CircleEdge| {
-                c.radius >= bearing
-                    || pinned.is_some_and(|line| {
-                        within(
-                            &line,
-                            &(c.center, c.normal),
-                            cfg.hint_angle,
-                            cfg.hint_distance * size,
-                        )
-                    })
+            let near_pin = |line: &LineOf| {
+                pinned
+                    .is_some_and(|pin| within(&pin, line, cfg.hint_angle, cfg.hint_distance * size))
             };
             let mut f = families(
                 &circles[k],
                 &circles[k + 1],
                 cfg,
                 (distance, contact),
-                anchor,
+                |c: &CircleEdge| c.radius >= bearing || near_pin(&(c.center, c.normal)),
             );
-            if let Some((q, d)) = prior(k).pinned {
+            if let Some((q, d)) = pinned {
                 f.retain(|f| f.gap <= limit);
+                if !f.iter().any(|f| near_pin(&f.axis)) {
+                    // nothing where the manifest says: its axis is off (or its units), and
+                    // the nearest family of any size is taken, with a warning, as before;
+                    // only then is every pair compared
+                    f = families(
+                        &circles[k],
+                        &circles[k + 1],
+                        cfg,
+                        (distance, contact),
+                        |_| true,
+                    );
+                    f.retain(|f| f.gap <= limit);
+                }
                 // the family nearest the given axis, in angle and in offsets of its radius
                 let d = d.normalize();
                 let far = |f: &Family| {

@@ -792,3 +792,57 @@ fn a_manifest_axis_far_from_the_features_is_said() {
         "{angle} {offset}"
     );
 }
+
+/// Two square plates joined by an 8 mm pin, far below bearing size (3% of 0.57 m): a
+/// manifest axis on the pin is confirmed by it, and one off the pin (a point 60 mm away, a
+/// direction at right angles: past the hint limits) still finds the pin, with the warning
+/// that says how far the manifest was. Only bearing-sized circles and those near the pinned
+/// line are compared first; nothing there, every pair is.
+#[test]
+fn a_small_pin_is_found_however_far_off_its_manifest_axis() {
+    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
+    use dhx_testkit::cylinder;
+    let p = |x: f64, z: f64| Point3::new(x, 0.0, z);
+    let square = |z0: f64, z1: f64| cylinder(p(0.0, z0), p(0.0, z1), 0.2, 4);
+    let pin = |z0: f64, z1: f64| cylinder(p(0.1, z0), p(0.1, z1), 0.004, 32);
+    let found = |point: [f64; 3], direction: [f64; 3]| {
+        let asm = dhx_mesh::Assembly {
+            parts: vec![
+                dhx_mesh::Part {
+                    name: "base".into(),
+                    meshes: vec![square(0.0, 0.05), pin(0.05, 0.07)],
+                },
+                dhx_mesh::Part {
+                    name: "top".into(),
+                    meshes: vec![pin(0.07, 0.09), square(0.09, 0.14)],
+                },
+            ],
+            manifest: Manifest {
+                joints: Some(vec![ManifestJoint::Spec(JointSpec {
+                    name: Some("J".into()),
+                    kind: None,
+                    point: Some(point),
+                    direction: Some(direction),
+                })]),
+                ..Manifest::default()
+            },
+            scale: 1.0,
+        };
+        let found = dhx_cad::found_axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
+        let (a, e) = found.joints[0].as_ref().unwrap();
+        assert!(e.pairs > 0, "the pin's circles are the evidence: {a:?}");
+        assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
+        let q = a.point.unwrap();
+        assert!((q.x - 0.1).abs() < 1e-9 && q.y.abs() < 1e-9, "{a:?}");
+        found
+            .warnings
+            .iter()
+            .any(|w| matches!(w, dhx_cad::CadNote::ManifestAxisAway { .. }))
+    };
+    assert!(
+        !found([0.1, 0.0, 0.07], [0.0, 0.0, 1.0]),
+        "on the pin: no warning"
+    );
+    assert!(found([0.04, 0.0, 0.07], [0.0, 0.0, 1.0]), "60 mm off");
+    assert!(found([0.1, 0.0, 0.07], [1.0, 0.0, 0.0]), "at right angles");
+}
