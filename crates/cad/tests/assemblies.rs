@@ -733,29 +733,41 @@ fn a_flange_of_the_hubs_radius_beyond_a_neck_is_the_flange() {
     );
 }
 
+/// Two parts in metres joined by one revolute joint whose manifest gives `point` and
+/// `direction`.
+fn one_joint_assembly(
+    parts: Vec<dhx_mesh::Part>,
+    name: &str,
+    point: [f64; 3],
+    direction: [f64; 3],
+) -> dhx_mesh::Assembly {
+    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
+    dhx_mesh::Assembly {
+        parts,
+        manifest: Manifest {
+            joints: Some(vec![ManifestJoint::Spec(JointSpec {
+                name: Some(name.into()),
+                kind: None,
+                point: Some(point),
+                direction: Some(direction),
+            })]),
+            ..Manifest::default()
+        },
+        scale: 1.0,
+    }
+}
+
 /// A manifest's axis is the caller's choice among the features' axes: one that none of them
 /// is near (a direction at right angles, a point far off the line) is said, with the angle
 /// and the distance, and the features' axis is taken; one within the hint's limits is not.
 #[test]
 fn a_manifest_axis_far_from_the_features_is_said() {
-    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
     let away = |point: [f64; 3], direction: [f64; 3]| {
-        let asm = dhx_mesh::Assembly {
-            parts: vec![
-                z_tube_part("base", 0.0, 0.0, 0.1),
-                z_tube_part("top", 0.0, 0.1, 0.2),
-            ],
-            manifest: Manifest {
-                joints: Some(vec![ManifestJoint::Spec(JointSpec {
-                    name: Some("roll".into()),
-                    kind: None,
-                    point: Some(point),
-                    direction: Some(direction),
-                })]),
-                ..Manifest::default()
-            },
-            scale: 1.0,
-        };
+        let parts = vec![
+            z_tube_part("base", 0.0, 0.0, 0.1),
+            z_tube_part("top", 0.0, 0.1, 0.2),
+        ];
+        let asm = one_joint_assembly(parts, "roll", point, direction);
         let found = dhx_cad::found_axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
         let (a, _) = found.joints[0].as_ref().unwrap();
         assert!(a.direction.cross(&Vector3::z()).norm() < 1e-9, "{a:?}");
@@ -800,34 +812,22 @@ fn a_manifest_axis_far_from_the_features_is_said() {
 /// line are compared first; nothing there, every pair is.
 #[test]
 fn a_small_pin_is_found_however_far_off_its_manifest_axis() {
-    use dhx_mesh::{JointSpec, Manifest, ManifestJoint};
     use dhx_testkit::cylinder;
     let p = |x: f64, z: f64| Point3::new(x, 0.0, z);
     let square = |z0: f64, z1: f64| cylinder(p(0.0, z0), p(0.0, z1), 0.2, 4);
     let pin = |z0: f64, z1: f64| cylinder(p(0.1, z0), p(0.1, z1), 0.004, 32);
     let found = |point: [f64; 3], direction: [f64; 3]| {
-        let asm = dhx_mesh::Assembly {
-            parts: vec![
-                dhx_mesh::Part {
-                    name: "base".into(),
-                    meshes: vec![square(0.0, 0.05), pin(0.05, 0.07)],
-                },
-                dhx_mesh::Part {
-                    name: "top".into(),
-                    meshes: vec![pin(0.07, 0.09), square(0.09, 0.14)],
-                },
-            ],
-            manifest: Manifest {
-                joints: Some(vec![ManifestJoint::Spec(JointSpec {
-                    name: Some("J".into()),
-                    kind: None,
-                    point: Some(point),
-                    direction: Some(direction),
-                })]),
-                ..Manifest::default()
+        let parts = vec![
+            dhx_mesh::Part {
+                name: "base".into(),
+                meshes: vec![square(0.0, 0.05), pin(0.05, 0.07)],
             },
-            scale: 1.0,
-        };
+            dhx_mesh::Part {
+                name: "top".into(),
+                meshes: vec![pin(0.07, 0.09), square(0.09, 0.14)],
+            },
+        ];
+        let asm = one_joint_assembly(parts, "J", point, direction);
         let found = dhx_cad::found_axes_from_assembly(&asm, &AssemblyConfig::default()).unwrap();
         let (a, e) = found.joints[0].as_ref().unwrap();
         assert!(e.pairs > 0, "the pin's circles are the evidence: {a:?}");
