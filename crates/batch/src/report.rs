@@ -77,7 +77,7 @@ impl BatchReport {
         let robots: Vec<String> = self
             .robots
             .par_iter()
-            .map(|r| serde_json::to_string(r).expect("plain data serialises"))
+            .map(|r| one_line(serde_json::to_string(r).expect("plain data serialises")))
             .collect();
         // the report without its robots, whose `"robots": []` closes it
         let head = self.clone_without_robots();
@@ -186,6 +186,24 @@ impl BatchReport {
     }
 }
 
+/// A robot's compact JSON kept on one line for every reader: the line and paragraph
+/// separators and NEL that JSON writes raw (inside strings; JSON's own syntax is ASCII) are
+/// escaped, since Python's `str.splitlines` and some editors end lines at them.
+fn one_line(json: String) -> String {
+    const BREAKS: [(char, &str); 3] = [
+        ('\u{2028}', "\\u2028"),
+        ('\u{2029}', "\\u2029"),
+        ('\u{85}', "\\u0085"),
+    ];
+    // their first bytes (E2 80 A8, E2 80 A9, C2 85), found by memchr: most robots have none
+    if memchr::memchr2(0xE2, 0xC2, json.as_bytes()).is_none() {
+        return json;
+    }
+    BREAKS
+        .iter()
+        .fold(json, |s, (b, escaped)| s.replace(*b, escaped))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -216,8 +234,8 @@ mod tests {
         run_batch(&robots, &opts, &|_| {}).expect("threads")
     }
 
-    /// The report written robot by robot on every core is the pretty printer's text of the
-    /// whole report, byte for byte: with real tables, an error whose message has a line
+    /// The report written robot by robot on every core is the report's own value, a robot a
+    /// line: with real tables, an error whose message has a line
     /// break and quotes, one robot, and none.
     #[test]
     fn the_report_is_its_data_with_a_robot_a_line() {
@@ -225,7 +243,7 @@ mod tests {
         assert!(results.iter().any(|r| r.table.is_some()));
         let mut odd = results[0].clone();
         odd.status = Status::Error;
-        odd.message = "line one\nline \"two\"\t→ ünïcode".into();
+        odd.message = "line one\nline \"two\"\t→ ünïcode\u{2028}para\u{2029}nel\u{85}end".into();
         odd.table = None;
         results.push(odd);
         for list in [results.clone(), results[..1].to_vec(), Vec::new()] {
@@ -244,12 +262,15 @@ mod tests {
             }));
             // then a robot a line, in order, each the robot's compact JSON
             let lines: Vec<&str> = text[head.len()..].lines().collect();
+            // no other line breaks, even those `str::lines` keeps in a line
+            assert!(!text.contains(['\u{2028}', '\u{2029}', '\u{85}']));
             // `[`, the robots, `  ]`, `}` (an empty list is `[]` then `}`)
             let around = if report.robots.is_empty() { 2 } else { 3 };
             assert_eq!(lines.len() - around, report.robots.len());
             for (line, robot) in lines.iter().skip(1).zip(&report.robots) {
-                let one = serde_json::to_string(robot).unwrap();
-                assert_eq!(line.trim_start().trim_end_matches(','), one);
+                let one: serde_json::Value =
+                    serde_json::from_str(line.trim_start().trim_end_matches(',')).unwrap();
+                assert_eq!(one, serde_json::to_value(robot).unwrap());
             }
         }
     }
