@@ -507,3 +507,53 @@ fn damaged_expectations_are_errors_and_relations_are_compared() {
     std::fs::write(&exp, &written).unwrap();
     assert_eq!(run(&["batch", r, "--expect", e]).code, 0);
 }
+
+/// A robots folder with a link back to itself, FIFOs named as robots and a link to
+/// `/dev/zero`: discovery reads only regular files (a FIFO blocked it, `/dev/zero` was read
+/// until memory ran out) and searches each real folder once (the link multiplied the robots
+/// without end); a FIFO named as a glTF assembly is that robot's error, unopened.
+#[test]
+fn hostile_entries_in_a_robots_folder_neither_hang_nor_multiply() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(&robots).unwrap();
+    copy("robots/puma560.urdf", &robots);
+    std::os::unix::fs::symlink(".", robots.join("self")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", robots.join("zero.csv")).unwrap();
+    for fifo in [
+        "traces.csv",
+        "model.xml",
+        "arm.xacro",
+        "axes.json",
+        "parts.glb",
+    ] {
+        let made = std::process::Command::new("mkfifo")
+            .arg(robots.join(fifo))
+            .status()
+            .unwrap();
+        assert!(made.success());
+    }
+    let report = dir.path().join("report.json");
+    let res = run(&[
+        "batch",
+        robots.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let ids: Vec<&str> = v["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["parts.glb", "puma560.urdf"], "{}", res.stderr);
+    let glb = entry(&v, "parts.glb");
+    assert_eq!(glb["status"], "error");
+    let message = glb["message"].as_str().unwrap();
+    assert!(
+        message.contains("parts.glb") && message.contains("not a regular file"),
+        "{message}"
+    );
+    assert_eq!(res.code, 5, "{}", res.stderr);
+}

@@ -414,7 +414,7 @@ fn pad4(b: &mut Vec<u8>) {
 /// The input's document and binary chunk, checked to carry through whole, with relative
 /// URIs rebased onto the output's folder.
 fn carried(path: &Path, out: &Path) -> Result<(json::Root, Option<Vec<u8>>, Value), String> {
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let bytes = dhx_read::read_bytes(path).map_err(|e| e.to_string())?;
     let gltf = dhx_mesh::parse_gltf(&bytes)?;
     let original: Value = if bytes.starts_with(b"glTF") {
         let glb = gltf::binary::Glb::from_slice(&bytes).map_err(|e| e.to_string())?;

@@ -123,7 +123,7 @@ impl BatchConfig {
             file: path.display().to_string(),
             why,
         };
-        let text = std::fs::read_to_string(&path).map_err(|e| bad(e.to_string()))?;
+        let text = dhx_read::read_text(&path).map_err(|e| bad(e.to_string()))?;
         let config: BatchConfig = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
         if let Some(i) = config.robots.iter().position(|r| r.pattern.is_empty()) {
             return Err(bad(format!("robots[{i}]: `match` is empty")));

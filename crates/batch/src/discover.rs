@@ -1,5 +1,6 @@
 //! Finding the robots under the paths a user gives.
 
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 /// One robot found: its id (the path relative to the root it was found under, `/`-separated)
@@ -34,15 +35,15 @@ fn is_robot(path: &Path) -> bool {
         .unwrap_or_default();
     match ext.as_str() {
         "urdf" | "glb" | "gltf" => true,
-        "xacro" => std::fs::read_to_string(path).is_ok_and(|t| dhx_xacro::names_a_robot(&t)),
-        "xml" => std::fs::read_to_string(path)
+        "xacro" => dhx_read::read_text(path).is_ok_and(|t| dhx_xacro::names_a_robot(&t)),
+        "xml" => dhx_read::read_text(path)
             .is_ok_and(|t| dhx_mjcf::is_mjcf(&t) && t.contains("<worldbody")),
-        "csv" => std::fs::read_to_string(path).is_ok_and(|t| {
+        "csv" => dhx_read::read_text(path).is_ok_and(|t| {
             t.lines()
                 .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
                 .is_some_and(|h| h.to_ascii_lowercase().contains("joint"))
         }),
-        "json" => std::fs::read_to_string(path).is_ok_and(|t| {
+        "json" => dhx_read::read_text(path).is_ok_and(|t| {
             serde_json::from_str::<serde_json::Value>(&t).is_ok_and(|v| {
                 v.get("dhx").is_some() && v.get("axes").is_some_and(|a| a.is_array())
             })
@@ -80,7 +81,16 @@ fn id_of(root: &Path, path: &Path) -> String {
         .join("/")
 }
 
-fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
+/// The robots under `dir`, each folder searched once (`seen`: the real folders searched): a
+/// link back up (`ln -s . self`) made the walk go round, 3 URDFs found as 243 robots, and
+/// two such links grew it without end.
+fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>, seen: &mut HashSet<PathBuf>) {
+    let Ok(real) = dir.canonicalize() else {
+        return;
+    };
+    if !seen.insert(real) {
+        return;
+    }
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
@@ -113,7 +123,7 @@ fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
                     path,
                 });
             } else {
-                walk(root, &path, out);
+                walk(root, &path, out, seen);
             }
         } else if is_robot(&path) {
             out.push(Found {
@@ -128,9 +138,10 @@ fn walk(root: &Path, dir: &Path, out: &mut Vec<Found>) {
 /// given), sorted by id, each once. A path given directly has its file name as id.
 pub fn discover(paths: &[PathBuf]) -> Vec<Found> {
     let mut out = Vec::new();
+    let mut seen = HashSet::new();
     for p in paths {
         if p.is_dir() && !is_part_folder(p) {
-            walk(p, p, &mut out);
+            walk(p, p, &mut out, &mut seen);
         } else {
             let id = p
                 .file_name()

@@ -168,7 +168,7 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
     // absent is an answer (no expectation yet): one open tells, where a `stat` first cost
     // a system call a robot and let a FIFO in its place block the batch
     let expected: Option<Result<DhDocument, String>> = expected_file.as_ref().and_then(|p| {
-        let text = match dhx_pipeline::read_regular(p) {
+        let text = match dhx_read::read_text(p) {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
             read => read,
         };

@@ -128,7 +128,7 @@ pub fn load_folder(dir: &Path, units: Option<f64>) -> Result<Assembly, MeshError
             file: manifest_path.display().to_string(),
             why,
         };
-        let text = std::fs::read_to_string(&manifest_path).map_err(|e| bad(e.to_string()))?;
+        let text = dhx_read::read_text(&manifest_path).map_err(|e| bad(e.to_string()))?;
         if manifest_path.extension().is_some_and(|e| e == "toml") {
             toml::from_str(&text).map_err(|e| bad(e.to_string()))?
         } else {

@@ -41,7 +41,7 @@ pub fn load_collada(path: &Path, scale: f64) -> Result<Vec<Mesh>, String> {
     // (MeshLab writes <up_axis> before <created>, old Blender exporters say version 1.4.0):
     // those are read by mesh-loader, which places nodes itself (see `lenient`)
     // the file is read once, for the depth guard, dae-parser and the fallback's check
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let bytes = dhx_read::read_bytes(path).map_err(|e| e.to_string())?;
     let text = String::from_utf8_lossy(&bytes);
     // dae-parser and mesh-loader recurse once per level: a file nested deeper than any mesh
     // would overflow the stack

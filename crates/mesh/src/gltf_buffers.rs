@@ -61,11 +61,7 @@ pub(crate) fn relative_inside(rel: &Path, dir: &Path) -> Option<PathBuf> {
 
 /// Reads a regular file (never a device, FIFO or folder: those can block or never end).
 fn read_regular(path: &Path) -> Result<Vec<u8>, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    if !meta.is_file() {
-        return Err(format!("{} is not a regular file", path.display()));
-    }
-    std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+    dhx_read::read_bytes(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The bytes of every buffer of `document`, in order: the GLB chunk (`blob`) for a buffer

@@ -308,7 +308,7 @@ pub fn load_gltf(path: &Path, as_parts: bool) -> Result<Vec<Part>, MeshError> {
         part: name.clone(),
         why,
     };
-    let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
+    let bytes = dhx_read::read_bytes(path).map_err(|e| err(e.to_string()))?;
     let gltf = parse_gltf(&bytes).map_err(err)?;
     let json_bytes: Option<Vec<u8>> = if bytes.starts_with(b"glTF") {
         gltf::binary::Glb::from_slice(&bytes)

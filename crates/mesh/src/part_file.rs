@@ -29,7 +29,7 @@ pub fn load_part(path: &Path, scale: f64) -> Result<Part, MeshError> {
         .unwrap_or_default();
     let meshes = match ext.as_str() {
         "stl" => {
-            let mut bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
+            let mut bytes = dhx_read::read_bytes(path).map_err(|e| read_err(e.to_string()))?;
             // exporters (SolidWorks among them) begin binary files' free-form header with
             // "solid", which readers take for ASCII: a file exactly the size its triangle
             // count gives is binary, whatever its header says

@@ -495,8 +495,7 @@ impl Reader {
                 "nests includes more than {MAX_INCLUDE_DEPTH} deep"
             )));
         }
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| fail(format!("cannot be read: {e}")))?;
+        let text = dhx_read::read_text(&path).map_err(|e| fail(format!("cannot be read: {e}")))?;
         Ok((path, text))
     }
 

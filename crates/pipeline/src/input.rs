@@ -3,9 +3,9 @@
 use crate::PipelineError;
 use crate::note::Note;
 use crate::outcome::{Loaded, Source};
-use crate::read_file::{Opened, open_text};
 use dhx_extract::{JointRange, RobotAxes, compare_fk, model_size};
 use dhx_formats::SnapEntry;
+use dhx_read::{Opened, open_text};
 use std::path::{Path, PathBuf};
 
 /// Joint positions compared between a URDF and its DH table (besides the home pose).

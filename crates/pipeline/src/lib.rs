@@ -13,7 +13,6 @@ mod error;
 mod input;
 mod note;
 mod outcome;
-mod read_file;
 mod temporaries;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
@@ -29,5 +28,4 @@ pub use input::{
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};
-pub use read_file::read_regular;
 pub use temporaries::{HeldTemporary, close_temporaries, hold_temporary, pending_temporaries};

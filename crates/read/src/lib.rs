@@ -1,18 +1,32 @@
-//! Reading a file whole, in as few system calls as the checks it needs allow.
+//! Reading an input file whole: only a regular file is opened, and it is read from the one
+//! open file.
 //!
-//! A batch reads two small files a robot (the description and its expected table), and on a
-//! virtual machine every system call costs microseconds: a `stat` took 4.5 µs here, as long
-//! as parsing a third of a URDF. So a path is opened once and everything else is asked of the
-//! open file: what it is (`fstat`), then its bytes. Opening does not block on a FIFO and does
-//! not take a terminal as the process's controlling one, so a path that is not a regular file
-//! is refused before anything is read from it.
+//! A path is asked what it is first (`stat`, following links): a folder is told apart, and a
+//! FIFO, device or socket is refused without being opened, since opening one has effects (a
+//! FIFO's writer is released and its data thrown away, a serial port resets the board on
+//! it, a watchdog starts) or blocks, and reading `/dev/zero` never ends. A regular file is
+//! then opened without blocking and without taking a terminal (should the path have been
+//! swapped meanwhile) and read with the size the `stat` gave: one read fills the buffer and
+//! a second finds the end, where `std::fs::read` asks the size again. A batch reads two small
+//! files a robot, and on a virtual machine every call costs microseconds (`open` 2.6 µs here).
+//!
+//! ```
+//! let dir = tempfile::tempdir().unwrap();
+//! let path = dir.path().join("robot.urdf");
+//! std::fs::write(&path, "<robot name=\"r\"/>").unwrap();
+//! assert_eq!(dhx_read::read_text(&path).unwrap(), "<robot name=\"r\"/>");
+//! assert!(matches!(dhx_read::open_text(dir.path()), Ok(dhx_read::Opened::Folder)));
+//! let e = dhx_read::read_bytes(std::path::Path::new("/dev/null")).unwrap_err();
+//! assert!(e.to_string().contains("not a regular file"));
+//! ```
 
 use std::fs::File;
 use std::io::Read;
 use std::path::Path;
 
-/// What a path held, once opened.
-pub(crate) enum Opened {
+/// What a path held.
+#[derive(Debug)]
+pub enum Opened {
     /// A folder (a CAD assembly's, or a package given for its URDF).
     Folder,
     /// A regular file's whole text.
@@ -22,44 +36,60 @@ pub(crate) enum Opened {
 /// Files at least this large are read in pieces on every core.
 const PARALLEL_READ_FROM: u64 = 32 << 20;
 
-/// Opens `path` once and reads it whole if it is a regular file: open, `fstat`, the reads,
-/// close. A device, FIFO or socket is refused unread (an endless zero device was read until
-/// memory was gone).
-///
-/// # Errors
-/// The path cannot be opened or read, is not a regular file or folder, or its text is not
-/// UTF-8 (in the words of [`std::fs::read_to_string`]).
-pub(crate) fn open_text(path: &Path) -> std::io::Result<Opened> {
-    let file = open_unblocked(path)?;
-    let meta = file.metadata()?;
-    if meta.is_dir() {
-        return Ok(Opened::Folder);
-    }
-    if !meta.is_file() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or socket): dhx reads only files",
-        ));
-    }
-    read_whole(file, meta.len(), PARALLEL_READ_FROM).map(Opened::Text)
+/// The error for a path that is neither a regular file nor a folder.
+fn not_a_file() -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        "not a regular file (a device, FIFO or socket): dhx reads only files",
+    )
 }
 
-/// A regular file's whole text, read in one open (its `fstat` refuses a device, FIFO or
-/// socket unread); a folder is an error
-/// ([`std::io::ErrorKind::IsADirectory`]). A missing file is
-/// [`std::io::ErrorKind::NotFound`], so a caller for which absence is an answer (an expected
-/// table not yet written) needs no `stat` first.
+/// A regular file, opened, with its size; a folder is `None`.
+fn open_regular(path: &Path) -> std::io::Result<Option<(File, u64)>> {
+    let meta = std::fs::metadata(path)?;
+    if meta.is_dir() {
+        return Ok(None);
+    }
+    if !meta.is_file() {
+        return Err(not_a_file());
+    }
+    Ok(Some((open_unblocked(path)?, meta.len())))
+}
+
+/// A folder, or a regular file's whole text.
 ///
 /// # Errors
-/// The path cannot be opened or read, is not a regular file, or its text is not UTF-8 (in
-/// the words of [`std::fs::read_to_string`]).
-pub fn read_regular(path: &Path) -> std::io::Result<String> {
-    match open_text(path)? {
-        Opened::Text(text) => Ok(text),
-        Opened::Folder => Err(std::io::Error::new(
+/// The path cannot be asked, opened or read, is neither a regular file nor a folder, or its
+/// text is not UTF-8 (in the words of [`std::fs::read_to_string`]).
+pub fn open_text(path: &Path) -> std::io::Result<Opened> {
+    match open_regular(path)? {
+        None => Ok(Opened::Folder),
+        Some((file, len)) => utf8(read_whole(file, len, PARALLEL_READ_FROM)?).map(Opened::Text),
+    }
+}
+
+/// A regular file's whole text; a folder is an error ([`std::io::ErrorKind::IsADirectory`])
+/// and a missing file [`std::io::ErrorKind::NotFound`], so a caller for which absence is an
+/// answer (an expected table not yet written) needs no `stat` of its own.
+///
+/// # Errors
+/// As [`open_text`], and for a folder.
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    utf8(read_bytes(path)?)
+}
+
+/// A regular file's whole bytes (a mesh, a glTF binary); a folder is an error
+/// ([`std::io::ErrorKind::IsADirectory`]).
+///
+/// # Errors
+/// The path cannot be asked, opened or read, or is not a regular file.
+pub fn read_bytes(path: &Path) -> std::io::Result<Vec<u8>> {
+    match open_regular(path)? {
+        None => Err(std::io::Error::new(
             std::io::ErrorKind::IsADirectory,
             "a folder, where a file is wanted",
         )),
+        Some((file, len)) => read_whole(file, len, PARALLEL_READ_FROM),
     }
 }
 
@@ -72,20 +102,12 @@ fn open_unblocked(path: &Path) -> std::io::Result<File> {
         .open(path)
 }
 
-/// Elsewhere a FIFO's open can block: the path is asked first.
 #[cfg(not(unix))]
 fn open_unblocked(path: &Path) -> std::io::Result<File> {
-    let meta = std::fs::metadata(path)?;
-    if !meta.is_file() && !meta.is_dir() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or socket): dhx reads only files",
-        ));
-    }
     File::open(path)
 }
 
-/// The open file's text. Its size comes from the `fstat` already made (`len`): the buffer
+/// The open file's bytes. Its size comes from the `stat` already made (`len`): the buffer
 /// has one byte more, so one read fills it and a second finds the end, where
 /// `File::read_to_string` would ask the size again and the position (two more calls). A file
 /// that is longer than `len` (written while read) is read on to its end. Everything is read
@@ -95,7 +117,7 @@ fn open_unblocked(path: &Path) -> std::io::Result<File> {
 /// are cores (at most 16), each thread copying its own from the page cache: one thread took
 /// 0.9 s of the 5.5 s such a file costs; one that is then shorter or longer than `len` is
 /// read again in one go.
-fn read_whole(file: File, len: u64, parallel_from: u64) -> std::io::Result<String> {
+fn read_whole(file: File, len: u64, parallel_from: u64) -> std::io::Result<Vec<u8>> {
     let oom = || std::io::Error::from(std::io::ErrorKind::OutOfMemory);
     let size = usize::try_from(len).map_err(|_| oom())?;
     if len >= parallel_from && size > 0 {
@@ -105,7 +127,7 @@ fn read_whole(file: File, len: u64, parallel_from: u64) -> std::io::Result<Strin
         if threads >= 2 {
             blocking(&file)?;
             if let Some(bytes) = read_in_pieces(&file, len, size, threads)? {
-                return utf8(bytes);
+                return Ok(bytes);
             }
         }
     }
@@ -114,7 +136,7 @@ fn read_whole(file: File, len: u64, parallel_from: u64) -> std::io::Result<Strin
 
 /// The file from its start (its position: it was just opened, and pieces are read at
 /// offsets) to its end, into `capacity` bytes first.
-fn read_from_start(mut file: File, capacity: usize) -> std::io::Result<String> {
+fn read_from_start(mut file: File, capacity: usize) -> std::io::Result<Vec<u8>> {
     let mut bytes = zeroed(capacity.max(1))?;
     let mut filled = 0;
     loop {
@@ -132,7 +154,7 @@ fn read_from_start(mut file: File, capacity: usize) -> std::io::Result<String> {
         }
     }
     bytes.truncate(filled);
-    utf8(bytes)
+    Ok(bytes)
 }
 
 /// The open file without `O_NONBLOCK` (which kept its open from blocking on a FIFO).
@@ -225,7 +247,7 @@ mod tests {
     use super::*;
 
     fn whole(path: &Path, len: u64, parallel_from: u64) -> std::io::Result<String> {
-        read_whole(File::open(path)?, len, parallel_from)
+        utf8(read_whole(File::open(path)?, len, parallel_from)?)
     }
 
     #[test]
@@ -262,13 +284,13 @@ mod tests {
     fn folders_missing_files_and_fifos_are_told_apart_without_reading() {
         let dir = tempfile::tempdir().unwrap();
         assert!(matches!(open_text(dir.path()), Ok(Opened::Folder)));
-        let e = read_regular(dir.path()).unwrap_err();
+        let e = read_text(dir.path()).unwrap_err();
         assert_eq!(e.kind(), std::io::ErrorKind::IsADirectory);
-        let e = read_regular(&dir.path().join("none.json")).unwrap_err();
+        let e = read_text(&dir.path().join("none.json")).unwrap_err();
         assert_eq!(e.kind(), std::io::ErrorKind::NotFound);
         let empty = dir.path().join("empty.urdf");
         std::fs::write(&empty, "").unwrap();
-        assert_eq!(read_regular(&empty).unwrap(), "");
+        assert_eq!(read_text(&empty).unwrap(), "");
         #[cfg(unix)]
         {
             // a FIFO nobody writes: a blocking open would wait here for ever
@@ -277,11 +299,31 @@ mod tests {
             let name = std::ffi::CString::new(fifo.as_os_str().as_bytes()).unwrap();
             // SAFETY: a NUL-terminated path; mkfifo reads nothing else
             assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
-            let e = read_regular(&fifo).unwrap_err();
+            // a writer waiting on it: refused unopened, so the writer still waits (an open
+            // would have released it, its data thrown away)
+            let writer = {
+                let fifo = fifo.clone();
+                std::thread::spawn(move || std::fs::write(fifo, "<robot/>"))
+            };
+            let e = read_text(&fifo).unwrap_err();
             assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
             assert!(e.to_string().contains("not a regular file"), "{e}");
-            let e = read_regular(Path::new("/dev/null")).unwrap_err();
-            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            assert!(!writer.is_finished(), "the FIFO was opened");
+            let mut drain = File::open(&fifo).unwrap();
+            let mut got = String::new();
+            drain.read_to_string(&mut got).unwrap();
+            assert_eq!(
+                (got.as_str(), writer.join().unwrap().is_ok()),
+                ("<robot/>", true)
+            );
+            // devices, directly or through a link: never opened, never read
+            let zero = dir.path().join("zero.csv");
+            std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+            for device in [Path::new("/dev/null"), &zero] {
+                let e = read_bytes(device).unwrap_err();
+                assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+            }
             // the open's O_NONBLOCK is taken off before a read could see it
             use std::os::fd::AsRawFd;
             let file = open_unblocked(&empty).unwrap();
