@@ -15,26 +15,11 @@ pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
 /// links is refused (renaming over them would replace the device node, break the link or
 /// override the permission), naming what it is.
 pub fn write_atomic_bytes(path: &Path, text: &[u8]) -> anyhow::Result<()> {
-    if let Ok(meta) = std::fs::symlink_metadata(path) {
-        let what = if meta.file_type().is_symlink() {
-            Some("a symbolic link")
-        } else if meta.is_dir() {
-            Some("a folder")
-        } else if !meta.is_file() {
-            Some("not a regular file (a device, FIFO or socket)")
-        } else if meta.permissions().readonly() {
-            Some("read-only")
-        } else if hard_links(&meta) > 1 {
-            Some("a file with other hard links")
-        } else {
-            None
-        };
-        if let Some(what) = what {
-            return Err(anyhow!(
-                "cannot write {}: it is {what}, which dhx does not replace; write to a new file",
-                path.display()
-            ));
-        }
+    if let Some(what) = dhx_pipeline::unreplaceable(path) {
+        return Err(anyhow!(
+            "cannot write {}: it is {what}, which dhx does not replace; write to a new file",
+            path.display()
+        ));
     }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -64,20 +49,6 @@ fn pause_for_the_interruption_test() {
         .and_then(|v| v.to_str().and_then(|s| s.parse::<u64>().ok()))
     {
         std::thread::sleep(std::time::Duration::from_millis(ms));
-    }
-}
-
-/// How many names the file has (1 where the platform does not say).
-fn hard_links(meta: &std::fs::Metadata) -> u64 {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        meta.nlink()
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = meta;
-        1
     }
 }
 

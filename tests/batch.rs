@@ -1,6 +1,6 @@
 //! `dhx batch` on a folder mixing good robots, a changed robot and a broken file.
 
-use crate::harness::{root, run};
+use crate::harness::{is_symlink, mkfifo, root, run};
 use serde_json::Value;
 
 fn copy(name: &str, to: &std::path::Path) {
@@ -488,13 +488,7 @@ fn damaged_expectations_are_errors_and_relations_are_compared() {
     );
     // a FIFO where the table should be: refused unread (a blocking open waited for ever)
     std::fs::remove_file(&exp).unwrap();
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&exp)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&exp);
     let one = judged();
     assert_eq!(one["status"], "error", "{one}");
     let message = one["message"].as_str().unwrap();
@@ -527,11 +521,7 @@ fn hostile_entries_in_a_robots_folder_neither_hang_nor_multiply() {
         "axes.json",
         "parts.glb",
     ] {
-        let made = std::process::Command::new("mkfifo")
-            .arg(robots.join(fifo))
-            .status()
-            .unwrap();
-        assert!(made.success());
+        mkfifo(&robots.join(fifo));
     }
     let report = dir.path().join("report.json");
     let res = run(&[
@@ -556,4 +546,55 @@ fn hostile_entries_in_a_robots_folder_neither_hang_nor_multiply() {
         "{message}"
     );
     assert_eq!(res.code, 5, "{}", res.stderr);
+}
+
+/// `--update-expect` replaces only a plain expected file: a FIFO or a symbolic link in its
+/// place is that robot's error and stays as it was (the renamed temporary replaced the link
+/// itself and removed the FIFO, reported as "written (it was missing)").
+#[test]
+fn update_expect_replaces_only_plain_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(&robots).unwrap();
+    copy("robots/puma560.urdf", &robots);
+    copy("robots/ur5.urdf", &robots);
+    let expect = dir.path().join("expect");
+    std::fs::create_dir_all(&expect).unwrap();
+    let elsewhere = dir.path().join("elsewhere.json");
+    std::fs::write(&elsewhere, "not a table").unwrap();
+    let link = expect.join("puma560.urdf.dh.json");
+    std::os::unix::fs::symlink(&elsewhere, &link).unwrap();
+    let fifo = expect.join("ur5.urdf.dh.json");
+    mkfifo(&fifo);
+    let report = dir.path().join("report.json");
+    let (r, e) = (robots.to_str().unwrap(), expect.to_str().unwrap());
+    let res = run(&[
+        "batch",
+        r,
+        "--expect",
+        e,
+        "--update-expect",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 5, "{}", res.stderr);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    for (id, what) in [
+        ("puma560.urdf", "a symbolic link"),
+        ("ur5.urdf", "not a regular file"),
+    ] {
+        let one = entry(&v, id);
+        let message = one["message"].as_str().unwrap();
+        assert_eq!(one["status"], "error", "{one}");
+        assert!(message.contains(what) && message.contains(id), "{message}");
+    }
+    assert!(is_symlink(&link));
+    assert_eq!(std::fs::read_to_string(&elsewhere).unwrap(), "not a table");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
 }

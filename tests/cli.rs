@@ -215,13 +215,7 @@ fn outputs_go_to_stdout_on_dash_and_never_over_what_is_not_a_plain_file() {
     perm.set_readonly(true);
     std::fs::set_permissions(&readonly, perm).unwrap();
     let fifo = dir.path().join("fifo");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    crate::harness::mkfifo(&fifo);
     for (path, what) in [
         (&link, "a symbolic link"),
         (&hard, "other hard links"),
@@ -234,12 +228,7 @@ fn outputs_go_to_stdout_on_dash_and_never_over_what_is_not_a_plain_file() {
         assert!(r.stderr.contains(what), "{}: {}", path.display(), r.stderr);
     }
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(crate::harness::is_symlink(&link));
     assert_eq!(std::fs::read_to_string(&hard).unwrap(), "keep");
     assert_eq!(std::fs::read_to_string(&readonly).unwrap(), "keep");
     // a plain file of its own is replaced

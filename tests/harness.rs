@@ -1,7 +1,7 @@
 //! Running the `dhx` binary and reading what it writes.
 
 use assert_cmd::Command;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The repository root (assets are found from here).
 pub fn root() -> PathBuf {
@@ -78,4 +78,16 @@ pub fn axis_error(
         e.cross(&te).norm().atan2(e.dot(&te).abs()),
         (off - te * off.dot(&te)).norm(),
     )
+}
+
+/// Makes a FIFO at `path` (a hostile input: opening it blocks, reading it never ends).
+#[cfg(unix)]
+pub fn mkfifo(path: &Path) {
+    let made = std::process::Command::new("mkfifo").arg(path).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo {}", path.display());
+}
+
+/// Whether `path` itself is a symbolic link (not followed).
+pub fn is_symlink(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink())
 }

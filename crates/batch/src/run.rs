@@ -99,6 +99,13 @@ pub fn expected_path(dir: &Path, id: &str) -> PathBuf {
 }
 
 fn write_expected(path: &Path, doc: &DhDocument) -> Result<(), String> {
+    // the renamed temporary would replace a link rather than write through it, or a FIFO
+    if let Some(what) = dhx_pipeline::unreplaceable(path) {
+        return Err(format!(
+            "cannot write {}: it is {what}, which dhx does not replace",
+            path.display()
+        ));
+    }
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent)
             .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;

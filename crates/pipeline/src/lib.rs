@@ -13,6 +13,7 @@ mod error;
 mod input;
 mod note;
 mod outcome;
+mod replace;
 mod temporaries;
 
 pub use annotate::{Annotated, annotated_gltf, frame_marks};
@@ -28,4 +29,5 @@ pub use input::{
 };
 pub use note::Note;
 pub use outcome::{Loaded, Outcome, Source};
+pub use replace::unreplaceable;
 pub use temporaries::{HeldTemporary, close_temporaries, hold_temporary, pending_temporaries};
