@@ -74,9 +74,20 @@ fn verdict(r: &RobotResult) -> String {
     format!(
         "{s}{:<14}{s:#} {} ({:.1} ms)",
         status_word(r.status),
-        r.id,
+        shown_id(&r.id),
         r.milliseconds
     )
+}
+
+/// A robot's id as a log line shows it: one with a control character (a file named with a
+/// line break or a terminal escape) quoted and escaped, so it can neither break the line nor
+/// drive the terminal.
+fn shown_id(id: &str) -> std::borrow::Cow<'_, str> {
+    if id.chars().any(char::is_control) {
+        format!("{id:?}").into()
+    } else {
+        id.into()
+    }
 }
 
 /// A robot on a terminal: the verdict, and why on the lines below.

@@ -598,3 +598,23 @@ fn update_expect_replaces_only_plain_files() {
             .is_fifo()
     );
 }
+
+/// A robot file named with a line break and a terminal escape: its log line shows the name
+/// quoted and escaped, on one line, and sends the terminal nothing.
+#[test]
+fn a_file_name_cannot_break_or_drive_the_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(&robots).unwrap();
+    let name = "arm\nPASS fake\u{1b}[2J.urdf";
+    std::fs::copy(root().join("assets/robots/puma560.urdf"), robots.join(name)).unwrap();
+    // no expectation: the robot is listed as missing one
+    let expect = dir.path().join("expect");
+    let (r, e) = (robots.to_str().unwrap(), expect.to_str().unwrap());
+    let res = run(&["batch", r, "--expect", e]);
+    assert_eq!(res.code, 5, "{}", res.stderr);
+    let all = format!("{}{}", res.stdout, res.stderr);
+    assert!(!all.contains('\u{1b}'), "{all:?}");
+    assert!(!all.lines().any(|l| l.starts_with("PASS fake")), "{all}");
+    assert!(all.contains(&format!("{name:?}")), "{all}");
+}
