@@ -172,8 +172,8 @@ fn one(found: &Found, opts: &BatchOptions) -> RobotResult {
         milliseconds: 0.0,
     };
     let expected_file = opts.expect.as_ref().map(|d| expected_path(d, &found.id));
-    // absent is an answer (no expectation yet): one open tells, where a `stat` first cost
-    // a system call a robot and let a FIFO in its place block the batch
+    // absent is an answer (no expectation yet): the read's own `stat` tells, where an
+    // `exists()` first cost a system call a robot and let a FIFO in its place block the batch
     let expected: Option<Result<DhDocument, String>> = expected_file.as_ref().and_then(|p| {
         let text = match dhx_read::read_text(p) {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,

@@ -370,7 +370,7 @@ pub fn load(path: &Path, o: &SourceOptions) -> Result<Loaded, PipelineError> {
     if input_kind(path, "") == Some(InputKind::Gltf) {
         return load_parts(path, o, file);
     }
-    // one open tells a folder of parts from a file, and reads the file
+    // one `stat` tells a folder of parts from a file, and the file is read
     let text = match open_text(path) {
         Ok(Opened::Text(text)) => text,
         Ok(Opened::Folder) => return load_parts(path, o, file),
